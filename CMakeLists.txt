@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+project(tessera VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(TESSERA_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(TESSERA_BUILD_APPS "Build the tessera command" ON)
+
+include(GNUInstallDirs)
+find_package(PkgConfig REQUIRED)
+find_package(glm CONFIG REQUIRED)
+find_package(TBB CONFIG REQUIRED)
+find_package(OpenEXR CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(fmt CONFIG REQUIRED)
+# Debian 12's OpenImageIOConfig.cmake names OpenCV's include folder, so the config package fails
+# to generate without OpenCV's headers; the pkg-config file is correct.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+
+# Identical arithmetic on every path: FMA contraction would make the SIMD and scalar paths differ.
+set(TESSERA_FP_FLAGS -ffp-contract=off -fno-math-errno)
+
+add_subdirectory(core)
+add_subdirectory(raster)
+add_subdirectory(shading)
+add_subdirectory(passes)
+add_subdirectory(scenes)
+if(TESSERA_BUILD_APPS)
+  add_subdirectory(apps)
+  add_subdirectory(bench)
+endif()
+
+# One umbrella target for users: tessera::tessera.
+add_library(tessera INTERFACE)
+add_library(tessera::tessera ALIAS tessera)
+target_link_libraries(tessera INTERFACE tessera_core tessera_raster tessera_shading tessera_passes tessera_scenes)
+
+include(cmake/install.cmake)
+
+if(TESSERA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

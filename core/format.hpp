@@ -1,0 +1,46 @@
+// Texture formats: the facts WebGPU's format tables give (size, renderability, blendability, the
+// sample type a binding sees) and exact texel encode/decode.
+#pragma once
+#include "core/enums.hpp"
+
+#include <cstddef>
+#include <cstdint>
+
+namespace tessera {
+
+struct FormatInfo {
+  uint8_t bytesPerTexel;
+  uint8_t components;      // colour channels stored (1..4); 1 for depth
+  bool isDepth;            // has a depth aspect
+  bool hasStencil;         // has a stencil aspect
+  bool isSrgb;             // encodes linear values with the sRGB transfer function
+  bool renderable;         // usable as a RENDER_ATTACHMENT in core WebGPU
+  bool blendable;          // colour blending allowed
+  bool multisample;        // supports sampleCount 4
+  TextureSampleType sampleType; // what a texture binding of it sees (Float = filterable)
+};
+
+const FormatInfo& formatInfo(TextureFormat f);
+inline bool isDepthStencilFormat(TextureFormat f) {
+  return formatInfo(f).isDepth || formatInfo(f).hasStencil;
+}
+
+// Encodes a linear RGBA value (or depth in rgba[0]) into one texel of `f`, as a render target
+// write or writeTexture round trip does: clamped, sRGB-encoded if -srgb, rounded to nearest.
+void encodeTexel(TextureFormat f, const float rgba[4], std::byte* dst);
+// Decodes a texel to linear RGBA (missing channels read as 0, alpha as 1); depth in rgba[0].
+void decodeTexel(TextureFormat f, const std::byte* src, float rgba[4]);
+
+// Stencil of depth24plus-stencil8 (the only stencil format in the supported list).
+uint8_t decodeStencil(TextureFormat f, const std::byte* src);
+void encodeStencil(TextureFormat f, uint8_t stencil, std::byte* dst);
+
+// The sRGB transfer functions of IEC 61966-2-1, as the WebGPU/Vulkan -srgb formats define them.
+float srgbToLinear(float c);
+float linearToSrgb(float l);
+
+// Unorm conversion of the spec (round to nearest after clamping to [0,1]; NaN converts to 0).
+uint32_t floatToUnorm(float v, int bits);
+inline float unormToFloat(uint32_t v, int bits) { return float(v) / float((1u << bits) - 1u); }
+
+} // namespace tessera

@@ -1,0 +1,123 @@
+// Shader modules: C++ ports of WGSL entry points plus the reflection WebGPU derives from the WGSL
+// (bindings used, vertex inputs, inter-stage variables, fragment outputs). layout: "auto" and
+// all interface validation work from this reflection, exactly as they would from the WGSL.
+#pragma once
+#include "core/binding.hpp"
+#include "core/lanes.hpp"
+#include "core/limits.hpp"
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace tessera {
+
+enum class ShaderBaseType : uint8_t { F32, U32, I32 };
+enum class InterpolationType : uint8_t { Perspective, Linear, Flat };
+enum class InterpolationSampling : uint8_t { Center, Centroid, Sample };
+
+struct BindingReflection {
+  uint32_t group = 0, binding = 0;
+  enum class Kind { UniformBuffer, StorageBuffer, ReadOnlyStorageBuffer, Texture, DepthTexture,
+                    Sampler, ComparisonSampler } kind = Kind::UniformBuffer;
+  TextureViewDimension viewDimension = TextureViewDimension::D2; // textures
+  TextureSampleType sampleType = TextureSampleType::Float;       // texture_2d<f32>: Float
+  uint64_t minBindingSize = 0;                                   // buffers: the struct's size
+};
+
+// A texture and a sampler used together in one textureSample* call (the spec validates filtering
+// samplers against unfilterable textures per such pair).
+struct TextureSamplerPair {
+  uint32_t textureGroup, textureBinding, samplerGroup, samplerBinding;
+};
+
+struct StageVariable {
+  uint32_t location = 0;
+  ShaderBaseType type = ShaderBaseType::F32;
+  uint8_t components = 4;
+  InterpolationType interpolation = InterpolationType::Perspective;
+  InterpolationSampling sampling = InterpolationSampling::Center;
+};
+
+enum class ShaderStageKind { Vertex, Fragment };
+
+// Per-vertex invocation. Attributes arrive converted to the shader type per WebGPU's vertex
+// format rules (integers stored as their bits in the float slots).
+struct VertexInvocation {
+  uint32_t vertexIndex = 0, instanceIndex = 0;
+  std::array<std::array<float, 4>, kMaxVertexAttributes> attributes{};
+  std::array<float, 4> position{0, 0, 0, 1};
+  std::array<std::array<float, 4>, kMaxInterStageLocations> outputs{};
+  const BindingTable* bindings = nullptr;
+};
+
+// A batch of N fragment lanes, in 2x2 quads (lane order per quad: (0,0) (1,0) (0,1) (1,1)).
+template <int N>
+struct FragmentInvocation {
+  static constexpr int kLanes = N;
+  F32<N> position[4];                              // @builtin(position): x+0.5, y+0.5, z, 1/w
+  F32<N> inputs[kMaxInterStageLocations][4];       // interpolated @location inputs
+  bool frontFacing = true;                         // one primitive per batch
+  uint32_t primitiveIndex = 0;
+  LaneMask helperMask = 0;                         // lanes that only feed derivatives
+  LaneMask activeMask = 0;                         // lanes with real or helper work
+  F32<N> color[kMaxColorAttachments][4];           // @location(i) outputs
+  F32<N> fragDepth;                                // written only if the entry point says so
+  LaneMask discardMask = 0;                        // lanes that executed `discard`
+  const BindingTable* bindings = nullptr;
+  // Pixel coordinates of lane 0 of each quad, for the fragment-debugging hook.
+  int quadX[N / 4], quadY[N / 4];
+};
+
+using VertexEntryFn = void (*)(VertexInvocation&);
+using FragmentEntryRefFn = void (*)(FragmentInvocation<4>&);
+using FragmentEntrySimdFn = void (*)(FragmentInvocation<16>&);
+
+struct EntryPoint {
+  std::string name;
+  ShaderStageKind stage = ShaderStageKind::Vertex;
+  std::vector<BindingReflection> bindings;
+  std::vector<TextureSamplerPair> textureSamplerPairs;
+  std::vector<StageVariable> inputs;  // vertex: @location attributes; fragment: inter-stage
+  std::vector<StageVariable> outputs; // vertex: inter-stage; fragment: colour targets
+  bool writesFragDepth = false;
+  bool usesDiscard = false;
+  VertexEntryFn vertex = nullptr;
+  FragmentEntryRefFn fragmentRef = nullptr;
+  FragmentEntrySimdFn fragmentSimd = nullptr;
+};
+
+// Builds a fragment entry point from a shader struct with `template <int N> static void run(
+// FragmentInvocation<N>&)`: one source, instantiated as the reference and the SIMD path.
+template <class Shader>
+EntryPoint fragmentEntry(std::string name) {
+  EntryPoint e;
+  e.name = std::move(name);
+  e.stage = ShaderStageKind::Fragment;
+  e.fragmentRef = &Shader::template run<4>;
+  e.fragmentSimd = &Shader::template run<16>;
+  return e;
+}
+
+struct ShaderModuleDescriptor {
+  std::string label;
+  std::string wgslFile; // file in shading/wgsl/ holding the WGSL this module ports
+  std::vector<EntryPoint> entryPoints;
+};
+
+class ShaderModule {
+public:
+  const std::string& label() const { return desc_.label; }
+  const std::string& wgslFile() const { return desc_.wgslFile; }
+  const EntryPoint* find(const std::string& name, ShaderStageKind stage) const;
+  const std::vector<EntryPoint>& entryPoints() const { return desc_.entryPoints; }
+  bool valid() const { return valid_; }
+
+private:
+  friend class Device;
+  ShaderModuleDescriptor desc_;
+  bool valid_ = true;
+};
+
+} // namespace tessera

@@ -1,0 +1,29 @@
+// Rasterizer options: worker threads and the accuracy knobs that live in raster/.
+#pragma once
+#include <cstdint>
+
+namespace tessera {
+
+struct RasterOptions {
+  // Worker threads for vertex shading and tile rasterization; 0 = all hardware threads. The output
+  // is bit-identical for every value (tiles keep primitive order; vertices are independent).
+  uint32_t threads = 0;
+  // Subpixel precision of vertex positions: 8 bits as D3D11/Vulkan implementations and llvmpipe
+  // use; 4 is offered as an accuracy knob (issue: accuracy versus time).
+  uint32_t subpixelBits = 8;
+  // Shade with the SIMD path (16 lanes); false runs the scalar reference path (4 lanes, one quad).
+  bool simd = true;
+};
+
+// Screen tiles are 64x64 pixels: a tile of rgba16float colour plus depth32float is 48 KiB, which
+// stays in L2 while its primitives are rasterized, and a 1080p frame still gives 510 tiles to
+// spread over threads.
+constexpr int kTileSizeLog2 = 6;
+constexpr int kTileSize = 1 << kTileSizeLog2;
+
+// Guard band: clip x and y at |x| <= kGuardBand * w so framebuffer coordinates stay within
+// +-2^20 pixels; with 8 subpixel bits positions fit in 29 bits and edge products in 58 bits of
+// an int64, for viewports up to the 16384 maximum.
+constexpr float kGuardBand = 32.0f;
+
+} // namespace tessera

@@ -1,0 +1,92 @@
+// Output merge: stencil test, depth test, stencil ops, blending and write masks for one sample,
+// as the WebGPU spec's "output merging" steps define them.
+#pragma once
+#include "core/commands.hpp"
+#include "core/pipeline.hpp"
+
+#include <cmath>
+
+namespace tessera::raster {
+
+inline bool compare(CompareFunction f, float a, float b) { // "a op b": fragment vs stored
+  switch (f) {
+  case CompareFunction::Never: return false;
+  case CompareFunction::Less: return a < b;
+  case CompareFunction::Equal: return a == b;
+  case CompareFunction::LessEqual: return a <= b;
+  case CompareFunction::Greater: return a > b;
+  case CompareFunction::NotEqual: return a != b;
+  case CompareFunction::GreaterEqual: return a >= b;
+  case CompareFunction::Always:
+  case CompareFunction::Undefined: return true;
+  }
+  return true;
+}
+
+inline bool compareU(CompareFunction f, uint32_t a, uint32_t b) {
+  return compare(f, float(a), float(b)); // 8-bit values are exact in float
+}
+
+inline uint8_t stencilOp(StencilOperation op, uint8_t cur, uint8_t ref) {
+  switch (op) {
+  case StencilOperation::Keep: return cur;
+  case StencilOperation::Zero: return 0;
+  case StencilOperation::Replace: return ref;
+  case StencilOperation::Invert: return uint8_t(~cur);
+  case StencilOperation::IncrementClamp: return cur == 255 ? 255 : uint8_t(cur + 1);
+  case StencilOperation::DecrementClamp: return cur == 0 ? 0 : uint8_t(cur - 1);
+  case StencilOperation::IncrementWrap: return uint8_t(cur + 1);
+  case StencilOperation::DecrementWrap: return uint8_t(cur - 1);
+  }
+  return cur;
+}
+
+// Blend factor for channel c (3 = alpha) per the spec's GPUBlendFactor table.
+inline float blendFactor(BlendFactor f, const float* src, const float* dst, const float* k, int c) {
+  switch (f) {
+  case BlendFactor::Zero: return 0.0f;
+  case BlendFactor::One: return 1.0f;
+  case BlendFactor::Src: return src[c];
+  case BlendFactor::OneMinusSrc: return 1.0f - src[c];
+  case BlendFactor::SrcAlpha: return src[3];
+  case BlendFactor::OneMinusSrcAlpha: return 1.0f - src[3];
+  case BlendFactor::Dst: return dst[c];
+  case BlendFactor::OneMinusDst: return 1.0f - dst[c];
+  case BlendFactor::DstAlpha: return dst[3];
+  case BlendFactor::OneMinusDstAlpha: return 1.0f - dst[3];
+  case BlendFactor::SrcAlphaSaturated: return c == 3 ? 1.0f : std::fmin(src[3], 1.0f - dst[3]);
+  case BlendFactor::Constant: return k[c];
+  case BlendFactor::OneMinusConstant: return 1.0f - k[c];
+  }
+  return 0.0f;
+}
+
+inline float blendOp(BlendOperation op, float s, float fs, float d, float fd) {
+  switch (op) {
+  case BlendOperation::Add: return s * fs + d * fd;
+  case BlendOperation::Subtract: return s * fs - d * fd;
+  case BlendOperation::ReverseSubtract: return d * fd - s * fs;
+  case BlendOperation::Min: return std::fmin(s, d); // min/max ignore the factors
+  case BlendOperation::Max: return std::fmax(s, d);
+  }
+  return s;
+}
+
+// Blends src onto dst in place (linear values). For unorm targets the source and constant are
+// clamped to [0, 1] first, as Vulkan requires for fixed-point attachments.
+inline void blend(const BlendState& b, bool unorm, const float* srcIn, float* dst, const float* kIn) {
+  float src[4], k[4];
+  for (int c = 0; c < 4; ++c) {
+    src[c] = unorm ? std::fmin(std::fmax(srcIn[c], 0.0f), 1.0f) : srcIn[c];
+    k[c] = unorm ? std::fmin(std::fmax(kIn[c], 0.0f), 1.0f) : kIn[c];
+  }
+  float out[4];
+  for (int c = 0; c < 4; ++c) {
+    const BlendComponent& comp = c < 3 ? b.color : b.alpha;
+    out[c] = blendOp(comp.operation, src[c], blendFactor(comp.srcFactor, src, dst, k, c), dst[c],
+                     blendFactor(comp.dstFactor, src, dst, k, c));
+  }
+  for (int c = 0; c < 4; ++c) dst[c] = out[c];
+}
+
+} // namespace tessera::raster

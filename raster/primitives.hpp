@@ -1,0 +1,52 @@
+// Internal data of one render pass as it flows through the stages: shaded vertices per draw,
+// then set-up triangles (the bin contract: everything tile rasterization needs, nothing more).
+#pragma once
+#include "core/commands.hpp"
+#include "core/device.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace tessera::raster {
+
+// One draw after the vertex stage: its resolved state and its vertices, each `stride` floats:
+// clip position (4) then 4 floats per inter-stage location 0..locations-1.
+struct DrawData {
+  const DrawCommand* cmd = nullptr;
+  const RenderPipeline* pipeline = nullptr;
+  BindingTable bindings;
+  uint32_t locations = 0;
+  uint32_t stride = 4;
+  std::vector<float> vertices;
+  InterpolationType interpolation[kMaxInterStageLocations]{};
+  const float* vertex(uint32_t i) const { return vertices.data() + size_t(i) * stride; }
+  uint32_t addVertex(const float* v) {
+    vertices.insert(vertices.end(), v, v + stride);
+    return uint32_t(vertices.size() / stride - 1);
+  }
+};
+
+// A triangle after clipping and setup, in fixed-point framebuffer coordinates with
+// `subpixelBits` fractional bits; oriented so every edge function is positive inside.
+struct Triangle {
+  int64_t x[3], y[3];
+  int64_t area2;           // twice the area, > 0, in fixed-point units squared
+  int64_t edgeBias[3];     // 0 for top-left edges, -1 otherwise (the fill rule)
+  uint32_t v[3];           // vertex indices into the draw's DrawData
+  uint32_t provoking;      // flat interpolation source (the first vertex of the primitive)
+  float z[3];              // framebuffer depth per vertex (after the viewport transform)
+  float invW[3];           // 1 / clip w
+  float depthBias;         // constant + slope bias, clamped, per the spec's formula
+  int32_t minX, minY, maxX, maxY; // pixel bounding box, inclusive, clipped to scissor
+  uint32_t draw;
+  uint32_t primitiveId;
+  bool front;
+};
+
+// Edge function of edge a->b at point p: positive on the interior side of a triangle oriented
+// so that area2 = edge(v0, v1, v2) > 0 (clockwise on screen, framebuffer Y down).
+inline int64_t edgeFunction(int64_t ax, int64_t ay, int64_t bx, int64_t by, int64_t px, int64_t py) {
+  return (bx - ax) * (py - ay) - (by - ay) * (px - ax);
+}
+
+} // namespace tessera::raster

@@ -1,0 +1,37 @@
+// The tile-based rasterizer: a RenderBackend for core's Device. createDevice() is the usual way
+// to get a device that renders.
+#pragma once
+#include "core/device.hpp"
+#include "raster/options.hpp"
+#include "raster/stats.hpp"
+
+#include <memory>
+
+namespace tessera {
+
+class PixelHistoryRecorder;
+
+class TileRasterizer : public RenderBackend {
+public:
+  explicit TileRasterizer(const RasterOptions& options);
+  ~TileRasterizer() override;
+  void executeRenderPass(Device& device, const RenderPassCommand& pass) override;
+  RasterOptions& options() { return options_; }
+  // Time and counts per stage, accumulated over every pass since the last reset.
+  RasterStats& stats() { return stats_; }
+  // Installs a pixel-history recorder (null removes it); tiles then run serially.
+  void setPixelHistory(PixelHistoryRecorder* h) { history_ = h; }
+
+private:
+  RasterOptions options_;
+  RasterStats stats_;
+  PixelHistoryRecorder* history_ = nullptr;
+  struct Workers;
+  std::unique_ptr<Workers> workers_;
+};
+
+std::unique_ptr<Device> createDevice(const RasterOptions& options = {}, const DeviceDescriptor& desc = {});
+// The rasterizer behind a device made by createDevice (null for other backends).
+TileRasterizer* rasterizerOf(Device& device);
+
+} // namespace tessera

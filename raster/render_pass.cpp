@@ -1,0 +1,483 @@
+// Executes one render pass: load ops, vertex stage and setup per draw, binning into 64x64 tiles,
+// tiles rasterized in parallel (each in primitive order, so results never depend on the thread
+// count), then MSAA resolve and store ops.
+#include "raster/output_merge.hpp"
+#include "raster/pixel_history.hpp"
+#include "raster/rasterizer.hpp"
+#include "raster/stages.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#include <thread>
+
+namespace tessera {
+
+using namespace raster;
+
+struct TileRasterizer::Workers {
+  explicit Workers(uint32_t n) : threads(n), arena(int(n)) {}
+  uint32_t threads;
+  tbb::task_arena arena;
+};
+
+TileRasterizer::TileRasterizer(const RasterOptions& o) : options_(o) {
+  uint32_t n = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+  options_.threads = n;
+  workers_ = std::make_unique<Workers>(n);
+}
+TileRasterizer::~TileRasterizer() = default;
+
+std::unique_ptr<Device> createDevice(const RasterOptions& options, const DeviceDescriptor& desc) {
+  return std::make_unique<Device>(std::make_unique<TileRasterizer>(options), desc);
+}
+
+TileRasterizer* rasterizerOf(Device& device) { return dynamic_cast<TileRasterizer*>(&device.backend()); }
+
+namespace {
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// WebGPU's standard 4x sample positions (spec "Multisampling"), in pixel units.
+constexpr float kSamplePos4[4][2] = {{0.375f, 0.125f}, {0.875f, 0.375f}, {0.125f, 0.625f}, {0.625f, 0.875f}};
+
+struct Attachment {
+  Texture* tex = nullptr;
+  uint32_t level = 0, layer = 0;
+  TextureFormat format = TextureFormat::Undefined;
+  bool unorm = false;
+};
+
+struct PassContext {
+  const RenderPassCommand* pass;
+  std::vector<DrawData> draws;
+  std::vector<Triangle> tris;
+  Attachment colors[kMaxColorAttachments];
+  uint32_t colorCount = 0;
+  Attachment depth;
+  uint32_t samples = 1;
+  uint32_t subpixelBits = 8;
+  int64_t sampleX[4], sampleY[4]; // sample offsets within a pixel, fixed point
+  bool simd = true;
+  PixelHistoryRecorder* history = nullptr;
+};
+
+bool isUnorm(TextureFormat f) {
+  switch (f) {
+  case TextureFormat::R8Unorm: case TextureFormat::RG8Unorm: case TextureFormat::RGBA8Unorm:
+  case TextureFormat::RGBA8UnormSrgb: case TextureFormat::BGRA8Unorm: case TextureFormat::BGRA8UnormSrgb:
+  case TextureFormat::RGB10A2Unorm: return true;
+  default: return false;
+  }
+}
+
+// Per-triangle values the quad loop needs, derived once per tile visit.
+struct EdgeSetup {
+  int64_t A[3], B[3], C[3];
+  double invArea;
+};
+
+EdgeSetup edgesOf(const Triangle& t) {
+  EdgeSetup e;
+  for (int i = 0; i < 3; ++i) {
+    int a = (i + 1) % 3, b = (i + 2) % 3;
+    e.A[i] = -(t.y[b] - t.y[a]);
+    e.B[i] = t.x[b] - t.x[a];
+    e.C[i] = -(e.A[i] * t.x[a] + e.B[i] * t.y[a]);
+  }
+  e.invArea = 1.0 / double(t.area2);
+  return e;
+}
+
+struct QuadWork {
+  int x, y;               // top-left pixel of the 2x2 quad
+  uint16_t coverage[4];   // per pixel: covered-sample bits
+};
+
+// Shades up to N/4 quads of one triangle and merges their covered samples.
+template <int N>
+void shadeQuads(PassContext& pc, const Triangle& t, const EdgeSetup& es, const QuadWork* quads, int nQuads) {
+  const DrawData& d = pc.draws[t.draw];
+  const RenderPipeline& pipe = *d.pipeline;
+  const auto& desc = pipe.descriptor();
+  const EntryPoint* fs = pipe.fragmentEntry();
+  const int64_t S = int64_t(1) << pc.subpixelBits;
+
+  FragmentInvocation<N> inv;
+  inv.frontFacing = t.front;
+  inv.primitiveIndex = t.primitiveId;
+  inv.bindings = &d.bindings;
+  inv.helperMask = 0;
+  inv.activeMask = 0;
+  inv.discardMask = 0;
+  float lam[N][3];
+  for (int q = 0; q < N / 4; ++q) {
+    if (q < nQuads) inv.quadX[q] = quads[q].x, inv.quadY[q] = quads[q].y;
+    for (int p = 0; p < 4; ++p) {
+      int lane = q * 4 + p;
+      if (q >= nQuads) {
+        // Unused lanes: copy lane 0 so arithmetic stays finite; never merged.
+        lam[lane][0] = lam[0][0], lam[lane][1] = lam[0][1], lam[lane][2] = lam[0][2];
+        inv.position[0][lane] = inv.position[0][0], inv.position[1][lane] = inv.position[1][0];
+        continue;
+      }
+      int px = quads[q].x + (p & 1), py = quads[q].y + (p >> 1);
+      int64_t X = px * S + S / 2, Y = py * S + S / 2;
+      for (int i = 0; i < 3; ++i) lam[lane][i] = float(double(es.A[i] * X + es.B[i] * Y + es.C[i]) * es.invArea);
+      inv.position[0][lane] = float(px) + 0.5f;
+      inv.position[1][lane] = float(py) + 0.5f;
+      inv.activeMask |= 1u << lane;
+      if (!quads[q].coverage[p]) inv.helperMask |= 1u << lane;
+    }
+  }
+  for (int lane = 0; lane < N; ++lane) {
+    const float* l = lam[lane];
+    float z = l[0] * t.z[0] + l[1] * t.z[1] + l[2] * t.z[2];
+    float w = l[0] * t.invW[0] + l[1] * t.invW[1] + l[2] * t.invW[2];
+    inv.position[2][lane] = z;
+    inv.position[3][lane] = w;
+  }
+  const float* v0 = d.vertex(t.v[0]);
+  const float* v1 = d.vertex(t.v[1]);
+  const float* v2 = d.vertex(t.v[2]);
+  const float* vp = d.vertex(t.provoking);
+  for (uint32_t loc = 0; loc < d.locations; ++loc) {
+    InterpolationType it = d.interpolation[loc];
+    for (int c = 0; c < 4; ++c) {
+      int k = 4 + 4 * int(loc) + c;
+      for (int lane = 0; lane < N; ++lane) {
+        const float* l = lam[lane];
+        float value;
+        if (it == InterpolationType::Flat) value = vp[k];
+        else if (it == InterpolationType::Linear) value = l[0] * v0[k] + l[1] * v1[k] + l[2] * v2[k];
+        else {
+          float q0 = l[0] * t.invW[0], q1 = l[1] * t.invW[1], q2 = l[2] * t.invW[2];
+          value = (q0 * v0[k] + q1 * v1[k] + q2 * v2[k]) / (q0 + q1 + q2);
+        }
+        inv.inputs[loc][c][lane] = value;
+      }
+    }
+  }
+  if (fs) {
+    if constexpr (N == 16) fs->fragmentSimd(inv);
+    else fs->fragmentRef(inv);
+  }
+
+  // Output merge, per covered sample of every non-helper lane.
+  const auto& cmd = *d.cmd;
+  const float kConst[4] = {float(cmd.blendConstant.r), float(cmd.blendConstant.g), float(cmd.blendConstant.b),
+                           float(cmd.blendConstant.a)};
+  const DepthStencilState* ds = desc.depthStencil ? &*desc.depthStencil : nullptr;
+  const auto* dsa = pc.pass->descriptor.depthStencilAttachment ? &*pc.pass->descriptor.depthStencilAttachment : nullptr;
+  const bool hasDepth = ds && pc.depth.tex && formatInfo(pc.depth.format).isDepth;
+  const bool hasStencil = ds && pc.depth.tex && formatInfo(pc.depth.format).hasStencil;
+  const StencilFaceState& sf = ds ? (t.front ? ds->stencilFront : ds->stencilBack) : StencilFaceState{};
+  const uint8_t sref = uint8_t(cmd.stencilReference);
+  const uint8_t readMask = ds ? uint8_t(ds->stencilReadMask) : 0xFF;
+  const uint8_t writeMaskS = ds && !(dsa && dsa->stencilReadOnly) ? uint8_t(ds->stencilWriteMask) : 0;
+  const bool depthWrite = ds && ds->depthWriteEnabled && !(dsa && dsa->depthReadOnly);
+  const uint32_t sampleMask = desc.multisample.mask;
+  const size_t nTargets = desc.fragment ? desc.fragment->targets.size() : 0;
+
+  for (int q = 0; q < nQuads; ++q)
+    for (int p = 0; p < 4; ++p) {
+      int lane = q * 4 + p;
+      uint32_t cov = quads[q].coverage[p] & sampleMask;
+      if (!cov) continue;
+      int px = quads[q].x + (p & 1), py = quads[q].y + (p >> 1);
+      PixelHistoryRecorder* hist = pc.history && pc.history->watches(px, py) ? pc.history : nullptr;
+      if ((inv.discardMask >> lane) & 1u) {
+        if (hist) hist->fragment(t, cmd, px, py, inv, lane, FragmentFate::Discarded);
+        continue;
+      }
+      for (uint32_t s = 0; s < pc.samples; ++s) {
+        if (!((cov >> s) & 1u)) continue;
+        float z;
+        if (fs && fs->writesFragDepth) z = inv.fragDepth[lane];
+        else if (pc.samples == 1) z = inv.position[2][lane];
+        else {
+          int64_t X = px * (int64_t(1) << pc.subpixelBits) + pc.sampleX[s];
+          int64_t Y = py * (int64_t(1) << pc.subpixelBits) + pc.sampleY[s];
+          float l[3];
+          for (int i = 0; i < 3; ++i) l[i] = float(double(es.A[i] * X + es.B[i] * Y + es.C[i]) * es.invArea);
+          z = l[0] * t.z[0] + l[1] * t.z[1] + l[2] * t.z[2];
+        }
+        z += t.depthBias;
+        z = std::fmin(std::fmax(z, cmd.viewport.minDepth), cmd.viewport.maxDepth);
+        std::byte* dsTexel = pc.depth.tex ? pc.depth.tex->texel(pc.depth.level, pc.depth.layer, px, py, s) : nullptr;
+        float stored[4] = {0, 0, 0, 1};
+        if (hasDepth) decodeTexel(pc.depth.format, dsTexel, stored);
+        // Stencil test, then depth test, then the stencil op for the outcome.
+        if (hasStencil) {
+          uint8_t cur = decodeStencil(pc.depth.format, dsTexel);
+          bool spass = compareU(sf.compare, sref & readMask, cur & readMask);
+          bool dpass = spass && (!hasDepth || compare(ds->depthCompare, z, stored[0]));
+          StencilOperation op = !spass ? sf.failOp : (!dpass ? sf.depthFailOp : sf.passOp);
+          uint8_t nv = stencilOp(op, cur, sref);
+          encodeStencil(pc.depth.format, uint8_t((cur & ~writeMaskS) | (nv & writeMaskS)), dsTexel);
+          if (!spass) {
+            if (hist) hist->fragment(t, cmd, px, py, inv, lane, FragmentFate::StencilFailed, s, z, stored[0]);
+            continue;
+          }
+          if (!dpass) {
+            if (hist) hist->fragment(t, cmd, px, py, inv, lane, FragmentFate::DepthFailed, s, z, stored[0]);
+            continue;
+          }
+        } else if (hasDepth && !compare(ds->depthCompare, z, stored[0])) {
+          if (hist) hist->fragment(t, cmd, px, py, inv, lane, FragmentFate::DepthFailed, s, z, stored[0]);
+          continue;
+        }
+        if (hasDepth && depthWrite) {
+          float nz[4] = {z, 0, 0, 0};
+          encodeTexel(pc.depth.format, nz, dsTexel);
+        }
+        for (size_t i = 0; i < nTargets && i < pc.colorCount; ++i) {
+          const ColorTargetState& ts = desc.fragment->targets[i];
+          const Attachment& att = pc.colors[i];
+          if (!att.tex || ts.writeMask == 0) continue;
+          std::byte* texel = att.tex->texel(att.level, att.layer, px, py, s);
+          float src[4] = {inv.color[i][0][lane], inv.color[i][1][lane], inv.color[i][2][lane], inv.color[i][3][lane]};
+          float dst[4];
+          bool needDst = ts.blend || ts.writeMask != ColorWrite::All;
+          if (needDst) decodeTexel(att.format, texel, dst);
+          float before[4] = {dst[0], dst[1], dst[2], dst[3]};
+          float result[4] = {src[0], src[1], src[2], src[3]};
+          if (ts.blend) {
+            blend(*ts.blend, att.unorm, src, dst, kConst);
+            std::memcpy(result, dst, sizeof result);
+          }
+          if (ts.writeMask != ColorWrite::All)
+            for (int c = 0; c < 4; ++c)
+              if (!((ts.writeMask >> c) & 1u)) result[c] = before[c];
+          encodeTexel(att.format, result, texel);
+          if (hist && i == 0) hist->blended(src, needDst ? before : nullptr, texel, att.format, ts.writeMask);
+        }
+        if (hist) hist->fragment(t, cmd, px, py, inv, lane, FragmentFate::Written, s, z, stored[0]);
+      }
+    }
+}
+
+template <int N>
+void rasterTriangleInTile(PassContext& pc, const Triangle& t, int tx0, int ty0, int tx1, int ty1) {
+  const EdgeSetup es = edgesOf(t);
+  const int64_t S = int64_t(1) << pc.subpixelBits;
+  int x0 = std::max(t.minX, tx0), y0 = std::max(t.minY, ty0);
+  int x1 = std::min(t.maxX, tx1), y1 = std::min(t.maxY, ty1);
+  if (x0 > x1 || y0 > y1) return;
+  QuadWork batch[N / 4];
+  int n = 0;
+  for (int qy = y0 & ~1; qy <= y1; qy += 2)
+    for (int qx = x0 & ~1; qx <= x1; qx += 2) {
+      QuadWork qw{qx, qy, {0, 0, 0, 0}};
+      bool any = false;
+      for (int p = 0; p < 4; ++p) {
+        int px = qx + (p & 1), py = qy + (p >> 1);
+        if (px < x0 || px > x1 || py < y0 || py > y1) continue; // outside bbox/scissor/tile
+        uint16_t cov = 0;
+        for (uint32_t s = 0; s < pc.samples; ++s) {
+          int64_t X = px * S + pc.sampleX[s], Y = py * S + pc.sampleY[s];
+          bool in = true;
+          for (int i = 0; i < 3 && in; ++i) in = es.A[i] * X + es.B[i] * Y + es.C[i] + t.edgeBias[i] >= 0;
+          cov |= uint16_t(in) << s;
+        }
+        qw.coverage[p] = cov;
+        any |= cov != 0;
+      }
+      if (!any) continue;
+      batch[n++] = qw;
+      if (n == N / 4) {
+        shadeQuads<N>(pc, t, es, batch, n);
+        n = 0;
+      }
+    }
+  if (n) shadeQuads<N>(pc, t, es, batch, n);
+}
+
+void clearAttachment(Texture& tex, uint32_t level, uint32_t layer, const float value[4]) {
+  std::vector<std::byte> texel(tex.texelBytes());
+  std::memset(texel.data(), 0, texel.size());
+  encodeTexel(tex.format(), value, texel.data());
+  auto& sub = tex.subresource(level, layer);
+  for (size_t off = 0; off < sub.size(); off += texel.size()) std::memcpy(sub.data() + off, texel.data(), texel.size());
+}
+
+Attachment attachmentOf(const TextureView& v) {
+  Attachment a;
+  a.tex = &v.texture();
+  a.level = v.baseMipLevel();
+  a.layer = v.baseArrayLayer();
+  a.format = v.format();
+  a.unorm = isUnorm(v.format());
+  return a;
+}
+
+} // namespace
+
+void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& pass) {
+  (void)device;
+  PassContext pc;
+  pc.pass = &pass;
+  pc.samples = pass.sampleCount;
+  pc.subpixelBits = options_.subpixelBits;
+  pc.simd = options_.simd;
+  pc.history = history_;
+  const int64_t S = int64_t(1) << pc.subpixelBits;
+  if (pc.samples == 1) pc.sampleX[0] = pc.sampleY[0] = S / 2;
+  else
+    for (int s = 0; s < 4; ++s) pc.sampleX[s] = int64_t(kSamplePos4[s][0] * S), pc.sampleY[s] = int64_t(kSamplePos4[s][1] * S);
+  ++stats_.passes;
+  if (pc.history) pc.history->beginPass();
+
+  // Load ops.
+  const auto& desc = pass.descriptor;
+  pc.colorCount = uint32_t(desc.colorAttachments.size());
+  for (size_t i = 0; i < desc.colorAttachments.size(); ++i) {
+    const auto& ca = desc.colorAttachments[i];
+    if (!ca) continue;
+    pc.colors[i] = attachmentOf(*ca->view);
+    if (ca->loadOp == LoadOp::Clear) {
+      Color c = ca->clearValue.value_or(Color{});
+      float v[4] = {float(c.r), float(c.g), float(c.b), float(c.a)};
+      clearAttachment(*pc.colors[i].tex, pc.colors[i].level, pc.colors[i].layer, v);
+    }
+  }
+  if (desc.depthStencilAttachment) {
+    const auto& da = *desc.depthStencilAttachment;
+    pc.depth = attachmentOf(*da.view);
+    const FormatInfo& fi = formatInfo(pc.depth.format);
+    Texture& t = *pc.depth.tex;
+    bool clearDepth = fi.isDepth && da.depthLoadOp == LoadOp::Clear;
+    bool clearStencil = fi.hasStencil && da.stencilLoadOp == LoadOp::Clear;
+    if (clearDepth || clearStencil) {
+      auto& sub = t.subresource(pc.depth.level, pc.depth.layer);
+      float v[4] = {da.depthClearValue, 0, 0, 0};
+      for (size_t off = 0; off < sub.size(); off += t.texelBytes()) {
+        if (clearDepth) encodeTexel(pc.depth.format, v, sub.data() + off);
+        if (clearStencil) encodeStencil(pc.depth.format, uint8_t(da.stencilClearValue), sub.data() + off);
+      }
+    }
+  }
+
+  // Vertex stage, clipping and setup, draw by draw (primitive order is submission order).
+  auto t0 = std::chrono::steady_clock::now();
+  pc.draws.resize(pass.draws.size());
+  SetupContext sctx{pass.width, pass.height, pc.subpixelBits, pc.depth.format};
+  std::vector<AssembledPrimitive> prims;
+  double vertexMs = 0, setupMs = 0;
+  workers_->arena.execute([&] {
+    for (size_t i = 0; i < pass.draws.size(); ++i) {
+      DrawData& d = pc.draws[i];
+      d.cmd = &pass.draws[i];
+      d.pipeline = pass.draws[i].pipeline.get();
+      auto tv = std::chrono::steady_clock::now();
+      prims = runVertexStage(d, workers_->threads);
+      vertexMs += msSince(tv);
+      stats_.vertices += d.vertices.size() / d.stride;
+      auto ts = std::chrono::steady_clock::now();
+      for (auto& p : prims) clipAndSetup(d, uint32_t(i), p, sctx, pc.tris, stats_.trianglesClipped, stats_.trianglesCulled);
+      setupMs += msSince(ts);
+      stats_.draws++;
+    }
+  });
+  stats_.vertexMs += vertexMs;
+  stats_.setupMs += setupMs;
+  stats_.triangles += pc.tris.size();
+
+  // Binning: each tile lists its triangles in primitive order; a tile fully outside one edge
+  // (tested at the tile corner that maximises the edge function) is skipped.
+  auto tb = std::chrono::steady_clock::now();
+  const int tilesX = int((pass.width + kTileSize - 1) / kTileSize);
+  const int tilesY = int((pass.height + kTileSize - 1) / kTileSize);
+  std::vector<std::vector<uint32_t>> bins(size_t(tilesX) * tilesY);
+  for (uint32_t i = 0; i < pc.tris.size(); ++i) {
+    const Triangle& t = pc.tris[i];
+    int bx0 = t.minX >> kTileSizeLog2, bx1 = t.maxX >> kTileSizeLog2;
+    int by0 = t.minY >> kTileSizeLog2, by1 = t.maxY >> kTileSizeLog2;
+    bool single = bx0 == bx1 && by0 == by1;
+    EdgeSetup es;
+    if (!single) es = edgesOf(t);
+    for (int by = by0; by <= by1; ++by)
+      for (int bx = bx0; bx <= bx1; ++bx) {
+        if (!single) {
+          bool reject = false;
+          for (int e = 0; e < 3 && !reject; ++e) {
+            int64_t X = int64_t(es.A[e] > 0 ? (bx + 1) * kTileSize : bx * kTileSize) * S;
+            int64_t Y = int64_t(es.B[e] > 0 ? (by + 1) * kTileSize : by * kTileSize) * S;
+            reject = es.A[e] * X + es.B[e] * Y + es.C[e] < 0;
+          }
+          if (reject) continue;
+        }
+        bins[size_t(by) * tilesX + bx].push_back(i);
+      }
+  }
+  stats_.binMs += msSince(tb);
+
+  // Tile rasterization.
+  auto tr = std::chrono::steady_clock::now();
+  auto doTile = [&](size_t ti) {
+    int tx = int(ti % tilesX), ty = int(ti / tilesX);
+    int x0 = tx * kTileSize, y0 = ty * kTileSize;
+    int x1 = std::min<int>(x0 + kTileSize, int(pass.width)) - 1;
+    int y1 = std::min<int>(y0 + kTileSize, int(pass.height)) - 1;
+    for (uint32_t idx : bins[ti]) {
+      if (pc.simd) rasterTriangleInTile<16>(pc, pc.tris[idx], x0, y0, x1, y1);
+      else rasterTriangleInTile<4>(pc, pc.tris[idx], x0, y0, x1, y1);
+    }
+  };
+  // Pixel history needs events in primitive order across the frame: run tiles serially then.
+  if (workers_->threads > 1 && !pc.history)
+    workers_->arena.execute([&] {
+      tbb::parallel_for(size_t(0), bins.size(), [&](size_t ti) { doTile(ti); });
+    });
+  else
+    for (size_t ti = 0; ti < bins.size(); ++ti) doTile(ti);
+  stats_.rasterMs += msSince(tr);
+
+  // Resolve and store ops.
+  auto tz = std::chrono::steady_clock::now();
+  for (size_t i = 0; i < desc.colorAttachments.size(); ++i) {
+    const auto& ca = desc.colorAttachments[i];
+    if (!ca) continue;
+    const Attachment& src = pc.colors[i];
+    if (ca->resolveTarget) {
+      Attachment dst = attachmentOf(*ca->resolveTarget);
+      for (uint32_t y = 0; y < pass.height; ++y)
+        for (uint32_t x = 0; x < pass.width; ++x) {
+          float sum[4] = {0, 0, 0, 0};
+          for (uint32_t s = 0; s < src.tex->sampleCount(); ++s) {
+            float v[4];
+            decodeTexel(src.format, src.tex->texel(src.level, src.layer, x, y, s), v);
+            for (int c = 0; c < 4; ++c) sum[c] += v[c];
+          }
+          for (float& c : sum) c /= float(src.tex->sampleCount());
+          encodeTexel(dst.format, sum, dst.tex->texel(dst.level, dst.layer, x, y));
+        }
+    }
+    if (ca->storeOp == StoreOp::Discard) {
+      auto& sub = src.tex->subresource(src.level, src.layer);
+      std::fill(sub.begin(), sub.end(), std::byte{0});
+    }
+  }
+  if (desc.depthStencilAttachment) {
+    const auto& da = *desc.depthStencilAttachment;
+    const FormatInfo& fi = formatInfo(pc.depth.format);
+    bool discardDepth = fi.isDepth && da.depthStoreOp == StoreOp::Discard;
+    bool discardStencil = fi.hasStencil && da.stencilStoreOp == StoreOp::Discard;
+    if (discardDepth || discardStencil) {
+      auto& sub = pc.depth.tex->subresource(pc.depth.level, pc.depth.layer);
+      float zero[4] = {0, 0, 0, 0};
+      for (size_t off = 0; off < sub.size(); off += pc.depth.tex->texelBytes()) {
+        if (discardDepth) encodeTexel(pc.depth.format, zero, sub.data() + off);
+        if (discardStencil) encodeStencil(pc.depth.format, 0, sub.data() + off);
+      }
+    }
+  }
+  stats_.resolveMs += msSince(tz);
+}
+
+} // namespace tessera

@@ -1,0 +1,250 @@
+// Homogeneous clipping and triangle setup: viewport transform, snapping to fixed point, facing
+// and culling, the fill rule's edge biases, bounding box and depth bias.
+#include "raster/stages.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tessera::raster {
+
+namespace {
+
+// A clip plane as dot(plane, (x, y, z, w)) >= 0.
+struct Plane {
+  float a, b, c, d;
+  float eval(const float* p) const { return a * p[0] + b * p[1] + c * p[2] + d * p[3]; }
+};
+
+// w must stay positive when z clipping is off (unclippedDepth): 2^-20 keeps 1/w finite and is
+// far below any real near plane.
+constexpr float kMinW = 1.0f / (1 << 20);
+
+// Sutherland-Hodgman on a polygon of vertex slots; new vertices are appended to the draw.
+void clipPolygon(DrawData& d, std::vector<uint32_t>& poly, const Plane& pl) {
+  if (poly.empty()) return;
+  std::vector<uint32_t> out;
+  std::vector<float> tmp(d.stride);
+  for (size_t i = 0; i < poly.size(); ++i) {
+    uint32_t a = poly[i], b = poly[(i + 1) % poly.size()];
+    float da = pl.eval(d.vertex(a)), db = pl.eval(d.vertex(b));
+    if (da >= 0) out.push_back(a);
+    if ((da >= 0) != (db >= 0)) {
+      // Interpolate from the inside vertex so the result does not depend on edge direction.
+      uint32_t in = da >= 0 ? a : b, outV = da >= 0 ? b : a;
+      float din = da >= 0 ? da : db, dout = da >= 0 ? db : da;
+      float t = din / (din - dout);
+      const float* pi = d.vertex(in);
+      const float* po = d.vertex(outV);
+      for (uint32_t k = 0; k < d.stride; ++k) tmp[k] = pi[k] + t * (po[k] - pi[k]);
+      out.push_back(d.addVertex(tmp.data()));
+    }
+  }
+  poly.swap(out);
+}
+
+struct ScreenVertex {
+  double fx, fy;  // framebuffer position (pixels)
+  float z, invW;
+  uint32_t slot;
+};
+
+bool setupTriangle(const DrawData& d, uint32_t drawIndex, ScreenVertex v[3], uint32_t provoking, uint32_t primId,
+                   const SetupContext& ctx, std::vector<Triangle>& out, uint64_t& culled, bool isPolygon) {
+  const auto& desc = d.pipeline->descriptor();
+  const double scale = double(1u << ctx.subpixelBits);
+  Triangle t{};
+  for (int i = 0; i < 3; ++i) {
+    t.x[i] = std::llround(v[i].fx * scale);
+    t.y[i] = std::llround(v[i].fy * scale);
+    t.z[i] = v[i].z;
+    t.invW[i] = v[i].invW;
+    t.v[i] = v[i].slot;
+  }
+  int64_t area = edgeFunction(t.x[0], t.y[0], t.x[1], t.y[1], t.x[2], t.y[2]);
+  if (area == 0) {
+    ++culled; // zero area after snapping: covers no sample
+    return false;
+  }
+  // Framebuffer Y points down, so a triangle counter-clockwise in clip space has area < 0 here.
+  bool ccwOnScreen = area < 0;
+  t.front = isPolygon ? (desc.primitive.frontFace == FrontFace::CCW) == ccwOnScreen : true;
+  if (isPolygon && ((desc.primitive.cullMode == CullMode::Front && t.front) ||
+                    (desc.primitive.cullMode == CullMode::Back && !t.front))) {
+    ++culled;
+    return false;
+  }
+  if (area < 0) {
+    std::swap(t.x[1], t.x[2]), std::swap(t.y[1], t.y[2]);
+    std::swap(t.z[1], t.z[2]), std::swap(t.invW[1], t.invW[2]), std::swap(t.v[1], t.v[2]);
+    std::swap(v[1], v[2]);
+    area = -area;
+  }
+  t.area2 = area;
+  t.provoking = provoking;
+  // Edge i is opposite vertex i: (v1->v2), (v2->v0), (v0->v1). Top-left rule: with this
+  // orientation an edge going up (dy < 0) is a left edge, a horizontal one going right is a top
+  // edge; samples exactly on other edges belong to the neighbour.
+  for (int i = 0; i < 3; ++i) {
+    int a = (i + 1) % 3, b = (i + 2) % 3;
+    int64_t dx = t.x[b] - t.x[a], dy = t.y[b] - t.y[a];
+    bool topLeft = dy < 0 || (dy == 0 && dx > 0);
+    t.edgeBias[i] = topLeft ? 0 : -1;
+  }
+  // Bounding box in pixels: pixel x holds samples in [x, x+1).
+  int64_t mnx = std::min({t.x[0], t.x[1], t.x[2]}), mxx = std::max({t.x[0], t.x[1], t.x[2]});
+  int64_t mny = std::min({t.y[0], t.y[1], t.y[2]}), mxy = std::max({t.y[0], t.y[1], t.y[2]});
+  const auto& vp = d.cmd->viewport;
+  const auto& sc = d.cmd->scissor;
+  int64_t clipMinX = std::max<int64_t>({0, int64_t(sc.x), int64_t(std::floor(vp.x))});
+  int64_t clipMinY = std::max<int64_t>({0, int64_t(sc.y), int64_t(std::floor(vp.y))});
+  int64_t clipMaxX = std::min<int64_t>({int64_t(ctx.targetWidth) - 1, int64_t(sc.x) + sc.width - 1,
+                                        int64_t(std::ceil(vp.x + vp.width)) - 1});
+  int64_t clipMaxY = std::min<int64_t>({int64_t(ctx.targetHeight) - 1, int64_t(sc.y) + sc.height - 1,
+                                        int64_t(std::ceil(vp.y + vp.height)) - 1});
+  t.minX = int32_t(std::max(clipMinX, mnx >> ctx.subpixelBits));
+  t.minY = int32_t(std::max(clipMinY, mny >> ctx.subpixelBits));
+  t.maxX = int32_t(std::min(clipMaxX, mxx >> ctx.subpixelBits));
+  t.maxY = int32_t(std::min(clipMaxY, mxy >> ctx.subpixelBits));
+  if (t.minX > t.maxX || t.minY > t.maxY) {
+    ++culled;
+    return false;
+  }
+  // Depth bias (WebGPU spec, "depth bias"): bias = depthBias * r + slopeScale * maxSlope,
+  // clamped by depthBiasClamp; r is the format's minimum resolvable difference.
+  t.depthBias = 0.0f;
+  if (desc.depthStencil && isPolygon &&
+      (desc.depthStencil->depthBias != 0 || desc.depthStencil->depthBiasSlopeScale != 0.0f)) {
+    const auto& ds = *desc.depthStencil;
+    double x1 = v[1].fx - v[0].fx, y1 = v[1].fy - v[0].fy, x2 = v[2].fx - v[0].fx, y2 = v[2].fy - v[0].fy;
+    double z1 = double(t.z[1]) - t.z[0], z2 = double(t.z[2]) - t.z[0];
+    double den = x1 * y2 - x2 * y1;
+    double dzdx = den != 0 ? (z1 * y2 - z2 * y1) / den : 0.0;
+    double dzdy = den != 0 ? (x1 * z2 - x2 * z1) / den : 0.0;
+    double maxSlope = std::max(std::fabs(dzdx), std::fabs(dzdy));
+    double r;
+    switch (ctx.depthFormat) {
+    case TextureFormat::Depth16Unorm: r = std::ldexp(1.0, -16); break;
+    case TextureFormat::Depth24Plus:
+    case TextureFormat::Depth24PlusStencil8: r = std::ldexp(1.0, -24); break;
+    default: {
+      float maxZ = std::max({std::fabs(t.z[0]), std::fabs(t.z[1]), std::fabs(t.z[2])});
+      int e = 0;
+      std::frexp(maxZ, &e); // maxZ = m * 2^e with m in [0.5, 1): IEEE exponent is e - 1
+      r = maxZ > 0 ? std::ldexp(1.0, (e - 1) - 23) : std::ldexp(1.0, -149);
+    }
+    }
+    double bias = ds.depthBias * r + ds.depthBiasSlopeScale * maxSlope;
+    if (ds.depthBiasClamp > 0) bias = std::min(bias, double(ds.depthBiasClamp));
+    else if (ds.depthBiasClamp < 0) bias = std::max(bias, double(ds.depthBiasClamp));
+    t.depthBias = float(bias);
+  }
+  t.draw = drawIndex;
+  t.primitiveId = primId;
+  out.push_back(t);
+  return true;
+}
+
+ScreenVertex toScreen(const DrawData& d, uint32_t slot) {
+  const float* p = d.vertex(slot);
+  const auto& vp = d.cmd->viewport;
+  double invW = 1.0 / double(p[3]);
+  double nx = p[0] * invW, ny = p[1] * invW, nz = p[2] * invW;
+  ScreenVertex s;
+  s.fx = vp.x + 0.5 * (nx + 1.0) * vp.width;
+  s.fy = vp.y + 0.5 * (1.0 - ny) * vp.height;
+  s.z = float(vp.minDepth + nz * (double(vp.maxDepth) - vp.minDepth));
+  s.invW = float(invW);
+  s.slot = slot;
+  return s;
+}
+
+} // namespace
+
+uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive& prim, const SetupContext& ctx,
+                      std::vector<Triangle>& out, uint64_t& clippedCount, uint64_t& culledCount) {
+  const auto& desc = d.pipeline->descriptor();
+  const bool unclipped = desc.primitive.unclippedDepth;
+  const float G = kGuardBand;
+  std::vector<Plane> planes = {{1, 0, 0, G}, {-1, 0, 0, G}, {0, 1, 0, G}, {0, -1, 0, G}};
+  if (unclipped) planes.push_back({0, 0, 0, 1}); // w > 0 (with kMinW below)
+  else planes.push_back({0, 0, 1, 0}), planes.push_back({0, 0, -1, 1}); // 0 <= z <= w
+  auto inside = [&](uint32_t slot) {
+    const float* p = d.vertex(slot);
+    if (!(p[3] > kMinW)) return false;
+    for (auto& pl : planes)
+      if (!(pl.eval(p) >= 0)) return false;
+    return true;
+  };
+  size_t before = out.size();
+
+  if (prim.count == 3) {
+    std::vector<uint32_t> poly{prim.v[0], prim.v[1], prim.v[2]};
+    if (!(inside(poly[0]) && inside(poly[1]) && inside(poly[2]))) {
+      ++clippedCount;
+      for (auto& pl : planes) clipPolygon(d, poly, pl);
+      if (unclipped) clipPolygon(d, poly, Plane{0, 0, 0, 1}); // keep w >= 0 exactly
+      // Drop vertices whose w is still too small to divide by (only possible at w ~ 0).
+      poly.erase(std::remove_if(poly.begin(), poly.end(), [&](uint32_t s) { return !(d.vertex(s)[3] > 0); }),
+                 poly.end());
+      if (poly.size() < 3) {
+        ++culledCount;
+        return 0;
+      }
+    }
+    std::vector<ScreenVertex> sv;
+    for (uint32_t s : poly) sv.push_back(toScreen(d, s));
+    for (size_t i = 1; i + 1 < sv.size(); ++i) {
+      ScreenVertex tri[3] = {sv[0], sv[i], sv[i + 1]};
+      setupTriangle(d, drawIndex, tri, prim.v[0], prim.primitiveId, ctx, out, culledCount, true);
+    }
+    return uint32_t(out.size() - before);
+  }
+
+  // Points and lines: clipped as points/segments, then expanded to two triangles covering a
+  // 1-pixel-wide square (points) or a parallelogram one pixel wide along the minor axis (lines),
+  // the non-strict line rasterization Vulkan implementations use.
+  std::vector<uint32_t> seg(prim.v, prim.v + prim.count);
+  if (prim.count == 1) {
+    if (!inside(seg[0])) {
+      ++culledCount;
+      return 0;
+    }
+  } else if (!(inside(seg[0]) && inside(seg[1]))) {
+    ++clippedCount;
+    for (auto& pl : planes) {
+      float da = pl.eval(d.vertex(seg[0])), db = pl.eval(d.vertex(seg[1]));
+      if (da < 0 && db < 0) {
+        ++culledCount;
+        return 0;
+      }
+      if ((da < 0) != (db < 0)) {
+        std::vector<uint32_t> poly{seg[0], seg[1]};
+        clipPolygon(d, poly, pl); // a 2-gon: yields the clipped segment
+        if (poly.size() < 2) return 0;
+        seg = {poly[0], poly[1]};
+      }
+    }
+  }
+  ScreenVertex a = toScreen(d, seg[0]);
+  ScreenVertex b = prim.count == 2 ? toScreen(d, seg[1]) : a;
+  double ox, oy, ex = 0, ey = 0;
+  if (prim.count == 1) ox = 0.5, oy = 0.5, ex = 0.5, ey = 0.5;
+  else if (std::fabs(b.fx - a.fx) >= std::fabs(b.fy - a.fy)) ox = 0.0, oy = 0.5;
+  else ox = 0.5, oy = 0.0;
+  auto shifted = [&](ScreenVertex s, double sx, double sy) {
+    s.fx += sx, s.fy += sy;
+    return s;
+  };
+  ScreenVertex q[4];
+  if (prim.count == 1) {
+    q[0] = shifted(a, -ex, -ey), q[1] = shifted(a, ex, -ey), q[2] = shifted(a, ex, ey), q[3] = shifted(a, -ex, ey);
+  } else {
+    q[0] = shifted(a, -ox, -oy), q[1] = shifted(b, -ox, -oy), q[2] = shifted(b, ox, oy), q[3] = shifted(a, ox, oy);
+  }
+  ScreenVertex t1[3] = {q[0], q[1], q[2]}, t2[3] = {q[0], q[2], q[3]};
+  setupTriangle(d, drawIndex, t1, prim.v[0], prim.primitiveId, ctx, out, culledCount, false);
+  setupTriangle(d, drawIndex, t2, prim.v[0], prim.primitiveId, ctx, out, culledCount, false);
+  return uint32_t(out.size() - before);
+}
+
+} // namespace tessera::raster

@@ -1,0 +1,178 @@
+// Vertex fetch, vertex shading and primitive assembly.
+#include "core/vertex_format.hpp"
+#include "raster/stages.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <tbb/parallel_for.h>
+
+namespace tessera::raster {
+
+void resolveBindings(const DrawCommand& cmd, BindingTable& table) {
+  for (uint32_t g = 0; g < kMaxBindGroups; ++g) {
+    const auto& bg = cmd.bindGroups[g];
+    if (!bg) continue;
+    size_t dyn = 0;
+    // Dynamic offsets apply to the group's dynamic buffers in increasing binding order.
+    std::vector<const BindGroupEntry*> sorted;
+    for (auto& e : bg->entries()) sorted.push_back(&e);
+    std::sort(sorted.begin(), sorted.end(), [](auto* a, auto* b) { return a->binding < b->binding; });
+    for (auto* e : sorted) {
+      ResolvedBinding& r = table.slots[g][e->binding];
+      const BindGroupLayoutEntry* le = bg->layout().find(e->binding);
+      if (e->buffer) {
+        uint64_t off = e->offset;
+        if (le && le->buffer.hasDynamicOffset && dyn < cmd.dynamicOffsets[g].size()) off += cmd.dynamicOffsets[g][dyn++];
+        r.data = e->buffer->data() + off;
+        r.size = e->size.value_or(e->buffer->size() - e->offset);
+      }
+      if (e->textureView) r.view = e->textureView.get();
+      if (e->sampler) r.sampler = e->sampler.get();
+    }
+  }
+}
+
+namespace {
+
+struct Fetch {
+  const std::byte* base;
+  uint64_t stride;
+  VertexFormat format;
+  uint64_t offset;
+  uint32_t location;
+  bool perInstance;
+};
+
+uint32_t readIndex(const IndexBufferBinding& ib, uint32_t i) {
+  const std::byte* p = ib.buffer->data() + ib.offset;
+  if (ib.format == IndexFormat::Uint16) {
+    uint16_t v;
+    std::memcpy(&v, p + size_t(i) * 2, 2);
+    return v;
+  }
+  uint32_t v;
+  std::memcpy(&v, p + size_t(i) * 4, 4);
+  return v;
+}
+
+} // namespace
+
+std::vector<AssembledPrimitive> runVertexStage(DrawData& d, uint32_t threads) {
+  const DrawCommand& cmd = *d.cmd;
+  const RenderPipeline& p = *d.pipeline;
+  const auto& desc = p.descriptor();
+  const EntryPoint& vs = p.vertexEntry();
+  resolveBindings(cmd, d.bindings);
+
+  // Inter-stage locations the fragment stage reads (vertex outputs nobody reads are not kept).
+  d.locations = 0;
+  if (const EntryPoint* fs = p.fragmentEntry())
+    for (auto& in : fs->inputs) {
+      d.locations = std::max(d.locations, in.location + 1);
+      d.interpolation[in.location] = in.interpolation;
+    }
+  d.stride = 4 + 4 * d.locations;
+
+  std::vector<Fetch> fetches;
+  for (size_t b = 0; b < desc.vertex.buffers.size(); ++b) {
+    const auto& layout = desc.vertex.buffers[b];
+    const auto& vb = cmd.vertexBuffers[b];
+    for (auto& a : layout.attributes)
+      fetches.push_back({vb.buffer ? vb.buffer->data() + vb.offset : nullptr, layout.arrayStride, a.format,
+                         a.offset, a.shaderLocation, layout.stepMode == VertexStepMode::Instance});
+  }
+
+  // Which vertex ids to shade: [first, first+count) or the index range, per instance.
+  const bool restart = desc.primitive.stripIndexFormat != IndexFormat::Undefined;
+  const uint32_t restartValue = cmd.indexBuffer.format == IndexFormat::Uint16 ? 0xFFFFu : 0xFFFFFFFFu;
+  std::vector<uint32_t> indices;
+  int64_t lo = 0, hi = -1;
+  if (cmd.indexed) {
+    indices.resize(cmd.count);
+    for (uint32_t i = 0; i < cmd.count; ++i) indices[i] = readIndex(cmd.indexBuffer, cmd.first + i);
+    lo = INT64_MAX, hi = INT64_MIN;
+    for (uint32_t idx : indices) {
+      if (restart && idx == restartValue) continue;
+      lo = std::min<int64_t>(lo, idx), hi = std::max<int64_t>(hi, idx);
+    }
+    if (hi < lo) lo = 0, hi = -1;
+  } else if (cmd.count) {
+    lo = cmd.first, hi = int64_t(cmd.first) + cmd.count - 1;
+  }
+  const uint32_t range = uint32_t(hi - lo + 1);
+  const uint32_t total = range * cmd.instanceCount;
+  d.vertices.assign(size_t(total) * d.stride, 0.0f);
+
+  auto shade = [&](uint32_t slot) {
+    uint32_t inst = slot / range, local = slot % range;
+    VertexInvocation inv;
+    int64_t vid = lo + local;
+    inv.vertexIndex = uint32_t(cmd.indexed ? vid + cmd.baseVertex : vid);
+    inv.instanceIndex = cmd.firstInstance + inst;
+    inv.bindings = &d.bindings;
+    for (auto& f : fetches) {
+      uint64_t element = f.perInstance ? inv.instanceIndex : inv.vertexIndex;
+      fetchVertexAttribute(f.format, f.base + element * f.stride + f.offset, inv.attributes[f.location].data());
+    }
+    vs.vertex(inv);
+    float* out = d.vertices.data() + size_t(slot) * d.stride;
+    std::memcpy(out, inv.position.data(), 16);
+    for (uint32_t l = 0; l < d.locations; ++l) std::memcpy(out + 4 + 4 * l, inv.outputs[l].data(), 16);
+  };
+  constexpr uint32_t kGrain = 256; // vertices per task: amortises task overhead
+  if (threads > 1 && total > kGrain)
+    tbb::parallel_for(tbb::blocked_range<uint32_t>(0, total, kGrain), [&](const auto& r) {
+      for (uint32_t s = r.begin(); s < r.end(); ++s) shade(s);
+    });
+  else
+    for (uint32_t s = 0; s < total; ++s) shade(s);
+
+  // Primitive assembly.
+  std::vector<AssembledPrimitive> prims;
+  const auto topo = desc.primitive.topology;
+  for (uint32_t inst = 0; inst < cmd.instanceCount; ++inst) {
+    uint32_t primId = 0;
+    std::vector<uint32_t> run; // vertices since the last restart
+    auto emitRun = [&]() {
+      size_t n = run.size();
+      switch (topo) {
+      case PrimitiveTopology::PointList:
+        for (size_t i = 0; i < n; ++i) prims.push_back({{run[i], 0, 0}, 1, primId++});
+        break;
+      case PrimitiveTopology::LineList:
+        for (size_t i = 0; i + 1 < n; i += 2) prims.push_back({{run[i], run[i + 1], 0}, 2, primId++});
+        break;
+      case PrimitiveTopology::LineStrip:
+        for (size_t i = 0; i + 1 < n; ++i) prims.push_back({{run[i], run[i + 1], 0}, 2, primId++});
+        break;
+      case PrimitiveTopology::TriangleList:
+        for (size_t i = 0; i + 2 < n; i += 3) prims.push_back({{run[i], run[i + 1], run[i + 2]}, 3, primId++});
+        break;
+      case PrimitiveTopology::TriangleStrip:
+        // Vulkan's order (i, i+1+i%2, i+2-i%2) keeps the winding and vertex i as provoking.
+        for (size_t i = 0; i + 2 < n; ++i) {
+          if (i % 2 == 0) prims.push_back({{run[i], run[i + 1], run[i + 2]}, 3, primId++});
+          else prims.push_back({{run[i], run[i + 2], run[i + 1]}, 3, primId++});
+        }
+        break;
+      }
+      run.clear();
+    };
+    for (uint32_t i = 0; i < cmd.count; ++i) {
+      if (cmd.indexed) {
+        uint32_t idx = indices[i];
+        if (restart && idx == restartValue) {
+          emitRun();
+          continue;
+        }
+        run.push_back(inst * range + uint32_t(int64_t(idx) - lo));
+      } else {
+        run.push_back(inst * range + i);
+      }
+    }
+    emitRun();
+  }
+  return prims;
+}
+
+} // namespace tessera::raster
