@@ -1,0 +1,86 @@
+// WGSL's texture built-ins with the WebGPU/Vulkan sampling rules: implicit LOD from quad
+// derivatives, bias and LOD clamps, address modes per axis, nearest/linear filters and mip filter,
+// anisotropic footprints, comparison sampling, cube face selection, format decode on read.
+// Scalar functions do one texel lookup; the lane versions take derivatives from the 2x2 quad.
+#pragma once
+#include "core/resources.hpp"
+#include "shading/derivatives.hpp"
+#include "shading/wgsl_math.hpp"
+
+namespace tessera::wgsl {
+
+struct SampleCoord {
+  float u, v;
+  uint32_t layer;
+};
+
+// Footprint of one lane: the UV derivatives used for LOD (already scaled to texels).
+struct Footprint {
+  float dudx, dvdx, dudy, dvdy; // in normalized coordinates (per pixel)
+};
+
+// --- scalar core ------------------------------------------------------------------------------
+vec4f sampleLevel(const TextureView& t, const Sampler& s, SampleCoord c, float lod);
+// Implicit-LOD sampling with an explicit footprint (applies bias, clamps and anisotropy).
+vec4f sampleGradScalar(const TextureView& t, const Sampler& s, SampleCoord c, const Footprint& fp, float bias);
+// The LOD the spec's implicit rule gives for a footprint (before bias and clamps, no anisotropy).
+float computeLod(const TextureView& t, const Footprint& fp);
+vec4f loadTexel(const TextureView& t, int x, int y, uint32_t layer, uint32_t level);
+// Depth comparison: depthRef compared against each texel, then filtered (0 or 1 per texel).
+float sampleCompareLevel(const TextureView& t, const Sampler& s, SampleCoord c, float depthRef, float lod);
+// Cube direction to (face, u, v) per the Vulkan/WebGPU cube map face selection table.
+SampleCoord cubeCoord(float x, float y, float z);
+
+// --- WGSL built-ins over lanes ----------------------------------------------------------------
+template <int N>
+Vec4<F32<N>> textureSampleGrad(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv,
+                               const Vec2<F32<N>>& ddx, const Vec2<F32<N>>& ddy, float bias = 0.0f) {
+  Vec4<F32<N>> r;
+  for (int i = 0; i < N; ++i) {
+    vec4f v = sampleGradScalar(t, s, {uv.x[i], uv.y[i], 0}, {ddx.x[i], ddx.y[i], ddy.x[i], ddy.y[i]}, bias);
+    r.x[i] = v.x, r.y[i] = v.y, r.z[i] = v.z, r.w[i] = v.w;
+  }
+  return r;
+}
+
+// textureSample: derivatives from the quad (coarse: one per quad, as most GPUs and
+// SwiftShader compute implicit derivatives).
+template <int N>
+Vec4<F32<N>> textureSample(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv) {
+  return textureSampleGrad(t, s, uv, Vec2<F32<N>>{dpdx(uv.x), dpdx(uv.y)}, Vec2<F32<N>>{dpdy(uv.x), dpdy(uv.y)});
+}
+template <int N>
+Vec4<F32<N>> textureSampleBias(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv, float bias) {
+  return textureSampleGrad(t, s, uv, Vec2<F32<N>>{dpdx(uv.x), dpdx(uv.y)}, Vec2<F32<N>>{dpdy(uv.x), dpdy(uv.y)}, bias);
+}
+template <int N>
+Vec4<F32<N>> textureSampleLevel(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv, const F32<N>& lod) {
+  Vec4<F32<N>> r;
+  for (int i = 0; i < N; ++i) {
+    vec4f v = sampleLevel(t, s, {uv.x[i], uv.y[i], 0}, lod[i]);
+    r.x[i] = v.x, r.y[i] = v.y, r.z[i] = v.z, r.w[i] = v.w;
+  }
+  return r;
+}
+template <int N>
+F32<N> textureSampleCompareLevel(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv, const F32<N>& ref) {
+  F32<N> r;
+  for (int i = 0; i < N; ++i) r[i] = sampleCompareLevel(t, s, {uv.x[i], uv.y[i], 0}, ref[i], 0.0f);
+  return r;
+}
+// textureLoad on texture_2d<f32> / texture_depth_2d: integer coords per lane, level 0 unless given.
+template <int N>
+Vec4<F32<N>> textureLoad(const TextureView& t, const F32<N>& x, const F32<N>& y, uint32_t level = 0) {
+  Vec4<F32<N>> r;
+  for (int i = 0; i < N; ++i) {
+    vec4f v = loadTexel(t, int(std::floor(x[i])), int(std::floor(y[i])), 0, level);
+    r.x[i] = v.x, r.y[i] = v.y, r.z[i] = v.z, r.w[i] = v.w;
+  }
+  return r;
+}
+inline Vec2<float> textureDimensions(const TextureView& t, uint32_t level = 0) {
+  return {float(t.width(level)), float(t.height(level))};
+}
+inline uint32_t textureNumLevels(const TextureView& t) { return t.mipLevelCount(); }
+
+} // namespace tessera::wgsl

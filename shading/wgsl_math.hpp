@@ -1,0 +1,176 @@
+// WGSL's vector and matrix math in C++, generic over the scalar: `float` for uniforms and the
+// vertex stage, F32<N> for fragment lanes. Names follow WGSL (vec3f, dot, mix, inverseSqrt, ...).
+#pragma once
+#include "core/lanes.hpp"
+
+#include <cmath>
+
+namespace tessera::wgsl {
+
+// --- scalar functions, for float and for lanes -------------------------------------------------
+inline float sqrt(float x) { return std::sqrt(x); }
+inline float abs(float x) { return std::fabs(x); }
+inline float floor(float x) { return std::floor(x); }
+inline float fract(float x) { return x - std::floor(x); }
+inline float exp(float x) { return std::exp(x); }
+inline float exp2(float x) { return std::exp2(x); }
+inline float log2(float x) { return std::log2(x); }
+inline float pow(float x, float y) { return std::pow(x, y); }
+inline float inverseSqrt(float x) { return 1.0f / std::sqrt(x); }
+inline float sin(float x) { return std::sin(x); }
+inline float cos(float x) { return std::cos(x); }
+// WGSL min/max: IEEE minNum/maxNum semantics, so a NaN operand yields the other operand.
+inline float min(float a, float b) { return std::fmin(a, b); }
+inline float max(float a, float b) { return std::fmax(a, b); }
+inline float clamp(float x, float lo, float hi) { return min(max(x, lo), hi); }
+inline float saturate(float x) { return clamp(x, 0.0f, 1.0f); }
+inline float mix(float a, float b, float t) { return a * (1.0f - t) + b * t; }
+inline float step(float edge, float x) { return x < edge ? 0.0f : 1.0f; }
+inline float smoothstep(float lo, float hi, float x) {
+  float t = clamp((x - lo) / (hi - lo), 0.0f, 1.0f);
+  return t * t * (3.0f - 2.0f * t);
+}
+inline float sign(float x) { return x > 0 ? 1.0f : (x < 0 ? -1.0f : 0.0f); }
+
+template <int N>
+F32<N> sqrt(const F32<N>& x) { return F32<N>::map(x, [](float v) { return std::sqrt(v); }); }
+template <int N>
+F32<N> abs(const F32<N>& x) { return F32<N>::map(x, [](float v) { return std::fabs(v); }); }
+template <int N>
+F32<N> floor(const F32<N>& x) { return F32<N>::map(x, [](float v) { return std::floor(v); }); }
+template <int N>
+F32<N> fract(const F32<N>& x) { return F32<N>::map(x, [](float v) { return v - std::floor(v); }); }
+template <int N>
+F32<N> exp(const F32<N>& x) { return F32<N>::map(x, [](float v) { return std::exp(v); }); }
+template <int N>
+F32<N> exp2(const F32<N>& x) { return F32<N>::map(x, [](float v) { return std::exp2(v); }); }
+template <int N>
+F32<N> log2(const F32<N>& x) { return F32<N>::map(x, [](float v) { return std::log2(v); }); }
+template <int N>
+F32<N> sin(const F32<N>& x) { return F32<N>::map(x, [](float v) { return std::sin(v); }); }
+template <int N>
+F32<N> cos(const F32<N>& x) { return F32<N>::map(x, [](float v) { return std::cos(v); }); }
+template <int N>
+F32<N> pow(const F32<N>& x, const F32<N>& y) { return F32<N>::zip(x, y, [](float a, float b) { return std::pow(a, b); }); }
+template <int N>
+F32<N> inverseSqrt(const F32<N>& x) { return F32<N>::map(x, [](float v) { return 1.0f / std::sqrt(v); }); }
+template <int N>
+F32<N> min(const F32<N>& a, const F32<N>& b) { return F32<N>::zip(a, b, [](float x, float y) { return std::fmin(x, y); }); }
+template <int N>
+F32<N> max(const F32<N>& a, const F32<N>& b) { return F32<N>::zip(a, b, [](float x, float y) { return std::fmax(x, y); }); }
+template <int N>
+F32<N> clamp(const F32<N>& x, const F32<N>& lo, const F32<N>& hi) { return min(max(x, lo), hi); }
+template <int N>
+F32<N> saturate(const F32<N>& x) { return clamp(x, F32<N>(0.0f), F32<N>(1.0f)); }
+template <int N>
+F32<N> mix(const F32<N>& a, const F32<N>& b, const F32<N>& t) { return a * (F32<N>(1.0f) - t) + b * t; }
+template <int N>
+F32<N> smoothstep(const F32<N>& lo, const F32<N>& hi, const F32<N>& x) {
+  F32<N> t = clamp((x - lo) / (hi - lo), F32<N>(0.0f), F32<N>(1.0f));
+  return t * t * (F32<N>(3.0f) - F32<N>(2.0f) * t);
+}
+template <int N>
+F32<N> step(const F32<N>& e, const F32<N>& x) { return F32<N>::zip(e, x, [](float a, float b) { return b < a ? 0.0f : 1.0f; }); }
+
+// --- vectors ----------------------------------------------------------------------------------
+template <class T>
+struct Vec2 {
+  T x, y;
+  Vec2() = default;
+  constexpr Vec2(T a, T b) : x(a), y(b) {}
+  explicit constexpr Vec2(T s) : x(s), y(s) {}
+  template <class U>
+  explicit Vec2(const Vec2<U>& o) : x(T(o.x)), y(T(o.y)) {}
+};
+template <class T>
+struct Vec3 {
+  T x, y, z;
+  Vec3() = default;
+  constexpr Vec3(T a, T b, T c) : x(a), y(b), z(c) {}
+  explicit constexpr Vec3(T s) : x(s), y(s), z(s) {}
+  template <class U>
+  explicit Vec3(const Vec3<U>& o) : x(T(o.x)), y(T(o.y)), z(T(o.z)) {}
+};
+template <class T>
+struct Vec4 {
+  T x, y, z, w;
+  Vec4() = default;
+  constexpr Vec4(T a, T b, T c, T d) : x(a), y(b), z(c), w(d) {}
+  constexpr Vec4(const Vec3<T>& v, T d) : x(v.x), y(v.y), z(v.z), w(d) {}
+  explicit constexpr Vec4(T s) : x(s), y(s), z(s), w(s) {}
+  template <class U>
+  explicit Vec4(const Vec4<U>& o) : x(T(o.x)), y(T(o.y)), z(T(o.z)), w(T(o.w)) {}
+  Vec3<T> xyz() const { return {x, y, z}; }
+};
+using vec2f = Vec2<float>;
+using vec3f = Vec3<float>;
+using vec4f = Vec4<float>;
+
+
+template <class T> Vec2<T> operator+(const Vec2<T>& a, const Vec2<T>& b) { return {a.x + b.x, a.y + b.y}; }
+template <class T> Vec2<T> operator-(const Vec2<T>& a, const Vec2<T>& b) { return {a.x - b.x, a.y - b.y}; }
+template <class T> Vec2<T> operator*(const Vec2<T>& a, const Vec2<T>& b) { return {a.x * b.x, a.y * b.y}; }
+template <class T> Vec2<T> operator/(const Vec2<T>& a, const Vec2<T>& b) { return {a.x / b.x, a.y / b.y}; }
+template <class T> Vec2<T> operator*(const Vec2<T>& a, const T& s) { return {a.x * s, a.y * s}; }
+template <class T> Vec2<T> operator*(const T& s, const Vec2<T>& a) { return {a.x * s, a.y * s}; }
+template <class T> Vec2<T> operator-(const Vec2<T>& a) { return {-a.x, -a.y}; }
+
+template <class T> Vec3<T> operator+(const Vec3<T>& a, const Vec3<T>& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+template <class T> Vec3<T> operator-(const Vec3<T>& a, const Vec3<T>& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+template <class T> Vec3<T> operator*(const Vec3<T>& a, const Vec3<T>& b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
+template <class T> Vec3<T> operator/(const Vec3<T>& a, const Vec3<T>& b) { return {a.x / b.x, a.y / b.y, a.z / b.z}; }
+template <class T> Vec3<T> operator*(const Vec3<T>& a, const T& s) { return {a.x * s, a.y * s, a.z * s}; }
+template <class T> Vec3<T> operator*(const T& s, const Vec3<T>& a) { return {a.x * s, a.y * s, a.z * s}; }
+template <class T> Vec3<T> operator/(const Vec3<T>& a, const T& s) { return {a.x / s, a.y / s, a.z / s}; }
+template <class T> Vec3<T> operator-(const Vec3<T>& a) { return {-a.x, -a.y, -a.z}; }
+
+template <class T> Vec4<T> operator+(const Vec4<T>& a, const Vec4<T>& b) { return {a.x + b.x, a.y + b.y, a.z + b.z, a.w + b.w}; }
+template <class T> Vec4<T> operator-(const Vec4<T>& a, const Vec4<T>& b) { return {a.x - b.x, a.y - b.y, a.z - b.z, a.w - b.w}; }
+template <class T> Vec4<T> operator*(const Vec4<T>& a, const Vec4<T>& b) { return {a.x * b.x, a.y * b.y, a.z * b.z, a.w * b.w}; }
+template <class T> Vec4<T> operator*(const Vec4<T>& a, const T& s) { return {a.x * s, a.y * s, a.z * s, a.w * s}; }
+template <class T> Vec4<T> operator*(const T& s, const Vec4<T>& a) { return {a.x * s, a.y * s, a.z * s, a.w * s}; }
+
+template <class T> T dot(const Vec2<T>& a, const Vec2<T>& b) { return a.x * b.x + a.y * b.y; }
+template <class T> T dot(const Vec3<T>& a, const Vec3<T>& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+template <class T> T dot(const Vec4<T>& a, const Vec4<T>& b) { return a.x * b.x + a.y * b.y + a.z * b.z + a.w * b.w; }
+template <class T> Vec3<T> cross(const Vec3<T>& a, const Vec3<T>& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+template <class T> T length(const Vec3<T>& a) { return sqrt(dot(a, a)); }
+template <class T> Vec3<T> normalize(const Vec3<T>& a) { return a * inverseSqrt(dot(a, a)); }
+template <class T> Vec3<T> mix(const Vec3<T>& a, const Vec3<T>& b, const T& t) {
+  return {mix(a.x, b.x, t), mix(a.y, b.y, t), mix(a.z, b.z, t)};
+}
+template <class T> Vec3<T> mix(const Vec3<T>& a, const Vec3<T>& b, const Vec3<T>& t) {
+  return {mix(a.x, b.x, t.x), mix(a.y, b.y, t.y), mix(a.z, b.z, t.z)};
+}
+template <class T> Vec3<T> clamp(const Vec3<T>& a, const T& lo, const T& hi) {
+  return {clamp(a.x, lo, hi), clamp(a.y, lo, hi), clamp(a.z, lo, hi)};
+}
+template <class T> Vec3<T> max(const Vec3<T>& a, const T& b) { return {max(a.x, b), max(a.y, b), max(a.z, b)}; }
+template <class T> Vec3<T> min(const Vec3<T>& a, const T& b) { return {min(a.x, b), min(a.y, b), min(a.z, b)}; }
+template <class T> Vec3<T> pow(const Vec3<T>& a, const T& e) { return {pow(a.x, e), pow(a.y, e), pow(a.z, e)}; }
+template <class T> Vec3<T> reflect(const Vec3<T>& i, const Vec3<T>& n) { return i - n * (T(2.0f) * dot(n, i)); }
+
+// --- matrices (column-major like WGSL; uniform data, so float only) ---------------------------
+struct mat4x4f {
+  vec4f c[4]; // columns
+  template <class T>
+  Vec4<T> operator*(const Vec4<T>& v) const {
+    return {T(c[0].x) * v.x + T(c[1].x) * v.y + T(c[2].x) * v.z + T(c[3].x) * v.w,
+            T(c[0].y) * v.x + T(c[1].y) * v.y + T(c[2].y) * v.z + T(c[3].y) * v.w,
+            T(c[0].z) * v.x + T(c[1].z) * v.y + T(c[2].z) * v.z + T(c[3].z) * v.w,
+            T(c[0].w) * v.x + T(c[1].w) * v.y + T(c[2].w) * v.z + T(c[3].w) * v.w};
+  }
+};
+// mat3x3f in a uniform buffer: three vec3f columns, each padded to 16 bytes (WGSL layout).
+struct mat3x3f {
+  vec4f c[3];
+  template <class T>
+  Vec3<T> operator*(const Vec3<T>& v) const {
+    return {T(c[0].x) * v.x + T(c[1].x) * v.y + T(c[2].x) * v.z, T(c[0].y) * v.x + T(c[1].y) * v.y + T(c[2].y) * v.z,
+            T(c[0].z) * v.x + T(c[1].z) * v.y + T(c[2].z) * v.z};
+  }
+};
+
+} // namespace tessera::wgsl
