@@ -224,7 +224,6 @@ bool RenderPassEncoder::validateDraw(const char* call) {
   // Bind groups must match the pipeline layout's group layouts.
   const auto& bgls = p.layout().bindGroupLayouts();
   for (size_t g = 0; g < bgls.size(); ++g) {
-    if (bgls[g]->entries().empty()) continue;
     const auto& bg = state_.bindGroups[g];
     if (!bg) return bad(fmt::format("pipeline {} needs a bind group at index {}", describe(p.label()), g));
     if (!bg->layout().equivalent(*bgls[g]))

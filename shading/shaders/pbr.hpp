@@ -47,6 +47,15 @@ struct ObjectUniforms {     // @group(1) @binding(0)
 static_assert(sizeof(FrameUniforms) == 416);
 static_assert(sizeof(MaterialUniforms) == 48);
 
+// Uniforms of fs_deferred (@group(2) @binding(6)).
+struct DeferredUniforms {
+  mat4x4f invViewProj;
+  mat4x4f invView;
+  float width, height, useAo, pad;
+};
+
+// Entry points: vs_main, fs_main (forward), fs_gbuffer (4 targets: view normal rgba16float,
+// albedo rgba8unorm-srgb, material rgba8unorm, emissive rgba16float), vs_fullscreen + fs_deferred.
 ShaderModuleDescriptor pbrShaderModule();
 
 } // namespace tessera::shaders

@@ -1,6 +1,7 @@
 // C++ ports of shading/wgsl/fullscreen.wgsl and tonemap.wgsl.
 #include "shading/shaders/post.hpp"
 
+#include "shading/shaders/fullscreen_vs.hpp"
 #include "shading/texture_builtins.hpp"
 
 #include <algorithm>
@@ -21,7 +22,9 @@ void vs_fullscreen(VertexInvocation& v) {
   v.outputs[0] = {x * 0.5f + 0.5f, 0.5f - y * 0.5f, 0.0f, 0.0f};
 }
 
-EntryPoint fullscreenVertex() {
+} // namespace
+
+EntryPoint fullscreenVertexEntry() {
   EntryPoint vs;
   vs.name = "vs_fullscreen";
   vs.stage = ShaderStageKind::Vertex;
@@ -29,6 +32,8 @@ EntryPoint fullscreenVertex() {
   vs.outputs = {{0, ShaderBaseType::F32, 2}};
   return vs;
 }
+
+namespace {
 
 // @fragment fn fs_blit: copies the input, resampled with the bound sampler.
 struct FsBlit {
@@ -67,17 +72,21 @@ struct FsToneMap {
   }
 };
 
-EntryPoint postFragment(EntryPoint e, bool uniforms, uint64_t uniformSize) {
+} // namespace
+
+EntryPoint postFragmentEntry(EntryPoint e, uint64_t uniformSize, std::vector<uint32_t> extraTextures) {
   using K = BindingReflection::Kind;
   e.bindings = {{0, 0, K::Texture, TextureViewDimension::D2, TextureSampleType::Float, 0}, {0, 1, K::Sampler, {}, {}, 0}};
-  if (uniforms) e.bindings.push_back({0, 2, K::UniformBuffer, {}, {}, uniformSize});
+  if (uniformSize) e.bindings.push_back({0, 2, K::UniformBuffer, {}, {}, uniformSize});
   e.textureSamplerPairs = {{0, 0, 0, 1}};
+  for (uint32_t b : extraTextures) {
+    e.bindings.push_back({0, b, K::Texture, TextureViewDimension::D2, TextureSampleType::Float, 0});
+    e.textureSamplerPairs.push_back({0, b, 0, 1});
+  }
   e.inputs = {{0, ShaderBaseType::F32, 2}};
   e.outputs = {{0, ShaderBaseType::F32, 4}};
   return e;
 }
-
-} // namespace
 
 // Krzysztof Narkowicz's ACES filmic fit (2015): x(2.51x + 0.03) / (x(2.43x + 0.59) + 0.14).
 float acesFit(float x) {
@@ -102,12 +111,12 @@ void pbrNeutral(float c[3]) {
 }
 
 ShaderModuleDescriptor fullscreenShaderModule() {
-  return {"fullscreen", "fullscreen.wgsl", {fullscreenVertex(), postFragment(fragmentEntry<FsBlit>("fs_blit"), false, 0)}};
+  return {"fullscreen", "fullscreen.wgsl", {fullscreenVertexEntry(), postFragmentEntry(fragmentEntry<FsBlit>("fs_blit"), 0)}};
 }
 
 ShaderModuleDescriptor toneMapShaderModule() {
   return {"tonemap", "tonemap.wgsl",
-          {fullscreenVertex(), postFragment(fragmentEntry<FsToneMap>("fs_tonemap"), true, sizeof(ToneMapUniforms))}};
+          {fullscreenVertexEntry(), postFragmentEntry(fragmentEntry<FsToneMap>("fs_tonemap"), sizeof(ToneMapUniforms))}};
 }
 
 } // namespace tessera::shaders

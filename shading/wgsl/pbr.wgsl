@@ -121,6 +121,22 @@ fn light_radiance(light: Light, worldPos: vec3f, L: ptr<function, vec3f>) -> vec
   return color * attenuation;
 }
 
+fn shade_lights(baseColor: vec3f, metallic: f32, roughness: f32, N: vec3f, V: vec3f, worldPos: vec3f) -> vec3f {
+  var color = vec3f(0.0);
+  let NdotV = dot(N, V);
+  let count = i32(frame.ambient.w);
+  for (var i = 0; i < count && i < 4; i++) {
+    var L: vec3f;
+    let radiance = light_radiance(frame.lights[i], worldPos, &L);
+    var H = L + V;
+    H = H * inverseSqrt(max(dot(H, H), 1e-20));
+    let NdotL = dot(N, L);
+    let brdf = gltfBrdf(baseColor, metallic, roughness, NdotL, NdotV, dot(N, H), dot(H, L), dot(H, V));
+    color += brdf * radiance * max(NdotL, 0.0);
+  }
+  return color;
+}
+
 fn perturb_normal(nGeom: vec3f, tangent: vec4f, texel: vec3f, scale: f32) -> vec3f {
   let nlen2 = dot(nGeom, nGeom);
   let n = nGeom * inverseSqrt(max(nlen2, 1e-20));
@@ -150,19 +166,84 @@ fn perturb_normal(nGeom: vec3f, tangent: vec4f, texel: vec3f, scale: f32) -> vec
   let N = perturb_normal(nGeom, in.tangent, nTexel.xyz, material.normalScale);
   let toCam = frame.cameraPos.xyz - in.worldPos;
   let V = toCam * inverseSqrt(max(dot(toCam, toCam), 1e-20));
-  let NdotV = dot(N, V);
-  var color = vec3f(0.0);
-  let count = i32(frame.ambient.w);
-  for (var i = 0; i < count && i < 4; i++) {
-    var L: vec3f;
-    let radiance = light_radiance(frame.lights[i], in.worldPos, &L);
-    var H = L + V;
-    H = H * inverseSqrt(max(dot(H, H), 1e-20));
-    let NdotL = dot(N, L);
-    let brdf = gltfBrdf(baseColor, metallic, roughness, NdotL, NdotV, dot(N, H), dot(H, L), dot(H, V));
-    color += brdf * radiance * max(NdotL, 0.0);
-  }
+  var color = shade_lights(baseColor, metallic, roughness, N, V, in.worldPos);
   color += frame.ambient.rgb * baseColor * occlusion;
   color += material.emissive.rgb;
   return vec4f(color, alpha);
+}
+
+// ---- G-buffer (when SSAO or SSR asks for one) ----------------------------------------------
+
+struct GBufferOut {
+  @location(0) normal: vec4f,    // view-space normal (rgba16float)
+  @location(1) albedo: vec4f,    // base colour (rgba8unorm-srgb)
+  @location(2) material: vec4f,  // occlusion, roughness, metallic (rgba8unorm)
+  @location(3) emissive: vec4f,  // emissive (rgba16float)
+};
+
+@fragment fn fs_gbuffer(in: VertexOut, @builtin(front_facing) front: bool) -> GBufferOut {
+  let albedo = textureSample(albedoTex, samp, in.uv);
+  let nTexel = textureSample(normalTex, samp, in.uv);
+  let mr = textureSample(mrTex, samp, in.uv);
+  let nGeom = select(-in.normal, in.normal, front);
+  let N = perturb_normal(nGeom, in.tangent, nTexel.xyz, material.normalScale);
+  var o: GBufferOut;
+  o.normal = vec4f(normalize((frame.view * vec4f(N, 0.0)).xyz), 1.0);
+  o.albedo = vec4f(albedo.rgb * material.baseColorFactor.rgb, 1.0);
+  let occlusion = 1.0 + material.occlusionStrength * (mr.r - 1.0);
+  o.material = vec4f(occlusion, clamp(mr.g * material.roughness, 0.0, 1.0), clamp(mr.b * material.metallic, 0.0, 1.0), 1.0);
+  o.emissive = vec4f(material.emissive.rgb, 1.0);
+  return o;
+}
+
+// ---- Deferred lighting: a full-screen pass over the G-buffer -------------------------------
+
+struct Deferred {
+  invViewProj: mat4x4f,
+  invView: mat4x4f,
+  width: f32,
+  height: f32,
+  useAo: f32,
+};
+
+@group(2) @binding(0) var gNormal: texture_2d<f32>;
+@group(2) @binding(1) var gAlbedo: texture_2d<f32>;
+@group(2) @binding(2) var gMaterial: texture_2d<f32>;
+@group(2) @binding(3) var gEmissive: texture_2d<f32>;
+@group(2) @binding(4) var gDepth: texture_depth_2d;
+@group(2) @binding(5) var gAo: texture_2d<f32>;
+@group(2) @binding(6) var<uniform> deferred: Deferred;
+
+struct FullscreenOut {
+  @builtin(position) clip: vec4f,
+  @location(0) uv: vec2f,
+};
+
+@vertex fn vs_fullscreen(@builtin(vertex_index) vi: u32) -> FullscreenOut {
+  let x = f32((vi << 1u) & 2u) * 2.0 - 1.0;
+  let y = f32(vi & 2u) * 2.0 - 1.0;
+  var o: FullscreenOut;
+  o.clip = vec4f(x, y, 0.0, 1.0);
+  o.uv = vec2f(x * 0.5 + 0.5, 0.5 - y * 0.5);
+  return o;
+}
+
+@fragment fn fs_deferred(in: FullscreenOut) -> @location(0) vec4f {
+  let pix = vec2i(in.clip.xy);
+  let depth = textureLoad(gDepth, pix, 0);
+  if (depth >= 1.0) { return vec4f(0.0, 0.0, 0.0, 1.0); }   // sky: the clear colour
+  let ndc = vec4f(in.uv.x * 2.0 - 1.0, 1.0 - in.uv.y * 2.0, depth, 1.0);
+  let wh = deferred.invViewProj * ndc;
+  let worldPos = wh.xyz / wh.w;
+  let nView = textureLoad(gNormal, pix, 0).xyz;
+  let N = normalize((deferred.invView * vec4f(nView, 0.0)).xyz);
+  let baseColor = textureLoad(gAlbedo, pix, 0).rgb;
+  let m = textureLoad(gMaterial, pix, 0);
+  let toCam = frame.cameraPos.xyz - worldPos;
+  let V = toCam * inverseSqrt(max(dot(toCam, toCam), 1e-20));
+  var color = shade_lights(baseColor, m.b, m.g, N, V, worldPos);
+  let ao = select(1.0, textureLoad(gAo, pix, 0).r, deferred.useAo > 0.5);
+  color += frame.ambient.rgb * baseColor * m.r * ao;   // AO multiplies the ambient term only
+  color += textureLoad(gEmissive, pix, 0).rgb;
+  return vec4f(color, 1.0);
 }

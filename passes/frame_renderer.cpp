@@ -1,0 +1,156 @@
+#include "passes/frame_renderer.hpp"
+
+#include "passes/post_passes.hpp"
+#include "passes/screen_space_passes.hpp"
+#include "shading/shaders/pbr.hpp"
+
+#include <fmt/format.h>
+
+namespace tessera {
+
+struct FrameRenderer::Impl {
+  Device& device;
+  std::shared_ptr<BindGroupLayout> materialLayout, objectLayout;
+  std::shared_ptr<PipelineLayout> pbrLayout;
+  std::shared_ptr<ShaderModule> pbrModule;
+  std::map<std::tuple<TextureFormat, uint32_t>, std::shared_ptr<RenderPipeline>> pbrPipelines;
+  PostPasses post;
+  ScreenSpacePasses screenSpace;
+
+  explicit Impl(Device& d) : device(d), post(d), screenSpace(d) {
+    using E = BindGroupLayoutEntry;
+    auto buffer = [](uint32_t b, uint32_t vis, uint64_t size) {
+      E e;
+      e.binding = b, e.visibility = vis, e.kind = E::Kind::Buffer, e.buffer.minBindingSize = size;
+      return e;
+    };
+    auto texture = [](uint32_t b) {
+      E e;
+      e.binding = b, e.visibility = ShaderStage::Fragment, e.kind = E::Kind::Texture;
+      return e;
+    };
+    E samp;
+    samp.binding = 5, samp.visibility = ShaderStage::Fragment, samp.kind = E::Kind::Sampler;
+    materialLayout = d.createBindGroupLayout(
+        {"pbr material",
+         {buffer(0, ShaderStage::Vertex | ShaderStage::Fragment, sizeof(shaders::FrameUniforms)),
+          buffer(1, ShaderStage::Fragment, sizeof(shaders::MaterialUniforms)), texture(2), texture(3), texture(4), samp}});
+    objectLayout = d.createBindGroupLayout({"pbr object", {buffer(0, ShaderStage::Vertex, sizeof(shaders::ObjectUniforms))}});
+    pbrLayout = d.createPipelineLayout({"pbr", {materialLayout, objectLayout}});
+    pbrModule = d.createShaderModule(shaders::pbrShaderModule());
+  }
+
+  std::shared_ptr<RenderPipeline> pbrPipeline(TextureFormat color, uint32_t samples) {
+    auto key = std::make_tuple(color, samples);
+    auto it = pbrPipelines.find(key);
+    if (it != pbrPipelines.end()) return it->second;
+    RenderPipelineDescriptor pd;
+    pd.label = fmt::format("pbr forward {} x{}", toString(color), samples);
+    pd.layout = pbrLayout;
+    pd.vertex.module = pbrModule;
+    pd.vertex.entryPoint = "vs_main";
+    VertexBufferLayout vbl;
+    vbl.arrayStride = kVertexFloats * 4;
+    vbl.attributes = {{VertexFormat::Float32x3, 0, 0}, {VertexFormat::Float32x3, 12, 1},
+                      {VertexFormat::Float32x2, 24, 2}, {VertexFormat::Float32x4, 32, 3}};
+    pd.vertex.buffers = {vbl};
+    pd.primitive.cullMode = CullMode::Back;
+    pd.depthStencil = DepthStencilState{TextureFormat::Depth32Float, true, CompareFunction::Less};
+    pd.multisample.count = samples;
+    pd.fragment = FragmentState{pbrModule, "fs_main", {{color}}};
+    return pbrPipelines[key] = device.createRenderPipeline(pd);
+  }
+};
+
+FrameRenderer::FrameRenderer(Device& device) : impl_(std::make_unique<Impl>(device)) {}
+FrameRenderer::~FrameRenderer() = default;
+const std::shared_ptr<BindGroupLayout>& FrameRenderer::materialLayout() const { return impl_->materialLayout; }
+const std::shared_ptr<BindGroupLayout>& FrameRenderer::objectLayout() const { return impl_->objectLayout; }
+
+void FrameRenderer::build(FrameGraph& g, const GpuScene& scene, const FrameSettings& s, const AovRequest& aovs,
+                          FrameOutput& out) {
+  Impl& m = *impl_;
+  const Effects& fx = s.effects;
+  const uint32_t w = s.width, h = s.height;
+  // The G-buffer exists only when a screen-space effect or a G-buffer AOV asks for it.
+  const bool screenSpace = fx.ssao || fx.ssr || aovs.normal || aovs.albedo;
+  const bool post = fx.post();
+  // The lit image goes straight to the output when nothing follows it.
+  const bool litIsOutput = !post && !fx.ssr;
+  const TextureFormat hdr = TextureFormat::RGBA16Float;
+
+  ResourceId output = g.createTexture("output", {w, h, s.outputFormat});
+  g.markOutput(output);
+  out.colorId = output;
+  ResourceId lit = litIsOutput ? output : g.createTexture("lit", {w, h, hdr});
+
+  if (!screenSpace) {
+    // Forward: PBR straight into the lit target (multisampled + resolve when MSAA is on).
+    ResourceId msColor = s.msaa > 1 ? g.createTexture("lit msaa", {w, h, litIsOutput ? s.outputFormat : hdr, s.msaa}) : 0;
+    ResourceId depth = g.createTexture("depth", {w, h, TextureFormat::Depth32Float, s.msaa});
+    TextureFormat litFormat = litIsOutput ? s.outputFormat : hdr;
+    g.addPass(
+        "forward pbr",
+        [&](PassBuilder& b) {
+          b.write(lit);
+          b.write(depth);
+          if (s.msaa > 1) b.write(msColor);
+        },
+        [&m, &scene, lit, depth, msColor, samples = s.msaa, litFormat](const PassResources& r) {
+          auto pipeline = m.pbrPipeline(litFormat, samples);
+          auto enc = r.device().createCommandEncoder({"forward pbr"});
+          RenderPassDescriptor rp{"forward pbr", {}, {}};
+          RenderPassColorAttachment ca;
+          ca.view = samples > 1 ? r.view(msColor) : r.view(lit);
+          if (samples > 1) ca.resolveTarget = r.view(lit);
+          ca.loadOp = LoadOp::Clear, ca.storeOp = samples > 1 ? StoreOp::Discard : StoreOp::Store;
+          ca.clearValue = Color{0, 0, 0, 1};
+          rp.colorAttachments.push_back(ca);
+          RenderPassDepthStencilAttachment da;
+          da.view = r.view(depth);
+          da.depthClearValue = 1.0f, da.depthLoadOp = LoadOp::Clear, da.depthStoreOp = StoreOp::Store;
+          rp.depthStencilAttachment = da;
+          auto pass = enc->beginRenderPass(rp);
+          pass->setPipeline(pipeline);
+          for (auto& d : scene.draws) {
+            pass->insertDebugMarker(d.label);
+            pass->setBindGroup(0, d.material);
+            pass->setBindGroup(1, d.object);
+            pass->setVertexBuffer(0, d.vertexBuffer);
+            pass->setIndexBuffer(d.indexBuffer, IndexFormat::Uint32);
+            pass->drawIndexed(d.indexCount);
+          }
+          pass->end();
+          r.device().queue().submit({enc->finish()});
+        });
+    if (aovs.depth && s.msaa == 1) {
+      g.markOutput(depth); // the depth AOV reads the forward depth buffer after the graph runs
+      out.depthId = depth;
+    }
+  } else {
+    m.screenSpace.addDeferred(g, scene, s, aovs, lit, out);
+  }
+  m.post.addChain(g, s, litIsOutput ? ResourceId(~0u) : lit, output);
+  g.compile();
+  out.explain = g.explain();
+}
+
+FrameOutput FrameRenderer::render(const GpuScene& scene, const FrameSettings& s, const AovRequest& aovs) {
+  FrameGraph g;
+  FrameOutput out;
+  build(g, scene, s, aovs, out);
+  g.execute(impl_->device);
+  for (auto& p : g.compiledPasses())
+    if (!p.culled) out.passesRun.push_back(p.name);
+  out.passTimesMs = g.passTimesMs();
+  out.peakTransientBytes = g.peakTransientBytes();
+  auto get = [&](ResourceId id) { return id == FrameOutput::kNone ? nullptr : g.texture(id); };
+  out.color = get(out.colorId);
+  out.depth = get(out.depthId);
+  out.normal = get(out.normalId);
+  out.albedo = get(out.albedoId);
+  out.ao = get(out.aoId);
+  return out;
+}
+
+} // namespace tessera

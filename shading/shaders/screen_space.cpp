@@ -1,0 +1,199 @@
+// C++ ports of shading/wgsl/ssao.wgsl and ssr.wgsl (same function names).
+#include "shading/shaders/screen_space.hpp"
+
+#include "shading/shaders/fullscreen_vs.hpp"
+#include "shading/texture_builtins.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tessera::shaders {
+
+using namespace wgsl;
+
+namespace {
+
+vec3f view_position(const mat4x4f& invProj, float u, float v, float depth) {
+  vec4f p = invProj * vec4f(u * 2.0f - 1.0f, 1.0f - v * 2.0f, depth, 1.0f);
+  return vec3f(p.x, p.y, p.z) / p.w;
+}
+
+vec3f hash_rotation(uint32_t x, uint32_t y) {
+  uint32_t h = x * 1973u + y * 9277u + 89173u;
+  h = (h ^ (h >> 13u)) * 1274126177u;
+  h = h ^ (h >> 16u);
+  float angle = float(h & 65535u) / 65536.0f * 6.28318530718f;
+  return {std::cos(angle), std::sin(angle), 0.0f};
+}
+
+float load_depth(const TextureView& t, int x, int y, float w, float h) {
+  return loadTexel(t, std::clamp(x, 0, int(w) - 1), std::clamp(y, 0, int(h) - 1), 0, 0).x;
+}
+
+template <class Body>
+struct PerPixel {
+  template <int N>
+  static void run(FragmentInvocation<N>& f) {
+    for (int i = 0; i < N; ++i) {
+      vec4f c = Body::shade(*f.bindings, int(f.position[0][i]), int(f.position[1][i]), f.inputs[0][0][i], f.inputs[0][1][i]);
+      f.color[0][0][i] = c.x, f.color[0][1][i] = c.y, f.color[0][2][i] = c.z, f.color[0][3][i] = c.w;
+    }
+  }
+};
+
+struct FsSsao {
+  static vec4f shade(const BindingTable& b, int px, int py, float u, float v) {
+    const auto& p = b.uniform<SsaoUniforms>(0, 2);
+    const TextureView& depthTex = b.texture(0, 0);
+    float depth = loadTexel(depthTex, px, py, 0, 0).x;
+    if (depth >= 1.0f) return vec4f(1.0f);
+    vec3f P = view_position(p.inverseProjection, u, v, depth);
+    vec3f N = normalize(loadTexel(b.texture(0, 1), px, py, 0, 0).xyz());
+    vec3f r = hash_rotation(uint32_t(px), uint32_t(py));
+    vec3f T = normalize(r - N * dot(r, N) + vec3f(1e-6f, 0.0f, 0.0f));
+    vec3f B = cross(N, T);
+    float occlusion = 0.0f;
+    uint32_t count = std::min(p.sampleCount, kMaxSsaoSamples);
+    for (uint32_t i = 0; i < count; ++i) {
+      vec3f k = p.kernel[i].xyz();
+      vec3f s = P + (T * k.x + B * k.y + N * k.z) * p.radius;
+      vec4f c = p.projection * vec4f(s, 1.0f);
+      if (c.w <= 0.0f) continue;
+      float su = c.x / c.w * 0.5f + 0.5f, sv = 0.5f - c.y / c.w * 0.5f;
+      if (su < 0.0f || sv < 0.0f || su >= 1.0f || sv >= 1.0f) continue;
+      float sd = load_depth(depthTex, int(su * p.width), int(sv * p.height), p.width, p.height);
+      if (sd >= 1.0f) continue;
+      float sceneZ = view_position(p.inverseProjection, su, sv, sd).z;
+      float rangeCheck = smoothstep(0.0f, 1.0f, p.radius / std::fmax(std::fabs(P.z - sceneZ), 1e-6f));
+      occlusion += (sceneZ >= s.z + p.bias ? 1.0f : 0.0f) * rangeCheck;
+    }
+    float ao = 1.0f - occlusion / float(std::max(count, 1u));
+    return {ao, ao, ao, 1.0f};
+  }
+};
+
+struct FsSsaoBlur {
+  static vec4f shade(const BindingTable& b, int px, int py, float u, float v) {
+    const auto& p = b.uniform<SsaoUniforms>(0, 2);
+    const TextureView& depthTex = b.texture(0, 0);
+    const TextureView& aoTex = b.texture(0, 3);
+    float depth = loadTexel(depthTex, px, py, 0, 0).x;
+    if (depth >= 1.0f) return vec4f(1.0f);
+    float zc = view_position(p.inverseProjection, u, v, depth).z;
+    int r = int(p.blurRadius);
+    float sum = 0.0f, weight = 0.0f;
+    for (int y = -r; y < r; ++y)
+      for (int x = -r; x < r; ++x) {
+        int qx = std::clamp(px + x, 0, int(p.width) - 1), qy = std::clamp(py + y, 0, int(p.height) - 1);
+        float dq = loadTexel(depthTex, qx, qy, 0, 0).x;
+        float zq = view_position(p.inverseProjection, (float(qx) + 0.5f) / p.width, (float(qy) + 0.5f) / p.height, dq).z;
+        float w = (dq < 1.0f && std::fabs(zq - zc) <= 0.1f * std::fabs(zc)) ? 1.0f : 0.0f;
+        sum += loadTexel(aoTex, qx, qy, 0, 0).x * w;
+        weight += w;
+      }
+    float ao = weight > 0.0f ? sum / weight : loadTexel(aoTex, px, py, 0, 0).x;
+    return {ao, ao, ao, 1.0f};
+  }
+};
+
+float edge_fade(float u, float v) {
+  float d = std::fmin(std::fmin(u, 1.0f - u), std::fmin(v, 1.0f - v));
+  return smoothstep(0.0f, 0.1f, d);
+}
+
+struct FsSsr {
+  static vec4f shade(const BindingTable& b, int px, int py, float u, float v) {
+    const auto& p = b.uniform<SsrUniforms>(0, 4);
+    const TextureView& litTex = b.texture(0, 0);
+    const TextureView& depthTex = b.texture(0, 1);
+    vec4f lit = loadTexel(litTex, px, py, 0, 0);
+    float depth = loadTexel(depthTex, px, py, 0, 0).x;
+    if (depth >= 1.0f) return lit;
+    vec4f m = loadTexel(b.texture(0, 3), px, py, 0, 0);
+    float roughness = m.y;
+    float reflectance = mix(0.04f, 1.0f, m.z);
+    float gloss = 1.0f - roughness;
+    if (gloss <= 0.0f) return lit;
+    vec3f P = view_position(p.inverseProjection, u, v, depth);
+    vec3f N = normalize(loadTexel(b.texture(0, 2), px, py, 0, 0).xyz());
+    vec3f V = normalize(P);
+    vec3f R = reflect(V, N);
+    float stepLen = p.maxDistance / float(std::max(p.steps, 1u));
+    for (uint32_t i = 1; i <= p.steps; ++i) {
+      vec3f s = P + R * (stepLen * float(i));
+      vec4f c = p.projection * vec4f(s, 1.0f);
+      if (c.w <= 0.0f) break;
+      float su = c.x / c.w * 0.5f + 0.5f, sv = 0.5f - c.y / c.w * 0.5f;
+      if (su < 0.0f || sv < 0.0f || su >= 1.0f || sv >= 1.0f) break;
+      int qx = int(su * p.width), qy = int(sv * p.height);
+      float sd = loadTexel(depthTex, qx, qy, 0, 0).x;
+      if (sd >= 1.0f) continue;
+      float sceneZ = view_position(p.inverseProjection, su, sv, sd).z;
+      float behind = sceneZ - s.z;
+      if (behind > 0.0f && behind < p.thickness) {
+        float t = float(i) / float(p.steps);
+        float fade = gloss * (1.0f - t) * edge_fade(su, sv) * reflectance;
+        vec3f hit = loadTexel(litTex, qx, qy, 0, 0).xyz();
+        return {lit.x + hit.x * fade, lit.y + hit.y * fade, lit.z + hit.z * fade, lit.w};
+      }
+    }
+    return lit;
+  }
+};
+
+BindingReflection tex(uint32_t b, bool depth = false) {
+  return {0, b, depth ? BindingReflection::Kind::DepthTexture : BindingReflection::Kind::Texture, TextureViewDimension::D2,
+          TextureSampleType::Float, 0};
+}
+BindingReflection ubo(uint32_t b, uint64_t size) {
+  return {0, b, BindingReflection::Kind::UniformBuffer, TextureViewDimension::D2, TextureSampleType::Float, size};
+}
+
+EntryPoint screenEntry(EntryPoint e, std::vector<BindingReflection> bindings) {
+  e.bindings = std::move(bindings);
+  e.inputs = {{0, ShaderBaseType::F32, 2}};
+  e.outputs = {{0, ShaderBaseType::F32, 4}};
+  return e;
+}
+
+} // namespace
+
+std::vector<vec4f> ssaoKernel(uint32_t count) {
+  // Low-discrepancy (golden-angle spiral on the hemisphere, radical-inverse radii) instead of
+  // rand(), so the kernel is the same on every platform and in the WGSL replay.
+  std::vector<vec4f> k(kMaxSsaoSamples, vec4f(0.0f));
+  count = std::min(count, kMaxSsaoSamples);
+  for (uint32_t i = 0; i < count; ++i) {
+    float t = (float(i) + 0.5f) / float(count);
+    float z = 1.0f - t;                               // cos(theta), hemisphere z >= 0
+    float rxy = std::sqrt(std::fmax(0.0f, 1.0f - z * z));
+    float phi = float(i) * 2.39996323f;               // golden angle
+    uint32_t bits = i;                                // base-2 radical inverse
+    bits = (bits << 16u) | (bits >> 16u);
+    bits = ((bits & 0x55555555u) << 1u) | ((bits & 0xAAAAAAAAu) >> 1u);
+    bits = ((bits & 0x33333333u) << 2u) | ((bits & 0xCCCCCCCCu) >> 2u);
+    bits = ((bits & 0x0F0F0F0Fu) << 4u) | ((bits & 0xF0F0F0F0u) >> 4u);
+    bits = ((bits & 0x00FF00FFu) << 8u) | ((bits & 0xFF00FF00u) >> 8u);
+    float radial = (float(bits) + 0.5f) * 2.3283064365386963e-10f;
+    float scale = 0.1f + 0.9f * radial * radial;       // more samples near the origin
+    k[i] = {rxy * std::cos(phi) * scale, rxy * std::sin(phi) * scale, z * scale, 0.0f};
+  }
+  return k;
+}
+
+ShaderModuleDescriptor ssaoShaderModule() {
+  uint64_t u = sizeof(SsaoUniforms);
+  return {"ssao",
+          "ssao.wgsl",
+          {fullscreenVertexEntry(), screenEntry(fragmentEntry<PerPixel<FsSsao>>("fs_ssao"), {tex(0, true), tex(1), ubo(2, u)}),
+           screenEntry(fragmentEntry<PerPixel<FsSsaoBlur>>("fs_ssao_blur"), {tex(0, true), ubo(2, u), tex(3)})}};
+}
+
+ShaderModuleDescriptor ssrShaderModule() {
+  return {"ssr",
+          "ssr.wgsl",
+          {fullscreenVertexEntry(), screenEntry(fragmentEntry<PerPixel<FsSsr>>("fs_ssr"),
+                                                {tex(0), tex(1, true), tex(2), tex(3), ubo(4, sizeof(SsrUniforms))})}};
+}
+
+} // namespace tessera::shaders
