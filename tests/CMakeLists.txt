@@ -1,1 +1,24 @@
+find_package(Catch2 2.13 CONFIG REQUIRED)
+include(Catch)
 
+add_library(tessera_test_support STATIC support/catch_main.cpp support/test_shaders.cpp support/render_helpers.cpp)
+target_include_directories(tessera_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tessera_test_support PUBLIC tessera_scenes Catch2::Catch2)
+
+# One executable per module folder, mirroring the source layout.
+function(tessera_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE tessera_test_support)
+  catch_discover_tests(${name} PROPERTIES ENVIRONMENT "TESSERA_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+tessera_test(test_core core/format_test.cpp core/half_test.cpp core/validation_test.cpp core/copy_test.cpp
+  core/error_scope_test.cpp)
+tessera_test(test_raster raster/coordinates_test.cpp raster/fill_rule_test.cpp raster/interpolation_test.cpp
+  raster/output_merge_test.cpp raster/topology_test.cpp raster/msaa_test.cpp raster/determinism_test.cpp
+  raster/vertex_fetch_test.cpp)
+
+# Install + find_package(tessera CONFIG) from a downstream project.
+add_test(NAME install.downstream_find_package
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install.downstream_find_package PROPERTIES TIMEOUT 600)

@@ -1,0 +1,111 @@
+#include "support/test_shaders.hpp"
+
+#include "shading/shaders/fullscreen_vs.hpp"
+#include "shading/texture_builtins.hpp"
+
+namespace tessera::test {
+
+namespace {
+
+void vs_color(VertexInvocation& v) {
+  v.position = v.attributes[0];
+  v.outputs[0] = v.attributes[1];
+}
+void vs_color_instanced(VertexInvocation& v) {
+  for (int c = 0; c < 4; ++c) v.position[c] = v.attributes[0][c] + v.attributes[2][c];
+  v.outputs[0] = v.attributes[1];
+}
+
+struct FsColor {
+  template <int N>
+  static void run(FragmentInvocation<N>& f) {
+    for (int c = 0; c < 4; ++c) f.color[0][c] = f.inputs[0][c];
+  }
+};
+struct FsDiscard {
+  template <int N>
+  static void run(FragmentInvocation<N>& f) {
+    for (int c = 0; c < 4; ++c) f.color[0][c] = f.inputs[0][c];
+    for (int i = 0; i < N; ++i)
+      if (f.inputs[0][3][i] < 0.5f) f.discardMask |= 1u << i;
+  }
+};
+struct FsDepth {
+  template <int N>
+  static void run(FragmentInvocation<N>& f) {
+    for (int c = 0; c < 4; ++c) f.color[0][c] = f.inputs[0][c];
+    f.fragDepth = f.inputs[0][3];
+  }
+};
+struct FsFront {
+  template <int N>
+  static void run(FragmentInvocation<N>& f) {
+    f.color[0][0] = F32<N>(f.frontFacing ? 1.0f : 0.0f);
+    f.color[0][1] = F32<N>(0.0f);
+    f.color[0][2] = F32<N>(f.frontFacing ? 0.0f : 1.0f);
+    f.color[0][3] = F32<N>(1.0f);
+  }
+};
+struct FsOnes {
+  template <int N>
+  static void run(FragmentInvocation<N>& f) {
+    for (int c = 0; c < 4; ++c) f.color[0][c] = F32<N>(1.0f);
+  }
+};
+struct FsSampleTexture {
+  template <int N>
+  static void run(FragmentInvocation<N>& f) {
+    wgsl::Vec2<F32<N>> uv(f.inputs[0][0], f.inputs[0][1]);
+    auto c = wgsl::textureSample(f.bindings->texture(0, 0), f.bindings->sampler(0, 1), uv);
+    f.color[0][0] = c.x, f.color[0][1] = c.y, f.color[0][2] = c.z, f.color[0][3] = c.w;
+  }
+};
+
+EntryPoint colorFs(EntryPoint e, InterpolationType interp = InterpolationType::Perspective) {
+  e.inputs = {{0, ShaderBaseType::F32, 4, interp}};
+  e.outputs = {{0, ShaderBaseType::F32, 4}};
+  return e;
+}
+
+} // namespace
+
+ShaderModuleDescriptor testShaderModule() {
+  using K = BindingReflection::Kind;
+  EntryPoint vs{"vs_color", ShaderStageKind::Vertex};
+  vs.vertex = &vs_color;
+  vs.inputs = {{0, ShaderBaseType::F32, 4}, {1, ShaderBaseType::F32, 4}};
+  vs.outputs = {{0, ShaderBaseType::F32, 4}};
+  EntryPoint vsFlat = vs;
+  vsFlat.name = "vs_color_flat";
+  vsFlat.outputs = {{0, ShaderBaseType::F32, 4, InterpolationType::Flat}};
+  EntryPoint vsLinear = vs;
+  vsLinear.name = "vs_color_linear";
+  vsLinear.outputs = {{0, ShaderBaseType::F32, 4, InterpolationType::Linear}};
+  EntryPoint vsi{"vs_color_instanced", ShaderStageKind::Vertex};
+  vsi.vertex = &vs_color_instanced;
+  vsi.inputs = {{0, ShaderBaseType::F32, 4}, {1, ShaderBaseType::F32, 4}, {2, ShaderBaseType::F32, 4}};
+  vsi.outputs = {{0, ShaderBaseType::F32, 4}};
+  EntryPoint ones = fragmentEntry<FsOnes>("fs_ones");
+  ones.outputs = {{0, ShaderBaseType::F32, 4}};
+  EntryPoint tex = colorFs(fragmentEntry<FsSampleTexture>("fs_sample_texture"));
+  tex.bindings = {{0, 0, K::Texture, TextureViewDimension::D2, TextureSampleType::Float, 0}, {0, 1, K::Sampler, {}, {}, 0}};
+  tex.textureSamplerPairs = {{0, 0, 0, 1}};
+  EntryPoint depthTex = colorFs(fragmentEntry<FsSampleTexture>("fs_sample_depth"));
+  depthTex.bindings = {{0, 0, K::DepthTexture, TextureViewDimension::D2, TextureSampleType::Depth, 0},
+                       {0, 1, K::Sampler, {}, {}, 0}};
+  depthTex.textureSamplerPairs = {{0, 0, 0, 1}};
+  EntryPoint fsDepth = colorFs(fragmentEntry<FsDepth>("fs_depth"));
+  fsDepth.writesFragDepth = true;
+  EntryPoint fsDiscard = colorFs(fragmentEntry<FsDiscard>("fs_discard"));
+  fsDiscard.usesDiscard = true;
+  EntryPoint front = fragmentEntry<FsFront>("fs_front");
+  front.outputs = {{0, ShaderBaseType::F32, 4}};
+  return {"test shaders",
+          "test_shaders.wgsl",
+          {vs, vsFlat, vsLinear, vsi, shaders::fullscreenVertexEntry(), colorFs(fragmentEntry<FsColor>("fs_color")),
+           colorFs(fragmentEntry<FsColor>("fs_color_flat"), InterpolationType::Flat),
+           colorFs(fragmentEntry<FsColor>("fs_color_linear"), InterpolationType::Linear), fsDiscard, fsDepth, front,
+           ones, tex, depthTex}};
+}
+
+} // namespace tessera::test
