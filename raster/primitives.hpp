@@ -19,6 +19,9 @@ struct DrawData {
   uint32_t stride = 4;
   std::vector<float> vertices;
   InterpolationType interpolation[kMaxInterStageLocations]{};
+  // Triangles wholly inside the x/y frustum with -w <= z < 0: visible under WebGL's [-1, 1] clip depth,
+  // clipped by WebGPU's [0, 1]; counted for the "WebGL projection" diagnostic.
+  uint32_t webglDepthTriangles = 0;
   const float* vertex(uint32_t i) const { return vertices.data() + size_t(i) * stride; }
   uint32_t addVertex(const float* v) {
     vertices.insert(vertices.end(), v, v + stride);

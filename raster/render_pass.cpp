@@ -7,6 +7,7 @@
 #include "raster/stages.hpp"
 
 #include <algorithm>
+#include <fmt/format.h>
 #include <chrono>
 #include <cstring>
 #include <tbb/global_control.h>
@@ -319,7 +320,6 @@ Attachment attachmentOf(const TextureView& v) {
 } // namespace
 
 void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& pass) {
-  (void)device;
   PassContext pc;
   pc.pass = &pass;
   pc.samples = pass.sampleCount;
@@ -384,6 +384,14 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
       stats_.draws++;
     }
   });
+  for (const DrawData& d : pc.draws)
+    if (d.webglDepthTriangles && !d.pipeline->descriptor().primitive.unclippedDepth)
+      device.errors().warnOnce(
+          "near-plane-minus-one", d.pipeline->label(),
+          fmt::format("draw with pipeline {} has {} triangles wholly at -w <= z < 0, which WebGPU clips (clip-space Z is "
+                      "[0, 1], not WebGL's [-1, 1]); if the projection came from a WebGL library, build it with a "
+                      "[0, 1]-depth helper such as glm::perspectiveRH_ZO (tessera::perspectiveZO)",
+                      describe(d.pipeline->label()), d.webglDepthTriangles));
   stats_.vertexMs += vertexMs;
   stats_.setupMs += setupMs;
   stats_.triangles += pc.tris.size();

@@ -181,6 +181,14 @@ uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive&
     std::vector<uint32_t> poly{prim.v[0], prim.v[1], prim.v[2]};
     if (!(inside(poly[0]) && inside(poly[1]) && inside(poly[2]))) {
       ++clippedCount;
+      // A whole triangle inside the x/y frustum at -w <= z < 0 is what a WebGL projection
+      // produces; a correct [0,1] projection only puts geometry closer than the near plane there.
+      bool webgl = true;
+      for (uint32_t s : poly) {
+        const float* p = d.vertex(s);
+        webgl = webgl && p[3] > 0 && p[2] < 0 && p[2] >= -p[3] && std::fabs(p[0]) <= p[3] && std::fabs(p[1]) <= p[3];
+      }
+      d.webglDepthTriangles += webgl;
       for (auto& pl : planes) clipPolygon(d, poly, pl);
       if (unclipped) clipPolygon(d, poly, Plane{0, 0, 0, 1}); // keep w >= 0 exactly
       // Drop vertices whose w is still too small to divide by (only possible at w ~ 0).

@@ -20,10 +20,12 @@ template <int N>
 F32<N> heaviside(const F32<N>& x) { return F32<N>::map(x, [](float v) { return v > 0.0f ? 1.0f : 0.0f; }); }
 
 // glTF Appendix B: D = alpha^2 * H(N.H) / (pi * ((N.H)^2 (alpha^2 - 1) + 1)^2)
+// The denominator's (N.H)^2 (a2 - 1) + 1 is evaluated as (1 - N.H)(1 + N.H) + (N.H)^2 a2, the
+// same value without the cancellation that costs float ~6% at the peak when alpha is 1e-3.
 template <class T>
 T distributionGGX(T NdotH, T alpha) {
   T a2 = alpha * alpha;
-  T f = NdotH * NdotH * (a2 - T(1.0f)) + T(1.0f);
+  T f = (T(1.0f) - NdotH) * (T(1.0f) + NdotH) + NdotH * NdotH * a2;
   return a2 * heaviside(NdotH) / (T(kPi) * f * f);
 }
 

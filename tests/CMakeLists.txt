@@ -22,3 +22,5 @@ tessera_test(test_raster raster/coordinates_test.cpp raster/fill_rule_test.cpp r
 add_test(NAME install.downstream_find_package
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install.downstream_find_package PROPERTIES TIMEOUT 600)
+tessera_test(test_shading shading/brdf_test.cpp shading/sampling_test.cpp shading/pbr_test.cpp
+  shading/diagnostics_test.cpp)

@@ -71,7 +71,8 @@ fn heaviside(x: f32) -> f32 { return select(0.0, 1.0, x > 0.0); }
 
 fn distributionGGX(NdotH: f32, alpha: f32) -> f32 {
   let a2 = alpha * alpha;
-  let f = NdotH * NdotH * (a2 - 1.0) + 1.0;
+  // (N.H)^2 (a2 - 1) + 1 without cancellation at the peak (see shading/brdf.hpp).
+  let f = (1.0 - NdotH) * (1.0 + NdotH) + NdotH * NdotH * a2;
   return a2 * heaviside(NdotH) / (PI * f * f);
 }
 

@@ -1,0 +1,210 @@
+// Texture sampling rules: address modes, bilinear weights, implicit LOD and mip selection,
+// comparison sampling, cube faces, 1x1 and non-power-of-two textures, sRGB decode on sample.
+#include "core/device.hpp"
+#include "raster/rasterizer.hpp"
+#include "shading/mipmaps.hpp"
+#include "shading/texture_builtins.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstring>
+
+using namespace tessera;
+using namespace tessera::wgsl;
+
+namespace {
+struct Fixture {
+  std::unique_ptr<Device> device = createDevice();
+  // An r32float ramp: texel (x, y) of level l holds x + 1000 l (exact in float).
+  std::shared_ptr<TextureView> ramp(uint32_t width, uint32_t height = 1, TextureFormat f = TextureFormat::R32Float,
+                                    uint32_t mips = 1) {
+    TextureDescriptor d;
+    d.size = {width, height, 1};
+    d.format = f;
+    d.mipLevelCount = mips;
+    d.usage = TextureUsage::TextureBinding | TextureUsage::CopyDst;
+    auto t = device->createTexture(d);
+    for (uint32_t l = 0; l < mips; ++l) {
+      uint32_t w = std::max(1u, width >> l), h = std::max(1u, height >> l);
+      std::vector<float> v(size_t(w) * h);
+      for (uint32_t y = 0; y < h; ++y)
+        for (uint32_t x = 0; x < w; ++x) v[size_t(y) * w + x] = float(x + 1000 * l);
+      device->queue().writeTexture({t, l}, v.data(), v.size() * 4, {0, w * 4, h}, {w, h, 1});
+    }
+    return t->createView();
+  }
+  std::shared_ptr<Sampler> sampler(AddressMode mode, FilterMode filter, MipmapFilterMode mip = MipmapFilterMode::Nearest) {
+    SamplerDescriptor d;
+    d.addressModeU = d.addressModeV = mode;
+    d.magFilter = d.minFilter = filter;
+    d.mipmapFilter = mip;
+    return device->createSampler(d);
+  }
+};
+} // namespace
+
+TEST_CASE("address modes at u = -0.25, 0.5 and 1.25", "[shading][sampling]") {
+  Fixture fx;
+  auto tex = fx.ramp(4); // texels 0 1 2 3
+  // Nearest: texel = floor(u * 4) then wrapped. u = -0.25 -> -1; u = 1.25 -> 5.
+  struct Case {
+    AddressMode mode;
+    float expected[3];
+  } cases[] = {{AddressMode::ClampToEdge, {0, 2, 3}}, {AddressMode::Repeat, {3, 2, 1}}, {AddressMode::MirrorRepeat, {0, 2, 2}}};
+  for (auto& c : cases) {
+    auto s = fx.sampler(c.mode, FilterMode::Nearest);
+    float us[3] = {-0.25f, 0.5f, 1.25f};
+    for (int i = 0; i < 3; ++i) {
+      INFO("mode " << int(c.mode) << " u " << us[i]);
+      REQUIRE(sampleLevel(*tex, *s, {us[i], 0.5f, 0}, 0).x == c.expected[i]);
+    }
+  }
+}
+
+TEST_CASE("bilinear weights are linear between texel centres and exact at them", "[shading][sampling]") {
+  Fixture fx;
+  auto tex = fx.ramp(8);
+  auto s = fx.sampler(AddressMode::ClampToEdge, FilterMode::Linear);
+  // Texel i's centre is at u = (i + 0.5) / 8; between centres the value is linear in u.
+  for (int i = 0; i < 7; ++i)
+    for (float t : {0.0f, 0.25f, 0.5f, 0.999f}) {
+      float u = (i + 0.5f + t) / 8.0f;
+      REQUIRE(sampleLevel(*tex, *s, {u, 0.5f, 0}, 0).x == Approx(i + t).margin(1e-5));
+    }
+  // At the texture boundary clamp-to-edge holds the edge texel.
+  REQUIRE(sampleLevel(*tex, *s, {0.0f, 0.5f, 0}, 0).x == 0.0f);
+  REQUIRE(sampleLevel(*tex, *s, {1.0f, 0.5f, 0}, 0).x == 7.0f);
+}
+
+TEST_CASE("implicit LOD is log2 of the larger scaled derivative; mip filters select and blend", "[shading][sampling][lod]") {
+  Fixture fx;
+  auto tex = fx.ramp(64, 64, TextureFormat::R32Float, 7); // level l adds 1000 * l
+  // A derivative of k texels per pixel (du = k / 64) gives LOD log2(k).
+  for (float k : {1.0f, 2.0f, 4.0f, 8.0f, 3.0f})
+    REQUIRE(computeLod(*tex, {k / 64.0f, 0, 0, k / 128.0f}) == Approx(std::log2(k)).margin(1e-6));
+  SamplerDescriptor d;
+  d.magFilter = d.minFilter = FilterMode::Nearest;
+  d.mipmapFilter = MipmapFilterMode::Nearest;
+  auto nearest = fx.device->createSampler(d);
+  // Nearest mip: level = ceil(lod + 0.5) - 1 -> lod 1.4 picks 1, lod 1.6 picks 2.
+  auto levelOf = [&](float v) { return int(v / 1000.0f); };
+  REQUIRE(levelOf(sampleGradScalar(*tex, *nearest, {0.5f, 0.5f, 0}, {std::exp2(1.4f) / 64, 0, 0, 0}, 0).x) == 1);
+  REQUIRE(levelOf(sampleGradScalar(*tex, *nearest, {0.5f, 0.5f, 0}, {std::exp2(1.6f) / 64, 0, 0, 0}, 0).x) == 2);
+  // Bias and lodMaxClamp.
+  REQUIRE(levelOf(sampleGradScalar(*tex, *nearest, {0.5f, 0.5f, 0}, {std::exp2(1.0f) / 64, 0, 0, 0}, 2.0f).x) == 3);
+  d.lodMaxClamp = 1.0f;
+  auto clamped = fx.device->createSampler(d);
+  REQUIRE(levelOf(sampleGradScalar(*tex, *clamped, {0.5f, 0.5f, 0}, {16.0f / 64, 0, 0, 0}, 0).x) == 1);
+  // Linear mip filter blends the two levels by the LOD's fraction.
+  d.lodMaxClamp = 32.0f;
+  d.mipmapFilter = MipmapFilterMode::Linear;
+  auto trilinear = fx.device->createSampler(d);
+  float u = 0.5f; // texel 32 on level 0 -> 32 + 0; level 1: texel 16 -> 16 + 1000
+  float v0 = sampleLevel(*tex, *nearest, {u, 0.5f, 0}, 0.0f).x, v1 = sampleLevel(*tex, *nearest, {u, 0.5f, 0}, 1.0f).x;
+  REQUIRE(sampleLevel(*tex, *trilinear, {u, 0.5f, 0}, 0.25f).x == Approx(v0 * 0.75 + v1 * 0.25).margin(1e-3));
+}
+
+TEST_CASE("zero and infinite derivatives give finite, clamped LODs", "[shading][sampling][robust]") {
+  Fixture fx;
+  auto tex = fx.ramp(16, 16, TextureFormat::R32Float, 5);
+  auto s = fx.sampler(AddressMode::Repeat, FilterMode::Linear, MipmapFilterMode::Linear);
+  float inf = INFINITY, nan = NAN;
+  for (Footprint fp : {Footprint{0, 0, 0, 0}, Footprint{inf, 0, 0, inf}, Footprint{nan, nan, nan, nan}}) {
+    float v = sampleGradScalar(*tex, *s, {0.3f, 0.3f, 0}, fp, 0).x;
+    REQUIRE(std::isfinite(v));
+  }
+  // NaN / Inf / huge coordinates stay finite too.
+  for (float u : {nan, inf, -inf, 1e6f, -1e6f, 3.4e38f}) REQUIRE(std::isfinite(sampleLevel(*tex, *s, {u, u, 0}, 0).x));
+}
+
+TEST_CASE("anisotropic footprints take up to maxAnisotropy probes along the major axis", "[shading][sampling][aniso]") {
+  Fixture fx;
+  auto tex = fx.ramp(64, 64, TextureFormat::R32Float, 7);
+  SamplerDescriptor d;
+  d.magFilter = d.minFilter = FilterMode::Linear;
+  d.mipmapFilter = MipmapFilterMode::Linear;
+  d.maxAnisotropy = 8;
+  auto aniso = fx.device->createSampler(d);
+  d.maxAnisotropy = 1;
+  auto iso = fx.device->createSampler(d);
+  // Footprint 8 texels wide, 1 tall: isotropic LOD 3 (blurs to level 3); 8x anisotropic LOD 0.
+  Footprint fp{8.0f / 64, 0, 0, 1.0f / 64};
+  float a = sampleGradScalar(*tex, *aniso, {0.5f, 0.5f, 0}, fp, 0).x;
+  float i = sampleGradScalar(*tex, *iso, {0.5f, 0.5f, 0}, fp, 0).x;
+  REQUIRE(int(a / 1000) == 0);
+  REQUIRE(int(i / 1000) == 3);
+  // The probes average the ramp symmetrically around u: the mean equals the centre value.
+  REQUIRE(a == Approx(sampleLevel(*tex, *iso, {0.5f, 0.5f, 0}, 0).x).margin(1e-3));
+}
+
+TEST_CASE("comparison sampling compares the reference against each texel, then filters", "[shading][sampling][compare]") {
+  auto device = createDevice();
+  TextureDescriptor td;
+  td.size = {2, 1, 1};
+  td.format = TextureFormat::Depth32Float;
+  td.usage = TextureUsage::TextureBinding | TextureUsage::RenderAttachment;
+  auto t = device->createTexture(td);
+  float depths[2] = {0.25f, 0.75f};
+  std::memcpy(t->texel(0, 0, 0, 0), &depths[0], 4);
+  std::memcpy(t->texel(0, 0, 1, 0), &depths[1], 4);
+  auto view = t->createView();
+  SamplerDescriptor sd;
+  sd.compare = CompareFunction::Less;
+  auto nearest = device->createSampler(sd);
+  REQUIRE(sampleCompareLevel(*view, *nearest, {0.25f, 0.5f, 0}, 0.5f, 0) == 0.0f); // 0.5 < 0.25 false
+  REQUIRE(sampleCompareLevel(*view, *nearest, {0.75f, 0.5f, 0}, 0.5f, 0) == 1.0f); // 0.5 < 0.75 true
+  sd.magFilter = sd.minFilter = FilterMode::Linear;
+  auto linear = device->createSampler(sd);
+  REQUIRE(sampleCompareLevel(*view, *linear, {0.5f, 0.5f, 0}, 0.5f, 0) == Approx(0.5f)); // half the taps pass
+}
+
+TEST_CASE("cube face selection follows the major axis", "[shading][sampling][cube]") {
+  REQUIRE(cubeCoord(1, 0.2f, -0.1f).layer == 0);
+  REQUIRE(cubeCoord(-1, 0.2f, -0.1f).layer == 1);
+  REQUIRE(cubeCoord(0.1f, 1, 0.3f).layer == 2);
+  REQUIRE(cubeCoord(0.1f, -1, 0.3f).layer == 3);
+  REQUIRE(cubeCoord(0.1f, 0.2f, 1).layer == 4);
+  REQUIRE(cubeCoord(0.1f, 0.2f, -1).layer == 5);
+  // +X face: sc = -z, tc = -y -> direction (1, 0.5, 0.5) maps to u = 0.25, v = 0.25.
+  SampleCoord c = cubeCoord(1, 0.5f, 0.5f);
+  REQUIRE(c.u == Approx(0.25f));
+  REQUIRE(c.v == Approx(0.25f));
+  // +Z face: sc = x, tc = -y.
+  c = cubeCoord(0.5f, -0.5f, 1);
+  REQUIRE(c.u == Approx(0.75f));
+  REQUIRE(c.v == Approx(0.75f));
+}
+
+TEST_CASE("1x1 and non-power-of-two textures sample and mip correctly", "[shading][sampling]") {
+  Fixture fx;
+  auto one = fx.ramp(1);
+  auto s = fx.sampler(AddressMode::Repeat, FilterMode::Linear, MipmapFilterMode::Linear);
+  for (float u : {-3.7f, 0.0f, 0.5f, 12.25f}) REQUIRE(sampleLevel(*one, *s, {u, u, 0}, 0).x == 0.0f);
+  REQUIRE(mipLevelCountFor(5, 3) == 3);   // 5x3 -> 2x1 -> 1x1
+  REQUIRE(mipLevelCountFor(1, 1) == 1);
+  REQUIRE(mipLevelCountFor(640, 360) == 10);
+  // Mip chain of a 3x1 texture: level 1 texel averages columns 0 and 1 (the box clamps at the edge).
+  uint8_t px[12] = {0, 0, 0, 255, 100, 100, 100, 255, 200, 200, 200, 255};
+  auto chain = generateMipChain(px, 3, 1, false);
+  REQUIRE(chain.size() == 1);
+  REQUIRE(int(chain[0][0]) == 50);
+  auto npot = fx.ramp(5);
+  auto n = fx.sampler(AddressMode::Repeat, FilterMode::Nearest);
+  REQUIRE(sampleLevel(*npot, *n, {0.99f, 0.5f, 0}, 0).x == 4.0f);
+  REQUIRE(sampleLevel(*npot, *n, {1.01f, 0.5f, 0}, 0).x == 0.0f);
+}
+
+TEST_CASE("sRGB textures decode on sample and the mip chain averages in linear space", "[shading][sampling][srgb]") {
+  auto device = createDevice();
+  // A 2x1 sRGB texture of black and white: its 1x1 mip is linear 0.5, i.e. sRGB byte 188.
+  uint8_t px[8] = {0, 0, 0, 255, 255, 255, 255, 255};
+  auto chain = generateMipChain(px, 2, 1, true);
+  REQUIRE(int(chain[0][0]) == 188);
+  auto tex = createTextureWithMips(*device, "bw", px, 2, 1, true);
+  auto view = tex->createView();
+  SamplerDescriptor sd;
+  auto s = device->createSampler(sd);
+  // Byte 188 decodes to 0.50289 (the spec formula), not 188/255.
+  REQUIRE(sampleLevel(*view, *s, {0.5f, 0.5f, 0}, 1.0f).x == Approx(std::pow((188 / 255.0 + 0.055) / 1.055, 2.4)).margin(1e-6));
+  REQUIRE(sampleLevel(*view, *s, {0.75f, 0.5f, 0}, 0.0f).x == 1.0f);
+}
