@@ -88,6 +88,16 @@ struct EntryPoint {
   FragmentEntrySimdFn fragmentSimd = nullptr;
 };
 
+// The SIMD path of a shader, compiled once per ISA (AVX-512, AVX2, baseline x86-64) and chosen at
+// load time by the CPU (GCC/Clang function multi-versioning). `flatten` inlines the shader body
+// and its lane arithmetic into each clone, so every clone is vectorised for its own ISA. With FP
+// contraction off, all clones and the scalar reference round identically.
+template <class Shader>
+[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"), gnu::flatten]] void
+runFragmentSimd(FragmentInvocation<16>& f) {
+  Shader::template run<16>(f);
+}
+
 // Builds a fragment entry point from a shader struct with `template <int N> static void run(
 // FragmentInvocation<N>&)`: one source, instantiated as the reference and the SIMD path.
 template <class Shader>
@@ -96,8 +106,18 @@ EntryPoint fragmentEntry(std::string name) {
   e.name = std::move(name);
   e.stage = ShaderStageKind::Fragment;
   e.fragmentRef = &Shader::template run<4>;
-  e.fragmentSimd = &Shader::template run<16>;
+  e.fragmentSimd = &runFragmentSimd<Shader>;
   return e;
+}
+
+// The instruction set the multi-versioned kernels run with on this CPU ("avx512", "avx2" or
+// "baseline"), for --stats and the benchmark reports.
+inline const char* simdIsaName() {
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl"))
+    return "avx512";
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return "avx2";
+  return "baseline";
 }
 
 struct ShaderModuleDescriptor {

@@ -106,7 +106,7 @@ void FrameGraph::compile() {
       if (r.imported || r.firstUse != int(i)) continue;
       int found = -1;
       for (size_t k = 0; k < pool.size(); ++k)
-        if (!pool[k].second && std::memcmp(&pool[k].first, &r.desc, sizeof(GraphTextureDesc)) == 0) found = int(k);
+        if (!pool[k].second && pool[k].first == r.desc) found = int(k);
       if (found < 0) {
         pool.push_back({r.desc, true});
         found = int(pool.size() - 1);
@@ -145,7 +145,7 @@ void FrameGraph::execute(Device& device) {
       }
       PoolEntry* e = nullptr;
       for (auto& pe : pool)
-        if (!pe.inUse && std::memcmp(&pe.desc, &r.desc, sizeof(GraphTextureDesc)) == 0) e = &pe;
+        if (!pe.inUse && pe.desc == r.desc) e = &pe;
       if (!e) {
         TextureDescriptor td;
         td.label = r.name;

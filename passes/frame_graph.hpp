@@ -20,6 +20,7 @@ struct GraphTextureDesc {
   TextureFormat format = TextureFormat::RGBA16Float;
   uint32_t sampleCount = 1;
   uint32_t mipLevelCount = 1;
+  bool operator==(const GraphTextureDesc&) const = default;
 };
 
 class FrameGraph;

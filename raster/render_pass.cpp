@@ -264,7 +264,17 @@ void shadeQuads(PassContext& pc, const Triangle& t, const EdgeSetup& es, const Q
 }
 
 template <int N>
-void rasterTriangleInTile(PassContext& pc, const Triangle& t, int tx0, int ty0, int tx1, int ty1) {
+void rasterTriangleInTileImpl(PassContext& pc, const Triangle& t, int tx0, int ty0, int tx1, int ty1);
+
+// The tile kernel of the SIMD path, compiled per ISA and chosen at load time (see
+// runFragmentSimd in core/shader.hpp); the reference path stays baseline.
+[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]] void
+rasterTriangleInTileSimd(PassContext& pc, const Triangle& t, int tx0, int ty0, int tx1, int ty1) {
+  rasterTriangleInTileImpl<16>(pc, t, tx0, ty0, tx1, ty1);
+}
+
+template <int N>
+void rasterTriangleInTileImpl(PassContext& pc, const Triangle& t, int tx0, int ty0, int tx1, int ty1) {
   const EdgeSetup es = edgesOf(t);
   const int64_t S = int64_t(1) << pc.subpixelBits;
   int x0 = std::max(t.minX, tx0), y0 = std::max(t.minY, ty0);
@@ -433,8 +443,8 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
     int x1 = std::min<int>(x0 + kTileSize, int(pass.width)) - 1;
     int y1 = std::min<int>(y0 + kTileSize, int(pass.height)) - 1;
     for (uint32_t idx : bins[ti]) {
-      if (pc.simd) rasterTriangleInTile<16>(pc, pc.tris[idx], x0, y0, x1, y1);
-      else rasterTriangleInTile<4>(pc, pc.tris[idx], x0, y0, x1, y1);
+      if (pc.simd) rasterTriangleInTileSimd(pc, pc.tris[idx], x0, y0, x1, y1);
+      else rasterTriangleInTileImpl<4>(pc, pc.tris[idx], x0, y0, x1, y1);
     }
   };
   // Pixel history needs events in primitive order across the frame: run tiles serially then.

@@ -228,9 +228,11 @@ struct Loader {
                       : bytes.size() >= 3 && uint8_t(bytes[0]) == 0xFF && uint8_t(bytes[1]) == 0xD8 ? "x.jpg"
                                                                                                      : nullptr;
     if (!ext) c.fail(p, "image is neither PNG nor JPEG (the formats glTF core allows)");
-    auto in = OIIO::ImageInput::open(ext, &config, &mem);
-    if (!in) c.fail(p, "image failed to decode: " + OIIO::geterror());
-    const OIIO::ImageSpec& spec = in->spec();
+    // Decode from memory: create the reader for the sniffed format and hand it the proxy.
+    auto in = OIIO::ImageInput::create(ext, false, &config, &mem);
+    OIIO::ImageSpec spec;
+    if (!in || !in->set_ioproxy(&mem) || !in->open(ext, spec, config))
+      c.fail(p, "image failed to decode: " + (in ? in->geterror() : OIIO::geterror()));
     if (spec.width <= 0 || spec.height <= 0 || uint32_t(spec.width) > limits.maxImageDimension ||
         uint32_t(spec.height) > limits.maxImageDimension || uint64_t(spec.width) * spec.height > limits.maxImagePixels)
       c.fail(p, "image is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + ", over the limit of " +

@@ -140,8 +140,8 @@ int run(const RenderOptions& o) {
 
   if (o.stats) {
     RasterStats& st = rasterizerOf(*device)->stats();
-    std::printf("frame %ux%u: %.2f ms total (upload included), threads %u\n", s.width, s.height, ms,
-                rasterizerOf(*device)->options().threads);
+    std::printf("frame %ux%u: %.2f ms total (upload included), threads %u, simd %s\n", s.width, s.height, ms,
+                rasterizerOf(*device)->options().threads, simdIsaName());
     for (auto& [name, pms] : out.passTimesMs) std::printf("  pass %-20s %8.2f ms\n", name.c_str(), pms);
     std::printf("  stages: vertex %.2f ms, clip/setup %.2f ms, binning %.2f ms, raster+shade+merge %.2f ms, "
                 "resolve/store %.2f ms\n",
