@@ -4,3 +4,11 @@ target_link_libraries(tessera_cli PRIVATE tessera_scenes CLI11::CLI11)
 target_compile_definitions(tessera_cli PRIVATE TESSERA_VERSION="${PROJECT_VERSION}")
 set_target_properties(tessera_cli PROPERTIES OUTPUT_NAME tessera RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 install(TARGETS tessera_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Conformance: cases shared by the tool and the offline golden tests.
+add_library(tessera_conformance_cases STATIC conformance/cases.cpp)
+target_include_directories(tessera_conformance_cases PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/conformance)
+target_link_libraries(tessera_conformance_cases PUBLIC tessera_scenes)
+add_executable(tessera_conformance conformance/main.cpp)
+target_link_libraries(tessera_conformance PRIVATE tessera_conformance_cases CLI11::CLI11 nlohmann_json::nlohmann_json)
+set_target_properties(tessera_conformance PROPERTIES OUTPUT_NAME tessera-conformance RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -45,13 +45,16 @@ public:
   const std::vector<BindGroupLayoutEntry>& entries() const { return desc_.entries; }
   const BindGroupLayoutEntry* find(uint32_t binding) const;
   bool valid() const { return valid_; }
-  // Layouts are compatible when their entries are equal (the spec's group-equivalence).
+  // Layouts are compatible when their entries are equal (the spec's group-equivalence); a layout
+  // a pipeline derived for layout "auto" is compatible only with itself.
   bool equivalent(const BindGroupLayout& other) const;
+  bool derivedFromAutoLayout() const { return autoDerived_; }
 
 private:
   friend class Device;
   BindGroupLayoutDescriptor desc_;
   bool valid_ = true;
+  bool autoDerived_ = false;
 };
 
 struct BindGroupEntry {

@@ -227,8 +227,12 @@ bool RenderPassEncoder::validateDraw(const char* call) {
     const auto& bg = state_.bindGroups[g];
     if (!bg) return bad(fmt::format("pipeline {} needs a bind group at index {}", describe(p.label()), g));
     if (!bg->layout().equivalent(*bgls[g]))
-      return bad(fmt::format("bind group {} at index {} does not match layout {} of pipeline {}",
-                             describe(bg->label()), g, describe(bgls[g]->label()), describe(p.label())));
+      return bad(fmt::format("bind group {} at index {} does not match layout {} of pipeline {}{}",
+                             describe(bg->label()), g, describe(bgls[g]->label()), describe(p.label()),
+                             bgls[g]->derivedFromAutoLayout() || bg->layout().derivedFromAutoLayout()
+                                 ? " (a layout \"auto\" pipeline accepts only bind groups made with its own "
+                                   "getBindGroupLayout)"
+                                 : ""));
   }
   return true;
 }

@@ -169,6 +169,7 @@ static bool sameEntry(const BindGroupLayoutEntry& a, const BindGroupLayoutEntry&
 
 bool BindGroupLayout::equivalent(const BindGroupLayout& o) const {
   if (this == &o) return true;
+  if (autoDerived_ || o.autoDerived_) return false;
   if (desc_.entries.size() != o.desc_.entries.size()) return false;
   for (auto& e : desc_.entries) {
     auto* f = o.find(e.binding);
@@ -195,6 +196,7 @@ std::shared_ptr<BindGroupLayout> Device::createBindGroupLayout(const BindGroupLa
       return l;
     }
   }
+  if (recorder_) recorder_->onCreateBindGroupLayout(*l);
   return l;
 }
 
@@ -307,6 +309,7 @@ std::shared_ptr<PipelineLayout> Device::createPipelineLayout(const PipelineLayou
       p->valid_ = false;
       break;
     }
+  if (recorder_ && p->valid_) recorder_->onCreatePipelineLayout(*p);
   return p;
 }
 
@@ -329,6 +332,7 @@ std::shared_ptr<ShaderModule> Device::createShaderModule(const ShaderModuleDescr
       break;
     }
   }
+  if (recorder_ && m->valid_) recorder_->onCreateShaderModule(*m);
   return m;
 }
 

@@ -115,14 +115,21 @@ std::shared_ptr<RenderPipeline> Device::createRenderPipeline(const RenderPipelin
     // Auto layouts mark a sampler 'non-filtering' only if... WebGPU keeps 'filtering' for every
     // non-comparison sampler; textures used with textureLoad only become 'unfilterable-float'
     // when the shader reflection says so.
+    // The derived layouts are part of the pipeline, not objects the program created: a capture
+    // records layout "auto" instead.
+    CommandRecorder* recorder = recorder_;
+    recorder_ = nullptr;
     PipelineLayoutDescriptor pld{desc.label + " (auto layout)", {}};
     uint32_t maxGroup = groups.empty() ? 0 : groups.rbegin()->first + 1;
     for (uint32_t g = 0; g < maxGroup; ++g) {
       BindGroupLayoutDescriptor d{fmt::format("{} group {}", desc.label, g), {}};
       for (auto& [_, e] : groups[g]) d.entries.push_back(e);
-      pld.bindGroupLayouts.push_back(createBindGroupLayout(d));
+      auto layout = createBindGroupLayout(d);
+      layout->autoDerived_ = true;
+      pld.bindGroupLayouts.push_back(layout);
     }
     p->layout_ = createPipelineLayout(pld);
+    recorder_ = recorder;
   }
   const auto& bgls = p->layout_->bindGroupLayouts();
   for (auto [ep, stage] : stages)

@@ -5,6 +5,7 @@
 #include "core/commands.hpp"
 #include "core/pipeline.hpp"
 #include "core/resources.hpp"
+#include "core/shader.hpp"
 
 namespace tessera {
 
@@ -14,6 +15,9 @@ public:
   virtual void onCreateBuffer(const Buffer&) {}
   virtual void onCreateTexture(const Texture&) {}
   virtual void onCreateSampler(const Sampler&) {}
+  virtual void onCreateBindGroupLayout(const BindGroupLayout&) {}
+  virtual void onCreatePipelineLayout(const PipelineLayout&) {}
+  virtual void onCreateShaderModule(const ShaderModule&) {}
   virtual void onCreateBindGroup(const BindGroup&) {}
   virtual void onCreateRenderPipeline(const RenderPipeline&) {}
   virtual void onWriteBuffer(const Buffer&, uint64_t /*offset*/, const void*, uint64_t /*size*/) {}

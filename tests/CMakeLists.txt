@@ -1,7 +1,7 @@
 find_package(Catch2 2.13 CONFIG REQUIRED)
 include(Catch)
 
-add_library(tessera_test_support STATIC support/catch_main.cpp support/test_shaders.cpp support/render_helpers.cpp)
+add_library(tessera_test_support STATIC support/catch_main.cpp support/render_helpers.cpp)
 target_include_directories(tessera_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tessera_test_support PUBLIC tessera_scenes Catch2::Catch2)
 
@@ -29,3 +29,5 @@ tessera_test(test_scenes scenes/gltf_test.cpp scenes/scene_file_test.cpp scenes/
 tessera_test(test_apps apps/cli_test.cpp)
 target_compile_definitions(test_apps PRIVATE TESSERA_CLI="$<TARGET_FILE:tessera_cli>")
 add_dependencies(test_apps tessera_cli)
+tessera_test(test_conformance conformance/golden_test.cpp)
+target_link_libraries(test_conformance PRIVATE tessera_conformance_cases nlohmann_json::nlohmann_json)

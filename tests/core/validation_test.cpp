@@ -242,3 +242,34 @@ TEST_CASE("a vertex buffer bound for a full-screen pass warns once", "[validatio
   REQUIRE(seen[0].code == "vertex-buffer-unused");
   REQUIRE_THAT(seen[0].message, Contains("'post'"));
 }
+
+TEST_CASE("a layout-auto pipeline accepts only bind groups made from its own layouts", "[validation]") {
+  Harness h;
+  auto target = h.target(4, 4);
+  auto pd = h.colorPipeline(TextureFormat::RGBA8Unorm, "vs_color", "fs_sample_texture");
+  auto a = h.device->createRenderPipeline(pd);
+  auto b = h.device->createRenderPipeline(pd); // same descriptor, its own derived layouts
+  TextureDescriptor td;
+  td.size = {2, 2, 1};
+  td.format = TextureFormat::RGBA8Unorm;
+  td.usage = TextureUsage::TextureBinding;
+  BindGroupEntry te, se;
+  te.binding = 0, te.textureView = h.device->createTexture(td)->createView();
+  se.binding = 1, se.sampler = h.device->createSampler();
+  auto group = h.device->createBindGroup({"made for a", a->getBindGroupLayout(0), {te, se}});
+  auto record = [&](const std::shared_ptr<RenderPipeline>& p) {
+    auto enc = h.device->createCommandEncoder();
+    RenderPassColorAttachment ca;
+    ca.view = target->createView();
+    ca.loadOp = LoadOp::Clear, ca.storeOp = StoreOp::Store;
+    auto pass = enc->beginRenderPass({"p", {ca}, {}});
+    pass->setPipeline(p);
+    pass->setBindGroup(0, group);
+    pass->setVertexBuffer(0, h.vertices(quad(-1, -1, 1, 1, 0, 0, 0, 0, 1)));
+    pass->draw(6);
+    pass->end();
+    return enc->finish();
+  };
+  REQUIRE_NOTHROW(record(a));
+  REQUIRE_THROWS_WITH(record(b), Contains("'made for a'") && Contains("getBindGroupLayout"));
+}

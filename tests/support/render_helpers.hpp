@@ -3,7 +3,7 @@
 #pragma once
 #include "core/image.hpp"
 #include "raster/rasterizer.hpp"
-#include "support/test_shaders.hpp"
+#include "shading/shaders/test_shaders.hpp"
 
 #include <functional>
 #include <memory>

@@ -1,4 +1,4 @@
-#include "support/test_shaders.hpp"
+#include "shading/shaders/test_shaders.hpp"
 
 #include "shading/shaders/fullscreen_vs.hpp"
 #include "shading/texture_builtins.hpp"

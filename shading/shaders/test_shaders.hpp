@@ -1,4 +1,4 @@
-// Shaders for the raster and validation tests. Each is the C++ port of an entry point in
+// Shaders for the raster tests and the focused conformance cases. Each is the C++ port of an entry point in
 // shading/wgsl/test_shaders.wgsl, so the conformance suite can replay the same frames on Dawn.
 //   vs_color:    @location(0) position vec4f, @location(1) color vec4f -> @location(0) color
 //   vs_color_instanced: as vs_color plus @location(2) per-instance offset vec4f
