@@ -2,6 +2,7 @@
 
 #include "core/half.hpp"
 
+#include <bit>
 #include <cmath>
 #include <cstring>
 
@@ -61,6 +62,44 @@ float linearToSrgb(float l) {
   return l <= 0.0031308f ? l * 12.92f : 1.055f * std::pow(l, 1.0f / 2.4f) - 0.055f;
 }
 
+namespace {
+struct SrgbTables {
+  float decode[256];
+  float encodeThreshold[256]; // [k]: the smallest float l with floatToUnorm(linearToSrgb(l), 8) >= k
+  SrgbTables() {
+    for (int i = 0; i < 256; ++i) decode[i] = srgbToLinear(unormToFloat(uint32_t(i), 8));
+    encodeThreshold[0] = 0.0f;
+    for (int k = 1; k < 256; ++k) {
+      // Bisection over the bit patterns of positive floats, which are ordered like the values.
+      uint32_t lo = 0, hi = std::bit_cast<uint32_t>(1.0f);
+      while (lo < hi) {
+        uint32_t mid = lo + (hi - lo) / 2;
+        if (floatToUnorm(linearToSrgb(std::bit_cast<float>(mid)), 8) >= uint32_t(k)) hi = mid;
+        else lo = mid + 1;
+      }
+      encodeThreshold[k] = std::bit_cast<float>(lo);
+    }
+  }
+};
+const SrgbTables& srgbTables() {
+  static const SrgbTables t;
+  return t;
+}
+} // namespace
+
+float srgb8ToLinear(uint8_t v) { return srgbTables().decode[v]; }
+
+uint8_t linearToSrgb8(float l) {
+  if (!(l > 0.0f)) return 0;
+  if (l >= 1.0f) return 255;
+  const float* t = srgbTables().encodeThreshold;
+  // Largest k with t[k] <= l (binary search over the 256 thresholds).
+  int k = 0;
+  for (int step = 128; step > 0; step >>= 1)
+    if (t[k + step] <= l) k += step;
+  return uint8_t(k);
+}
+
 uint32_t floatToUnorm(float v, int bits) {
   if (!(v > 0.0f)) return 0; // NaN and negatives
   if (v >= 1.0f) return (1u << bits) - 1u;
@@ -69,7 +108,7 @@ uint32_t floatToUnorm(float v, int bits) {
 
 void encodeTexel(TextureFormat f, const float rgba[4], std::byte* dst) {
   auto u8 = [&](int c) { return uint8_t(floatToUnorm(rgba[c], 8)); };
-  auto s8 = [&](int c) { return uint8_t(floatToUnorm(linearToSrgb(rgba[c]), 8)); };
+  auto s8 = [&](int c) { return linearToSrgb8(rgba[c]); };
   switch (f) {
   case TextureFormat::R8Unorm: store(dst, u8(0)); break;
   case TextureFormat::RG8Unorm: store(dst, u8(0)), store(dst + 1, u8(1)); break;
@@ -120,7 +159,7 @@ void decodeTexel(TextureFormat f, const std::byte* src, float rgba[4]) {
   rgba[0] = rgba[1] = rgba[2] = 0.0f;
   rgba[3] = 1.0f;
   auto u8 = [&](int i) { return unormToFloat(uint8_t(src[i]), 8); };
-  auto s8 = [&](int i) { return srgbToLinear(unormToFloat(uint8_t(src[i]), 8)); };
+  auto s8 = [&](int i) { return srgb8ToLinear(uint8_t(src[i])); };
   switch (f) {
   case TextureFormat::R8Unorm: rgba[0] = u8(0); break;
   case TextureFormat::RG8Unorm: rgba[0] = u8(0), rgba[1] = u8(1); break;

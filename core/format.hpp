@@ -39,6 +39,12 @@ void encodeStencil(TextureFormat f, uint8_t stencil, std::byte* dst);
 float srgbToLinear(float c);
 float linearToSrgb(float l);
 
+// 8-bit sRGB through tables: bit-identical to srgbToLinear(v / 255) and to
+// floatToUnorm(linearToSrgb(l), 8), without a pow per channel (the tables are built from those
+// functions; tests/core/format_test.cpp checks the equivalence).
+float srgb8ToLinear(uint8_t v);
+uint8_t linearToSrgb8(float l);
+
 // Unorm conversion of the spec (round to nearest after clamping to [0,1]; NaN converts to 0).
 uint32_t floatToUnorm(float v, int bits);
 inline float unormToFloat(uint32_t v, int bits) { return float(v) / float((1u << bits) - 1u); }

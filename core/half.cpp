@@ -52,8 +52,15 @@ uint16_t floatToHalf(float f) {
 }
 
 float halfToFloat(uint16_t h) {
-  float v = decodeSmallFloat(h & 0x7fffu, 10);
-  return (h & 0x8000u) ? -v : v;
+  // Bit-level conversion (exact): rebias the exponent; subnormals scale by 2^-24.
+  uint32_t sign = uint32_t(h & 0x8000u) << 16;
+  uint32_t exp = (h >> 10) & 31u, mant = h & 1023u;
+  if (exp == 31) return std::bit_cast<float>(sign | 0x7f800000u | (mant << 13));
+  if (exp == 0) {
+    float v = float(mant) * (1.0f / 16777216.0f); // mant * 2^-24, exact
+    return sign ? -v : v;
+  }
+  return std::bit_cast<float>(sign | ((exp + 112u) << 23) | (mant << 13));
 }
 
 uint32_t floatToUfloat(float f, int mantissaBits) {

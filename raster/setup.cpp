@@ -165,21 +165,30 @@ uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive&
   const auto& desc = d.pipeline->descriptor();
   const bool unclipped = desc.primitive.unclippedDepth;
   const float G = kGuardBand;
-  std::vector<Plane> planes = {{1, 0, 0, G}, {-1, 0, 0, G}, {0, 1, 0, G}, {0, -1, 0, G}};
-  if (unclipped) planes.push_back({0, 0, 0, 1}); // w > 0 (with kMinW below)
-  else planes.push_back({0, 0, 1, 0}), planes.push_back({0, 0, -1, 1}); // 0 <= z <= w
+  // Clip planes as dot(plane, position) >= 0: the guard band in x and y, then 0 <= z <= w (or
+  // only w > 0 with unclippedDepth).
+  const Plane all[6] = {{1, 0, 0, G}, {-1, 0, 0, G}, {0, 1, 0, G}, {0, -1, 0, G}, {0, 0, 1, 0}, {0, 0, -1, 1}};
+  const Plane wPositive{0, 0, 0, 1};
+  const int nPlanes = unclipped ? 5 : 6;
+  auto plane = [&](int i) -> const Plane& { return unclipped && i == 4 ? wPositive : all[i]; };
   auto inside = [&](uint32_t slot) {
     const float* p = d.vertex(slot);
     if (!(p[3] > kMinW)) return false;
-    for (auto& pl : planes)
-      if (!(pl.eval(p) >= 0)) return false;
+    for (int i = 0; i < nPlanes; ++i)
+      if (!(plane(i).eval(p) >= 0)) return false;
     return true;
   };
   size_t before = out.size();
 
   if (prim.count == 3) {
+    if (inside(prim.v[0]) && inside(prim.v[1]) && inside(prim.v[2])) {
+      // The common case: no clipping, no allocation.
+      ScreenVertex tri[3] = {toScreen(d, prim.v[0]), toScreen(d, prim.v[1]), toScreen(d, prim.v[2])};
+      setupTriangle(d, drawIndex, tri, prim.v[0], prim.primitiveId, ctx, out, culledCount, true);
+      return uint32_t(out.size() - before);
+    }
     std::vector<uint32_t> poly{prim.v[0], prim.v[1], prim.v[2]};
-    if (!(inside(poly[0]) && inside(poly[1]) && inside(poly[2]))) {
+    {
       ++clippedCount;
       // A whole triangle inside the x/y frustum at -w <= z < 0 is what a WebGL projection
       // produces; a correct [0,1] projection only puts geometry closer than the near plane there.
@@ -189,7 +198,7 @@ uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive&
         webgl = webgl && p[3] > 0 && p[2] < 0 && p[2] >= -p[3] && std::fabs(p[0]) <= p[3] && std::fabs(p[1]) <= p[3];
       }
       d.webglDepthTriangles += webgl;
-      for (auto& pl : planes) clipPolygon(d, poly, pl);
+      for (int i = 0; i < nPlanes; ++i) clipPolygon(d, poly, plane(i));
       if (unclipped) clipPolygon(d, poly, Plane{0, 0, 0, 1}); // keep w >= 0 exactly
       // Drop vertices whose w is still too small to divide by (only possible at w ~ 0).
       poly.erase(std::remove_if(poly.begin(), poly.end(), [&](uint32_t s) { return !(d.vertex(s)[3] > 0); }),
@@ -219,7 +228,8 @@ uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive&
     }
   } else if (!(inside(seg[0]) && inside(seg[1]))) {
     ++clippedCount;
-    for (auto& pl : planes) {
+    for (int i = 0; i < nPlanes; ++i) {
+      const Plane& pl = plane(i);
       float da = pl.eval(d.vertex(seg[0])), db = pl.eval(d.vertex(seg[1]));
       if (da < 0 && db < 0) {
         ++culledCount;

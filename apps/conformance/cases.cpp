@@ -329,6 +329,31 @@ const std::vector<Case>& allCases() {
       // 64x64 texture with 7 levels on a 16x16 target spanning 0..8 in UV: LOD ~ 5.
       return sampleCase(d, TextureFormat::RGBA8Unorm, checker(64, 64, 7), 64, 64, sd, 0, 8, 16, 16, 7);
     });
+    add("anisotropy-16x", oneStep(), "the anisotropic filter itself (the spec leaves it to the implementation)", [](Device& d) {
+      SamplerDescriptor sd;
+      sd.magFilter = sd.minFilter = FilterMode::Linear;
+      sd.mipmapFilter = MipmapFilterMode::Linear;
+      sd.addressModeU = sd.addressModeV = AddressMode::Repeat;
+      sd.maxAnisotropy = 16;
+      // Isotropic footprint here (equal derivatives), so any conforming anisotropic filter must
+      // reduce to trilinear; the case checks that maxAnisotropy does not change isotropic results.
+      return sampleCase(d, TextureFormat::RGBA8Unorm, checker(64, 64, 7), 64, 64, sd, 0, 8, 16, 16, 7);
+    });
+    add("fullscreen-triangle", exact(), "", [](Device& d) {
+      // No vertex buffer, draw(3), three vertices from vertex_index, additive: every pixel once.
+      Frame f(d);
+      auto t = f.target(37, 23, TextureFormat::RGBA16Float);
+      RenderPipelineDescriptor pd;
+      pd.label = "full-screen";
+      pd.vertex.module = f.module;
+      pd.vertex.entryPoint = "vs_fullscreen";
+      pd.fragment = FragmentState{f.module, "fs_ones", {{TextureFormat::RGBA16Float}}};
+      BlendState b;
+      b.color = b.alpha = {BlendOperation::Add, BlendFactor::One, BlendFactor::One};
+      pd.fragment->targets[0].blend = b;
+      f.pass(t, {{pd, nullptr, 3}}, {0.25, 0.25, 0.25, 0.25});
+      return std::vector<Target>{{"color", t}};
+    });
     const CompareFunction cmps[] = {CompareFunction::Never, CompareFunction::Less, CompareFunction::Equal, CompareFunction::LessEqual,
                                     CompareFunction::Greater, CompareFunction::NotEqual, CompareFunction::GreaterEqual, CompareFunction::Always};
     for (CompareFunction cf : cmps)

@@ -154,6 +154,8 @@ int main(int argc, char** argv) {
         fs::copy_file(ddir / (name + ".bin"), g / (name + ".bin"), fs::copy_options::overwrite_existing);
         std::ofstream(g / (name + ".json")) << nlohmann::json{{"format", r["format"]}, {"width", w}, {"height", h},
                                                               {"source", "Dawn " + std::string(manifest["adapter"])}}.dump();
+        // sRGB targets also as a PNG (the same bytes): the golden the public testing API reads.
+        if (f == TextureFormat::RGBA8UnormSrgb) writeImage((g / (name + ".png")).string(), dawn);
       }
     }
     if (!c->freedom.empty()) freedoms += "- `" + c->name + "`: " + c->freedom + "\n";
@@ -179,5 +181,7 @@ int main(int argc, char** argv) {
           "mode forbids textureLoad on depth textures) the bound is the one measured here on the guide's PBR workload at "
           "1920x1080: PSNR >= 46.7 dB with at most 0.028% of pixels over 0.05.\n";
   }
+  // Refreshing goldens succeeds when every case replayed; the bounds apply to the live comparison.
+  if (updateGoldens) return rc == 0 ? 0 : 1;
   return failures ? 1 : 0;
 }

@@ -3,6 +3,7 @@
 // with tools/conformance --update-goldens). Same subpixel precision as SwiftShader (4 bits).
 #include "cases.hpp"
 
+#include "core/testing/golden_matcher.hpp"
 #include "raster/rasterizer.hpp"
 
 #include <catch2/catch.hpp>
@@ -48,4 +49,24 @@ TEST_CASE("every conformance case matches its Dawn golden", "[conformance][golde
     }
   }
   REQUIRE(compared >= 50);
+}
+
+TEST_CASE("the public golden matcher accepts Tessera's sRGB output against Dawn's PNG", "[conformance][golden][testing-api]") {
+  const char* src = std::getenv("TESSERA_SOURCE_DIR");
+  REQUIRE(src);
+  for (const auto& c : conformance::allCases()) {
+    if (c.name != "srgb-encode") continue;
+    RasterOptions ro;
+    ro.subpixelBits = 4;
+    auto device = createDevice(ro);
+    auto targets = c.run(*device);
+    Image img = readTexture(*targets[0].texture);
+    Tolerance tol; // within one 8-bit step
+    REQUIRE_THAT(img, testing::MatchesGolden((fs::path(src) / "tests/conformance/golden/srgb-encode/color.png").string(), tol));
+    // And it rejects a wrong image, writing the artifacts.
+    img.pixel(3, 1)[0] += 0.5f;
+    REQUIRE_THAT(img, !testing::MatchesGolden((fs::path(src) / "tests/conformance/golden/srgb-encode/color.png").string(), tol,
+                                               (fs::temp_directory_path() / "tessera-golden-failures").string()));
+    REQUIRE(fs::exists(fs::temp_directory_path() / "tessera-golden-failures" / "color.diff.png"));
+  }
 }

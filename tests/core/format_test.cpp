@@ -182,3 +182,26 @@ TEST_CASE("format capability table follows the WebGPU core tables", "[format]") 
   REQUIRE_FALSE(formatInfo(TextureFormat::RGBA32Float).multisample);
   REQUIRE(formatInfo(TextureFormat::RGBA16Float).bytesPerTexel == 8);
 }
+
+TEST_CASE("the sRGB tables equal the transfer-function formulas bit for bit", "[format][srgb]") {
+  for (int v = 0; v < 256; ++v) REQUIRE(srgb8ToLinear(uint8_t(v)) == srgbToLinear(v / 255.0f));
+  // Encode: every float around each code boundary, and a dense sweep of [0, 1].
+  auto ref = [](float l) { return uint8_t(floatToUnorm(linearToSrgb(l), 8)); };
+  for (int k = 1; k < 256; ++k) {
+    float lo = 0, hi = 1;
+    for (int it = 0; it < 60; ++it) { // locate the boundary independently of the table
+      float mid = (lo + hi) / 2;
+      (ref(mid) >= k ? hi : lo) = mid;
+    }
+    float x = hi;
+    for (int i = 0; i < 64; ++i) x = std::nextafter(x, 0.0f);
+    for (int i = 0; i < 128; ++i, x = std::nextafter(x, 2.0f)) REQUIRE(linearToSrgb8(x) == ref(x));
+  }
+  for (int i = 0; i <= 2000000; ++i) {
+    float l = i / 2000000.0f;
+    REQUIRE(linearToSrgb8(l) == ref(l));
+  }
+  REQUIRE(linearToSrgb8(std::nanf("")) == 0);
+  REQUIRE(linearToSrgb8(-1.0f) == 0);
+  REQUIRE(linearToSrgb8(INFINITY) == 255);
+}
