@@ -19,6 +19,7 @@ find_package(TBB CONFIG REQUIRED)
 find_package(OpenEXR CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(fmt CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
 # Debian 12's OpenImageIOConfig.cmake names OpenCV's include folder, so the config package fails
 # to generate without OpenCV's headers; the pkg-config file is correct.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)

@@ -1,4 +1,4 @@
-find_package(CLI11 CONFIG REQUIRED)
+
 add_executable(tessera_cli tessera/main.cpp tessera/render_command.cpp tessera/cli_util.cpp)
 target_link_libraries(tessera_cli PRIVATE tessera_scenes CLI11::CLI11)
 target_compile_definitions(tessera_cli PRIVATE TESSERA_VERSION="${PROJECT_VERSION}")

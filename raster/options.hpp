@@ -13,6 +13,9 @@ struct RasterOptions {
   uint32_t subpixelBits = 8;
   // Shade with the SIMD path (16 lanes); false runs the scalar reference path (4 lanes, one quad).
   bool simd = true;
+  // Fragment debugging (--debug-pixel): the quad containing this pixel runs the scalar reference
+  // path and calls tessera_debug_fragment() first; -1 disables.
+  int debugPixelX = -1, debugPixelY = -1;
 };
 
 // Screen tiles are 64x64 pixels: a tile of rgba16float colour plus depth32float is 48 KiB, which

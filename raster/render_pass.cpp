@@ -66,6 +66,7 @@ struct PassContext {
   int64_t sampleX[4], sampleY[4]; // sample offsets within a pixel, fixed point
   bool simd = true;
   PixelHistoryRecorder* history = nullptr;
+  int debugPixel[2] = {-1, -1};
 };
 
 bool isUnorm(TextureFormat f) {
@@ -165,8 +166,16 @@ void shadeQuads(PassContext& pc, const Triangle& t, const EdgeSetup& es, const Q
     }
   }
   if (fs) {
-    if constexpr (N == 16) fs->fragmentSimd(inv);
-    else fs->fragmentRef(inv);
+    if constexpr (N == 16) {
+      fs->fragmentSimd(inv);
+    } else {
+      if (pc.debugPixel[0] >= 0 && quads[0].x == (pc.debugPixel[0] & ~1) && quads[0].y == (pc.debugPixel[1] & ~1)) {
+        FragmentDebugInfo info{pc.debugPixel[0], pc.debugPixel[1], (pc.debugPixel[0] & 1) | ((pc.debugPixel[1] & 1) << 1), t.draw,
+                               t.primitiveId, pipe.label().c_str(), fs->name.c_str()};
+        tessera_debug_fragment(&info); // gdb: break tessera_debug_fragment, then step into the shader
+      }
+      fs->fragmentRef(inv);
+    }
   }
 
   // Output merge, per covered sample of every non-helper lane.
@@ -193,7 +202,7 @@ void shadeQuads(PassContext& pc, const Triangle& t, const EdgeSetup& es, const Q
       int px = quads[q].x + (p & 1), py = quads[q].y + (p >> 1);
       PixelHistoryRecorder* hist = pc.history && pc.history->watches(px, py) ? pc.history : nullptr;
       if ((inv.discardMask >> lane) & 1u) {
-        if (hist) hist->fragment(t, cmd, px, py, inv, lane, FragmentFate::Discarded);
+        if (hist) hist->fragment(t, cmd, inv, lane, FragmentFate::Discarded);
         continue;
       }
       for (uint32_t s = 0; s < pc.samples; ++s) {
@@ -222,25 +231,27 @@ void shadeQuads(PassContext& pc, const Triangle& t, const EdgeSetup& es, const Q
           uint8_t nv = stencilOp(op, cur, sref);
           encodeStencil(pc.depth.format, uint8_t((cur & ~writeMaskS) | (nv & writeMaskS)), dsTexel);
           if (!spass) {
-            if (hist) hist->fragment(t, cmd, px, py, inv, lane, FragmentFate::StencilFailed, s, z, stored[0]);
+            if (hist) hist->fragment(t, cmd, inv, lane, FragmentFate::StencilFailed, s, z, stored[0], hasDepth);
             continue;
           }
           if (!dpass) {
-            if (hist) hist->fragment(t, cmd, px, py, inv, lane, FragmentFate::DepthFailed, s, z, stored[0]);
+            if (hist) hist->fragment(t, cmd, inv, lane, FragmentFate::DepthFailed, s, z, stored[0], true);
             continue;
           }
         } else if (hasDepth && !compare(ds->depthCompare, z, stored[0])) {
-          if (hist) hist->fragment(t, cmd, px, py, inv, lane, FragmentFate::DepthFailed, s, z, stored[0]);
+          if (hist) hist->fragment(t, cmd, inv, lane, FragmentFate::DepthFailed, s, z, stored[0], true);
           continue;
         }
         if (hasDepth && depthWrite) {
           float nz[4] = {z, 0, 0, 0};
           encodeTexel(pc.depth.format, nz, dsTexel);
         }
+        bool anyWrite = false;
         for (size_t i = 0; i < nTargets && i < pc.colorCount; ++i) {
           const ColorTargetState& ts = desc.fragment->targets[i];
           const Attachment& att = pc.colors[i];
           if (!att.tex || ts.writeMask == 0) continue;
+          anyWrite = true;
           std::byte* texel = att.tex->texel(att.level, att.layer, px, py, s);
           float src[4] = {inv.color[i][0][lane], inv.color[i][1][lane], inv.color[i][2][lane], inv.color[i][3][lane]};
           float dst[4];
@@ -256,9 +267,14 @@ void shadeQuads(PassContext& pc, const Triangle& t, const EdgeSetup& es, const Q
             for (int c = 0; c < 4; ++c)
               if (!((ts.writeMask >> c) & 1u)) result[c] = before[c];
           encodeTexel(att.format, result, texel);
-          if (hist && i == 0) hist->blended(src, needDst ? before : nullptr, texel, att.format, ts.writeMask);
+          if (hist && i == 0 && hist->watchesSample(s)) {
+            float stored4[4];
+            decodeTexel(att.format, texel, stored4);
+            hist->stored(src, needDst ? before : nullptr, stored4, ts.blend.has_value());
+          }
         }
-        if (hist) hist->fragment(t, cmd, px, py, inv, lane, FragmentFate::Written, s, z, stored[0]);
+        if (hist) hist->fragment(t, cmd, inv, lane, anyWrite || nTargets == 0 ? FragmentFate::Written : FragmentFate::WriteMasked, s, z,
+                                 stored[0], hasDepth);
       }
     }
 }
@@ -336,12 +352,14 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
   pc.subpixelBits = options_.subpixelBits;
   pc.simd = options_.simd;
   pc.history = history_;
+  pc.debugPixel[0] = options_.debugPixelX, pc.debugPixel[1] = options_.debugPixelY;
+  if (pc.debugPixel[0] >= 0) pc.simd = false; // the debugged pixel runs the scalar reference path
   const int64_t S = int64_t(1) << pc.subpixelBits;
   if (pc.samples == 1) pc.sampleX[0] = pc.sampleY[0] = S / 2;
   else
     for (int s = 0; s < 4; ++s) pc.sampleX[s] = int64_t(kSamplePos4[s][0] * S), pc.sampleY[s] = int64_t(kSamplePos4[s][1] * S);
   ++stats_.passes;
-  if (pc.history) pc.history->beginPass();
+  if (pc.history) pc.history->beginPass(pass.descriptor.label);
 
   // Load ops.
   const auto& desc = pass.descriptor;
@@ -376,7 +394,7 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
   // Vertex stage, clipping and setup, draw by draw (primitive order is submission order).
   auto t0 = std::chrono::steady_clock::now();
   pc.draws.resize(pass.draws.size());
-  SetupContext sctx{pass.width, pass.height, pc.subpixelBits, pc.depth.format};
+  SetupContext sctx{pass.width, pass.height, pc.subpixelBits, pc.depth.format, pc.history};
   std::vector<AssembledPrimitive> prims;
   double vertexMs = 0, setupMs = 0;
   workers_->arena.execute([&] {
@@ -496,6 +514,22 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
     }
   }
   stats_.resolveMs += msSince(tz);
+  if (pc.history && uint32_t(pc.history->x()) < pass.width && uint32_t(pc.history->y()) < pass.height) {
+    float color[4], depth[4];
+    const float* c = nullptr;
+    const float* d = nullptr;
+    if (!desc.colorAttachments.empty() && desc.colorAttachments[0]) {
+      const auto& ca = *desc.colorAttachments[0];
+      Attachment a = attachmentOf(ca.resolveTarget ? *ca.resolveTarget : *ca.view);
+      decodeTexel(a.format, a.tex->texel(a.level, a.layer, pc.history->x(), pc.history->y()), color);
+      c = color;
+    }
+    if (pc.depth.tex && formatInfo(pc.depth.format).isDepth) {
+      decodeTexel(pc.depth.format, pc.depth.tex->texel(pc.depth.level, pc.depth.layer, pc.history->x(), pc.history->y()), depth);
+      d = depth;
+    }
+    pc.history->endPass(c, d);
+  }
 }
 
 } // namespace tessera

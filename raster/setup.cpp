@@ -48,6 +48,15 @@ struct ScreenVertex {
   uint32_t slot;
 };
 
+// Whether the watched pixel's centre lies inside the (fixed-point) triangle, either winding.
+bool coversWatched(const SetupContext& ctx, const int64_t x[3], const int64_t y[3]) {
+  int64_t S = int64_t(1) << ctx.subpixelBits;
+  int64_t px = ctx.history->x() * S + S / 2, py = ctx.history->y() * S + S / 2;
+  int64_t e0 = edgeFunction(x[1], y[1], x[2], y[2], px, py), e1 = edgeFunction(x[2], y[2], x[0], y[0], px, py),
+          e2 = edgeFunction(x[0], y[0], x[1], y[1], px, py);
+  return (e0 >= 0 && e1 >= 0 && e2 >= 0) || (e0 <= 0 && e1 <= 0 && e2 <= 0);
+}
+
 bool setupTriangle(const DrawData& d, uint32_t drawIndex, ScreenVertex v[3], uint32_t provoking, uint32_t primId,
                    const SetupContext& ctx, std::vector<Triangle>& out, uint64_t& culled, bool isPolygon) {
   const auto& desc = d.pipeline->descriptor();
@@ -71,6 +80,7 @@ bool setupTriangle(const DrawData& d, uint32_t drawIndex, ScreenVertex v[3], uin
   if (isPolygon && ((desc.primitive.cullMode == CullMode::Front && t.front) ||
                     (desc.primitive.cullMode == CullMode::Back && !t.front))) {
     ++culled;
+    if (ctx.history && coversWatched(ctx, t.x, t.y)) ctx.history->rejected(*d.cmd, drawIndex, primId, FragmentFate::Culled);
     return false;
   }
   if (area < 0) {
@@ -105,6 +115,12 @@ bool setupTriangle(const DrawData& d, uint32_t drawIndex, ScreenVertex v[3], uin
   t.minY = int32_t(std::max(clipMinY, mny >> ctx.subpixelBits));
   t.maxX = int32_t(std::min(clipMaxX, mxx >> ctx.subpixelBits));
   t.maxY = int32_t(std::min(clipMaxY, mxy >> ctx.subpixelBits));
+  if (ctx.history) {
+    int hx = ctx.history->x(), hy = ctx.history->y();
+    bool inClip = hx >= clipMinX && hx <= clipMaxX && hy >= clipMinY && hy <= clipMaxY;
+    if (!inClip && uint32_t(hx) < ctx.targetWidth && uint32_t(hy) < ctx.targetHeight && coversWatched(ctx, t.x, t.y))
+      ctx.history->rejected(*d.cmd, drawIndex, primId, FragmentFate::Scissored);
+  }
   if (t.minX > t.maxX || t.minY > t.maxY) {
     ++culled;
     return false;
@@ -205,6 +221,16 @@ uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive&
                  poly.end());
       if (poly.size() < 3) {
         ++culledCount;
+        // Outside the clip volume: report it where the unclipped projection covers the pixel.
+        if (ctx.history && d.vertex(prim.v[0])[3] > 0 && d.vertex(prim.v[1])[3] > 0 && d.vertex(prim.v[2])[3] > 0) {
+          const double S = double(1u << ctx.subpixelBits);
+          int64_t x[3], y[3];
+          for (int i = 0; i < 3; ++i) {
+            ScreenVertex sv = toScreen(d, prim.v[i]);
+            x[i] = std::llround(std::clamp(sv.fx, -1e12, 1e12) * S), y[i] = std::llround(std::clamp(sv.fy, -1e12, 1e12) * S);
+          }
+          if (coversWatched(ctx, x, y)) ctx.history->rejected(*d.cmd, drawIndex, prim.primitiveId, FragmentFate::Clipped);
+        }
         return 0;
       }
     }

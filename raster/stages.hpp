@@ -2,6 +2,7 @@
 // bin -> tile rasterization (with fragment shading and output merge).
 #pragma once
 #include "raster/options.hpp"
+#include "raster/pixel_history.hpp"
 #include "raster/primitives.hpp"
 
 #include <vector>
@@ -22,7 +23,8 @@ std::vector<AssembledPrimitive> runVertexStage(DrawData& d, uint32_t threads);
 struct SetupContext {
   uint32_t targetWidth, targetHeight;
   uint32_t subpixelBits;
-  TextureFormat depthFormat; // Undefined when the pass has no depth attachment
+  TextureFormat depthFormat;        // Undefined when the pass has no depth attachment
+  PixelHistoryRecorder* history;    // records primitives rejected at the watched pixel
 };
 
 // Clips one primitive in homogeneous space and appends the set-up triangles (lines and points

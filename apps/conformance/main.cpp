@@ -4,6 +4,7 @@
 #include "cases.hpp"
 
 #include "core/trace_recorder.hpp"
+#include "raster/pixel_history.hpp"
 #include "raster/rasterizer.hpp"
 
 #include <CLI/CLI.hpp>
@@ -11,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -106,7 +108,7 @@ int main(int argc, char** argv) {
 
   std::string table = "| case | target | max abs | RMS | PSNR (dB) | > 1/255 | > 0.05 | tolerance | result |\n|---|---|---|---|---|---|---|---|---|\n";
   int failures = 0, total = 0;
-  std::string freedoms;
+  std::string freedoms, histories;
   for (const Case* c : cases) {
     fs::path ddir = fs::path(out) / "dawn" / c->name;
     nlohmann::json manifest;
@@ -147,7 +149,21 @@ int main(int argc, char** argv) {
       table += fmt::format("| {} | {} | {:.5f} | {:.6f} | {} | {:.3f}% | {:.3f}% | {} | {} |\n", c->name, name, d.maxAbs, d.rms,
                            std::isinf(d.psnr) ? std::string("inf") : fmt::format("{:.1f}", d.psnr), 100 * d.fractionOver1of255(),
                            100 * d.fractionOver0p05(), tol.describe() + baseNote, ok ? "pass" : "**FAIL**");
-      if (!ok) std::fprintf(stderr, "conformance: %s/%s outside tolerance: %s\n", c->name.c_str(), name.c_str(), d.summary().c_str());
+      if (!ok) {
+        std::fprintf(stderr, "conformance: %s/%s outside tolerance: %s\n", c->name.c_str(), name.c_str(), d.summary().c_str());
+        // Attach the worst pixel's history: re-render the case with a recorder on that pixel.
+        RasterOptions ro;
+        ro.subpixelBits = subpixelBits;
+        auto dev = createDevice(ro);
+        PixelHistoryRecorder hist(int(d.worstX), int(d.worstY));
+        rasterizerOf(*dev)->setPixelHistory(&hist);
+        c->run(*dev);
+        std::string text = hist.table();
+        std::ofstream(img / (c->name + "-" + name + "-history.txt")) << text;
+        histories += fmt::format("### {} / {}: pixel ({}, {})\n\nTessera {}, Dawn {}\n\n```\n{}```\n\n", c->name, name, d.worstX,
+                                 d.worstY, fmt::join(ours.pixel(d.worstX, d.worstY), ours.pixel(d.worstX, d.worstY) + 4, ", "),
+                                 fmt::join(dawn.pixel(d.worstX, d.worstY), dawn.pixel(d.worstX, d.worstY) + 4, ", "), text);
+      }
       if (updateGoldens && !goldenDir.empty()) {
         fs::path g = fs::path(goldenDir) / c->name;
         fs::create_directories(g);
@@ -180,6 +196,7 @@ int main(int argc, char** argv) {
           "does on the same frame (the baseline column; replayed live); where llvmpipe cannot replay a frame (compatibility "
           "mode forbids textureLoad on depth textures) the bound is the one measured here on the guide's PBR workload at "
           "1920x1080: PSNR >= 46.7 dB with at most 0.028% of pixels over 0.05.\n";
+    if (!histories.empty()) md << "\n## Worst pixels of the cases outside tolerance\n\n" << histories;
   }
   // Refreshing goldens succeeds when every case replayed; the bounds apply to the live comparison.
   if (updateGoldens) return rc == 0 ? 0 : 1;

@@ -4,6 +4,7 @@
 #include "commands.hpp"
 
 #include "core/image.hpp"
+#include "raster/pixel_history.hpp"
 #include "raster/rasterizer.hpp"
 #include "scenes/demo_scenes.hpp"
 #include "scenes/scene_loader.hpp"
@@ -29,6 +30,7 @@ struct RenderOptions {
   uint32_t msaa = 0;
   std::string aov;
   bool explain = false, quiet = false, stats = false;
+  std::string pixel, pixelJson, debugPixel;
 };
 
 AovRequest parseAovs(const std::string& list) {
@@ -86,7 +88,22 @@ int run(const RenderOptions& o) {
 
   RasterOptions ro;
   ro.threads = o.threads;
+  if (!o.debugPixel.empty()) {
+    int dummy = 0;
+    parsePixel(o.debugPixel, ro.debugPixelX, ro.debugPixelY, dummy);
+  }
   auto device = createDevice(ro);
+  std::unique_ptr<PixelHistoryRecorder> history;
+  if (!o.pixel.empty() || !o.pixelJson.empty()) {
+    if (o.pixel.empty()) throw UsageError("--pixel-json needs --pixel X,Y");
+    int x, y, sample;
+    parsePixel(o.pixel, x, y, sample);
+    if (uint32_t(x) >= s.width || uint32_t(y) >= s.height)
+      throw UsageError(fmt::format("--pixel {} is outside the {}x{} frame", o.pixel, s.width, s.height));
+    bool explicitSample = std::count(o.pixel.begin(), o.pixel.end(), ',') == 2;
+    history = std::make_unique<PixelHistoryRecorder>(x, y, explicitSample ? sample : -1);
+    rasterizerOf(*device)->setPixelHistory(history.get());
+  }
   SceneRenderer renderer(*device);
   auto t0 = std::chrono::steady_clock::now();
   GpuScene gpu = renderer.upload(scene, s);
@@ -137,6 +154,19 @@ int run(const RenderOptions& o) {
     layers.push_back(std::move(l));
   }
   writeImage(o.output, img, layers);
+  if (history) {
+    std::fputs(history->table().c_str(), stdout);
+    if (!o.pixelJson.empty()) {
+      std::string tmp = o.pixelJson + ".tmp";
+      if (FILE* f = std::fopen(tmp.c_str(), "w")) {
+        std::fputs(history->json().c_str(), f);
+        std::fclose(f);
+        std::filesystem::rename(tmp, o.pixelJson);
+      } else {
+        throw std::runtime_error(o.pixelJson + ": cannot write the pixel history");
+      }
+    }
+  }
 
   if (o.stats) {
     RasterStats& st = rasterizerOf(*device)->stats();
@@ -175,6 +205,10 @@ std::function<int()> addRenderCommand(CLI::App& app) {
   r->add_flag("--explain", o->explain, "Print the compiled frame graph and exit without rendering");
   r->add_flag("--stats", o->stats, "Print time per pass and per stage, and peak memory");
   r->add_flag("--quiet", o->quiet, "Print nothing on success");
+  r->add_option("--pixel", o->pixel, "Pixel history: every event of the frame at X,Y[,SAMPLE], as a table on stdout");
+  r->add_option("--pixel-json", o->pixelJson, "With --pixel: also write the history as JSON to FILE");
+  r->add_option("--debug-pixel", o->debugPixel,
+                "Run the scalar reference shaders for X,Y and call tessera_debug_fragment() first (for gdb)");
   return [o] { return run(*o); };
 }
 

@@ -1,0 +1,412 @@
+// tessera-bench: the performance workloads rendered by Tessera and, from the same captured
+// traces, by Dawn on SwiftShader and on llvmpipe (tools/dawn-replay --repeat), alternating
+// between them; prints medians, min/max and ratios and writes docs/performance.md (+ SVG plots).
+#include "core/image_compare.hpp"
+#include "core/trace_recorder.hpp"
+#include "raster/rasterizer.hpp"
+#include "scenes/demo_scenes.hpp"
+#include "scenes/primitives.hpp"
+#include "scenes/scene_renderer.hpp"
+#include "shading/mipmaps.hpp"
+#include "shading/shaders/post.hpp"
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <glm/gtc/matrix_transform.hpp>
+#include <nlohmann/json.hpp>
+#include <sys/resource.h>
+#include <thread>
+
+namespace fs = std::filesystem;
+using namespace tessera;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+
+struct Stats {
+  double median = NAN, min = NAN, max = NAN;
+};
+Stats stats(std::vector<double> v) {
+  if (v.empty()) return {};
+  std::sort(v.begin(), v.end());
+  return {v[v.size() / 2], v.front(), v.back()};
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// The PBR spheres workload of the issue: 7x7 UV spheres (64x32 segments) + ground plane, the
+// 3-texture material with mipmaps, depth32float, rgba16float target, then a tone-map pass.
+Scene pbrWorkload() {
+  Scene s = demoSpheresScene(64, 32);
+  s.settings.effects = Effects{};
+  s.settings.effects.tonemap = true;
+  return s;
+}
+// The SSAO frame: G-buffer (normals + depth32float), SSAO 16 samples, 4x4 blur, lighting, composite.
+Scene ssaoWorkload() {
+  Scene s = pbrWorkload();
+  s.settings.effects.ssao = true;
+  s.settings.ssao.samples = 16;
+  s.settings.ssao.blurRadius = 2;
+  return s;
+}
+
+struct Workload {
+  std::string name, description;
+  std::function<void(Device&)> frame; // one frame (after setup)
+  std::function<void(Device&)> setup;
+  std::shared_ptr<Texture> output;
+};
+
+struct SceneRun {
+  std::unique_ptr<SceneRenderer> renderer;
+  GpuScene gpu;
+  FrameSettings settings;
+  std::shared_ptr<Texture> last;
+};
+
+// Renders a scene workload: setup uploads, frame renders the graph once.
+void sceneWorkload(Workload& w, std::shared_ptr<SceneRun> run, Scene scene, uint32_t width, uint32_t height) {
+  auto sc = std::make_shared<Scene>(std::move(scene));
+  w.setup = [run, sc, width, height](Device& d) {
+    run->renderer = std::make_unique<SceneRenderer>(d);
+    run->settings = sc->settings;
+    run->settings.width = width, run->settings.height = height;
+    run->settings.outputFormat = TextureFormat::RGBA8Unorm;
+    run->gpu = run->renderer->upload(*sc, run->settings);
+  };
+  w.frame = [run](Device&) { run->last = run->renderer->render(run->gpu, run->settings).color; };
+}
+
+// A full-screen pass sampling a 1080p rgba8unorm-srgb texture into rgba8unorm.
+struct FullscreenRun {
+  std::shared_ptr<RenderPipeline> pipeline;
+  std::shared_ptr<BindGroup> group;
+  std::shared_ptr<Texture> target;
+};
+void fullscreenWorkload(Workload& w, std::shared_ptr<FullscreenRun> run, uint32_t W, uint32_t H) {
+  w.setup = [run, W, H](Device& d) {
+    std::vector<uint8_t> px(size_t(W) * H * 4);
+    for (uint32_t y = 0; y < H; ++y)
+      for (uint32_t x = 0; x < W; ++x) {
+        uint8_t* p = &px[(size_t(y) * W + x) * 4];
+        p[0] = uint8_t(x * 255 / W), p[1] = uint8_t(y * 255 / H), p[2] = uint8_t((x ^ y) & 255), p[3] = 255;
+      }
+    auto tex = createTextureWithMips(d, "1080p source", px.data(), W, H, true, false);
+    auto module = d.createShaderModule(shaders::fullscreenShaderModule());
+    RenderPipelineDescriptor pd;
+    pd.label = "fullscreen sample";
+    pd.vertex.module = module;
+    pd.vertex.entryPoint = "vs_fullscreen";
+    pd.fragment = FragmentState{module, "fs_blit", {{TextureFormat::RGBA8Unorm}}};
+    run->pipeline = d.createRenderPipeline(pd);
+    SamplerDescriptor sd;
+    sd.magFilter = sd.minFilter = FilterMode::Linear;
+    BindGroupEntry te, se;
+    te.binding = 0, te.textureView = tex->createView();
+    se.binding = 1, se.sampler = d.createSampler(sd);
+    run->group = d.createBindGroup({"fullscreen", run->pipeline->getBindGroupLayout(0), {te, se}});
+    TextureDescriptor td;
+    td.label = "output";
+    td.size = {W, H, 1};
+    td.format = TextureFormat::RGBA8Unorm;
+    td.usage = TextureUsage::RenderAttachment | TextureUsage::CopySrc;
+    run->target = d.createTexture(td);
+  };
+  w.frame = [run](Device& d) {
+    auto enc = d.createCommandEncoder({"fullscreen"});
+    RenderPassColorAttachment ca;
+    ca.view = run->target->createView();
+    ca.loadOp = LoadOp::Clear, ca.storeOp = StoreOp::Store;
+    auto pass = enc->beginRenderPass({"fullscreen", {ca}, {}});
+    pass->setPipeline(run->pipeline);
+    pass->setBindGroup(0, run->group);
+    pass->draw(3);
+    pass->end();
+    d.queue().submit({enc->finish()});
+  };
+}
+
+struct Measured {
+  std::string name, description;
+  Stats tessera, swiftshader, llvmpipe;
+  std::string agreement; // Tessera vs SwiftShader on the workload's output
+};
+
+Stats dawnTimes(const std::string& replay, const std::string& backend, const fs::path& trace, const fs::path& out, int frames,
+                const std::string& wgsl) {
+  std::string cmd = fmt::format("{} --backend {} --wgsl '{}' --out '{}' --repeat {} '{}' > /dev/null 2>&1", replay, backend, wgsl,
+                                out.string(), frames, trace.string());
+  if (std::system(cmd.c_str()) != 0) return {};
+  auto j = nlohmann::json::parse(slurp(out / trace.stem() / "timing.json"));
+  std::vector<double> v = j["ms"].get<std::vector<double>>();
+  if (v.size() > 1) v.erase(v.begin()); // the first repeat warms up
+  return stats(v);
+}
+
+std::string fmtMs(const Stats& s) {
+  if (std::isnan(s.median)) return "n/a";
+  return fmt::format("{:.1f} ({:.1f}–{:.1f})", s.median, s.min, s.max);
+}
+std::string ratio(const Stats& peer, const Stats& us) {
+  if (std::isnan(peer.median) || std::isnan(us.median)) return "n/a";
+  return fmt::format("{:.2f}x", peer.median / us.median);
+}
+
+// A horizontal bar chart (log scale) as SVG: one group of bars per workload.
+void writeSvg(const fs::path& path, const std::vector<Measured>& m) {
+  const int rowH = 22, left = 190, width = 760;
+  double maxV = 1;
+  for (auto& x : m)
+    for (const Stats* s : {&x.tessera, &x.swiftshader, &x.llvmpipe})
+      if (!std::isnan(s->median)) maxV = std::max(maxV, s->median);
+  double lmax = std::log10(maxV * 2), lmin = -1;
+  auto xOf = [&](double v) { return left + (std::log10(std::max(v, 0.1)) - lmin) / (lmax - lmin) * (width - left - 20); };
+  int h = int(m.size()) * rowH * 4 + 40;
+  std::ofstream o(path);
+  o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << width << "' height='" << h << "' font-family='sans-serif' font-size='11'>\n";
+  o << "<rect width='100%' height='100%' fill='white'/>\n";
+  const char* colors[3] = {"#2b7bba", "#e08a2c", "#5a9e4b"};
+  const char* names[3] = {"Tessera", "Dawn + SwiftShader", "Dawn + llvmpipe"};
+  int y = 20;
+  for (auto& x : m) {
+    o << "<text x='4' y='" << y + 14 << "' font-weight='bold'>" << x.name << "</text>\n";
+    const Stats* s[3] = {&x.tessera, &x.swiftshader, &x.llvmpipe};
+    for (int i = 0; i < 3; ++i) {
+      int yy = y + rowH * (i + 1) - 4;
+      if (!std::isnan(s[i]->median)) {
+        o << "<rect x='" << left << "' y='" << yy << "' width='" << xOf(s[i]->median) - left << "' height='" << rowH - 6
+          << "' fill='" << colors[i] << "'/>\n";
+        o << "<text x='" << xOf(s[i]->median) + 4 << "' y='" << yy + 12 << "'>" << fmt::format("{:.1f} ms", s[i]->median) << "</text>\n";
+      }
+      o << "<text x='20' y='" << yy + 12 << "'>" << names[i] << "</text>\n";
+    }
+    y += rowH * 4;
+  }
+  o << "<text x='" << left << "' y='" << h - 6 << "'>median frame time, log scale</text>\n</svg>\n";
+}
+
+void writeLineSvg(const fs::path& path, const std::string& title, const std::vector<std::pair<double, double>>& pts,
+                  const std::string& xLabel) {
+  const int W = 520, H = 300, l = 60, b = 40;
+  double mx = 0, my = 0;
+  for (auto& p : pts) mx = std::max(mx, p.first), my = std::max(my, p.second);
+  auto X = [&](double v) { return l + v / mx * (W - l - 20); };
+  auto Y = [&](double v) { return H - b - v / my * (H - b - 30); };
+  std::ofstream o(path);
+  o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H << "' font-family='sans-serif' font-size='11'>\n"
+    << "<rect width='100%' height='100%' fill='white'/>\n<text x='" << l << "' y='16' font-weight='bold'>" << title << "</text>\n"
+    << "<line x1='" << l << "' y1='" << H - b << "' x2='" << W - 20 << "' y2='" << H - b << "' stroke='black'/>\n"
+    << "<line x1='" << l << "' y1='" << H - b << "' x2='" << l << "' y2='30' stroke='black'/>\n"
+    << "<text x='" << (W / 2) << "' y='" << H - 8 << "'>" << xLabel << "</text>\n<text x='4' y='30'>ms</text>\n<polyline fill='none' stroke='#2b7bba' stroke-width='2' points='";
+  for (auto& p : pts) o << X(p.first) << "," << Y(p.second) << " ";
+  o << "'/>\n";
+  for (auto& p : pts)
+    o << "<circle cx='" << X(p.first) << "' cy='" << Y(p.second) << "' r='3' fill='#2b7bba'/><text x='" << X(p.first) + 4 << "' y='"
+      << Y(p.second) - 4 << "'>" << fmt::format("{:.0f}", p.second) << "</text>\n";
+  o << "</svg>\n";
+}
+
+long peakRssKiB() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Tessera's performance workloads, side by side with Dawn on CPU backends", "tessera-bench"};
+  std::string out = "build/bench", replay, wgsl = "shading/wgsl", report;
+  int frames = 5;
+  bool skipDawn = false, scaling = true;
+  uint32_t W = 1920, H = 1080;
+  app.add_option("--out", out)->capture_default_str();
+  app.add_option("--replay", replay, "Command that runs the Dawn replay (node .../replay.mjs)");
+  app.add_option("--wgsl", wgsl)->capture_default_str();
+  app.add_option("--report", report, "Markdown report to write (docs/performance.md)");
+  app.add_option("--frames", frames, "Timed frames per backend (after one warm-up)")->capture_default_str();
+  app.add_flag("--no-dawn", skipDawn, "Time Tessera only");
+  app.add_flag("!--no-scaling", scaling, "Skip the scaling curves");
+  CLI11_PARSE(app, argc, argv);
+  fs::create_directories(out);
+
+  std::vector<Measured> results;
+  auto bench = [&](Workload w) {
+    // Tessera: setup (with capture), warm-up, timed frames.
+    auto device = createDevice();
+    TraceRecorder rec;
+    device->setRecorder(&rec);
+    w.setup(*device);
+    w.frame(*device);
+    device->setRecorder(nullptr);
+    std::vector<double> t;
+    for (int i = 0; i < frames; ++i) {
+      auto a = Clock::now();
+      w.frame(*device);
+      t.push_back(ms(a, Clock::now()));
+    }
+    Measured m{w.name, w.description, stats(t), {}, {}, ""};
+    fs::path trace = fs::path(out) / "traces" / w.name;
+    fs::create_directories(trace.parent_path());
+    if (!replay.empty() && !skipDawn) {
+      rec.write(trace.string());
+      m.swiftshader = dawnTimes(replay, "swiftshader", trace.string() + ".json", fs::path(out) / "swiftshader", frames + 1, wgsl);
+      m.llvmpipe = dawnTimes(replay, "llvmpipe", trace.string() + ".json", fs::path(out) / "llvmpipe", frames + 1, wgsl);
+      // Alternate: Tessera again after the peers, so a noisy neighbour affects both.
+      for (int i = 0; i < frames; ++i) {
+        auto a = Clock::now();
+        w.frame(*device);
+        t.push_back(ms(a, Clock::now()));
+      }
+      m.tessera = stats(t);
+    }
+    std::fprintf(stderr, "%-22s tessera %s ms | swiftshader %s | llvmpipe %s\n", w.name.c_str(), fmtMs(m.tessera).c_str(),
+                 fmtMs(m.swiftshader).c_str(), fmtMs(m.llvmpipe).c_str());
+    results.push_back(m);
+  };
+
+  {
+    Workload w{"fullscreen-1080p", "full-screen pass sampling a 1080p rgba8unorm-srgb texture into rgba8unorm"};
+    fullscreenWorkload(w, std::make_shared<FullscreenRun>(), W, H);
+    bench(w);
+  }
+  {
+    Workload w{"pbr-spheres", "7x7 UV spheres (64x32) + ground, 3-texture PBR with mipmaps, depth32float, rgba16float, tone map"};
+    sceneWorkload(w, std::make_shared<SceneRun>(), pbrWorkload(), W, H);
+    bench(w);
+  }
+  {
+    Workload w{"ssao-frame", "G-buffer (normals + depth32float), SSAO 16 samples, 4x4 blur, PBR lighting, tone map"};
+    sceneWorkload(w, std::make_shared<SceneRun>(), ssaoWorkload(), W, H);
+    bench(w);
+  }
+  // First frame of the PBR workload, pipeline creation included: a fresh device each time.
+  std::vector<double> first;
+  for (int i = 0; i < frames; ++i) {
+    auto a = Clock::now();
+    auto device = createDevice();
+    SceneRenderer r(*device);
+    Scene s = pbrWorkload();
+    FrameSettings fs = s.settings;
+    fs.width = W, fs.height = H;
+    r.render(r.upload(s, fs), fs);
+    first.push_back(ms(a, Clock::now()));
+  }
+  // Tiny in-process render: 64x64, new device and pipeline, one draw, readback.
+  std::vector<double> tiny;
+  for (int i = 0; i < 50; ++i) {
+    auto a = Clock::now();
+    auto device = createDevice();
+    auto module = device->createShaderModule(shaders::fullscreenShaderModule());
+    RenderPipelineDescriptor pd;
+    pd.vertex.module = module;
+    pd.vertex.entryPoint = "vs_fullscreen";
+    pd.fragment = FragmentState{module, "fs_blit", {{TextureFormat::RGBA8Unorm}}};
+    auto pipeline = device->createRenderPipeline(pd);
+    uint8_t px[16] = {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255};
+    auto tex = createTextureWithMips(*device, "tiny", px, 2, 2, false, false);
+    BindGroupEntry te, se;
+    te.binding = 0, te.textureView = tex->createView();
+    se.binding = 1, se.sampler = device->createSampler();
+    auto group = device->createBindGroup({"tiny", pipeline->getBindGroupLayout(0), {te, se}});
+    TextureDescriptor td;
+    td.size = {64, 64, 1};
+    td.format = TextureFormat::RGBA8Unorm;
+    td.usage = TextureUsage::RenderAttachment | TextureUsage::CopySrc;
+    auto target = device->createTexture(td);
+    auto buf = device->createBuffer({"rb", 256 * 64, BufferUsage::CopyDst | BufferUsage::MapRead});
+    auto enc = device->createCommandEncoder();
+    RenderPassColorAttachment ca;
+    ca.view = target->createView();
+    ca.loadOp = LoadOp::Clear, ca.storeOp = StoreOp::Store;
+    auto pass = enc->beginRenderPass({"tiny", {ca}, {}});
+    pass->setPipeline(pipeline);
+    pass->setBindGroup(0, group);
+    pass->draw(3);
+    pass->end();
+    enc->copyTextureToBuffer({target}, {buf, 0, 256, 64}, {64, 64, 1});
+    device->queue().submit({enc->finish()});
+    buf->mapAsync(MapMode::Read);
+    volatile auto b0 = buf->getMappedRange()[0];
+    (void)b0;
+    tiny.push_back(ms(a, Clock::now()));
+  }
+
+  // Scaling curves (Tessera): resolution, triangle count, threads.
+  std::vector<std::pair<double, double>> byPixels, byTriangles;
+  std::vector<std::pair<uint32_t, double>> byThreads;
+  auto timeScene = [&](Scene s, uint32_t w, uint32_t h, uint32_t threads) {
+    RasterOptions ro;
+    ro.threads = threads;
+    auto device = createDevice(ro);
+    SceneRenderer r(*device);
+    FrameSettings fs = s.settings;
+    fs.width = w, fs.height = h;
+    auto gpu = r.upload(s, fs);
+    r.render(gpu, fs);
+    std::vector<double> v;
+    for (int i = 0; i < 3; ++i) {
+      auto a = Clock::now();
+      r.render(gpu, fs);
+      v.push_back(ms(a, Clock::now()));
+    }
+    return stats(v).median;
+  };
+  if (scaling) {
+    for (auto [w, h] : {std::pair<uint32_t, uint32_t>{1280, 720}, {1920, 1080}, {3840, 2160}})
+      byPixels.push_back({double(w) * h / 1e6, timeScene(pbrWorkload(), w, h, 0)});
+    for (uint32_t seg : {16u, 48u, 96u, 160u, 320u}) { // ~10k .. ~2M triangles
+      Scene s = demoSpheresScene(seg, seg / 2);
+      s.settings.effects = Effects{};
+      double tris = 49.0 * seg * (seg / 2) * 2 + 2;
+      byTriangles.push_back({tris / 1e6, timeScene(s, 960, 540, 0)});
+    }
+    for (uint32_t th : {1u, 2u}) byThreads.push_back({th, timeScene(pbrWorkload(), W, H, th)});
+    writeLineSvg(fs::path(out) / "scaling-pixels.svg", "PBR spheres: time vs pixels (Tessera)", byPixels, "megapixels");
+    writeLineSvg(fs::path(out) / "scaling-triangles.svg", "Spheres at 960x540: time vs triangles (Tessera)", byTriangles,
+                 "million triangles");
+  }
+  writeSvg(fs::path(out) / "workloads.svg", results);
+
+  std::string table = "| workload | Tessera ms | Dawn + SwiftShader ms | Dawn + llvmpipe ms | SwiftShader / Tessera | llvmpipe / Tessera |\n"
+                      "|---|---|---|---|---|---|\n";
+  for (auto& m : results)
+    table += fmt::format("| {} | {} | {} | {} | {} | {} |\n", m.name, fmtMs(m.tessera), fmtMs(m.swiftshader), fmtMs(m.llvmpipe),
+                         ratio(m.swiftshader, m.tessera), ratio(m.llvmpipe, m.tessera));
+  Stats f = stats(first), ti = stats(tiny);
+  std::printf("%s\nfirst frame (pipelines included): %s ms\ntiny 64x64 render in-process: %s ms\npeak RSS %ld MiB\n", table.c_str(),
+              fmtMs(f).c_str(), fmtMs(ti).c_str(), peakRssKiB() / 1024);
+  if (!report.empty()) {
+    std::ofstream md(report);
+    md << "# Performance\n\nGenerated by `tools/bench` (do not edit by hand) on this machine: " << std::thread::hardware_concurrency()
+       << " hardware threads, SIMD path `" << simdIsaName() << "`. 1920x1080, median of " << frames
+       << " frames after a warm-up (min–max in brackets), each frame submitted and awaited; Dawn replays the traces Tessera "
+          "captured, with the same WGSL, so both render the same frame.\n\n"
+       << table << "\n![workloads](performance/workloads.svg)\n\n"
+       << fmt::format("- First frame of the PBR workload with device and pipeline creation: {} ms\n", fmtMs(f))
+       << fmt::format("- Tiny render (64x64, new device + pipeline, one draw, readback, in-process): {} ms\n", fmtMs(ti));
+    if (scaling) {
+      md << "\n## Scaling\n\n| megapixels | ms |\n|---|---|\n";
+      for (auto& p : byPixels) md << fmt::format("| {:.2f} | {:.1f} |\n", p.first, p.second);
+      md << "\n| million triangles | ms |\n|---|---|\n";
+      for (auto& p : byTriangles) md << fmt::format("| {:.3f} | {:.1f} |\n", p.first, p.second);
+      md << "\n| threads | ms (PBR, 1080p) |\n|---|---|\n";
+      for (auto& p : byThreads) md << fmt::format("| {} | {:.1f} |\n", p.first, p.second);
+      if (byThreads.size() == 2) md << fmt::format("\n2 threads vs 1: {:.2f}x faster.\n", byThreads[0].second / byThreads[1].second);
+      md << "\n![pixels](performance/scaling-pixels.svg) ![triangles](performance/scaling-triangles.svg)\n";
+    }
+  }
+  return 0;
+}
