@@ -11,6 +11,15 @@ endif()
 
 option(TESSERA_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(TESSERA_BUILD_APPS "Build the tessera command" ON)
+option(TESSERA_FUZZ "Build the libFuzzer targets (clang; instruments everything)" OFF)
+option(TESSERA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(TESSERA_SANITIZE OR TESSERA_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(TESSERA_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 include(GNUInstallDirs)
 find_package(PkgConfig REQUIRED)
@@ -44,7 +53,9 @@ target_link_libraries(tessera INTERFACE tessera_core tessera_raster tessera_shad
 
 include(cmake/install.cmake)
 
-if(TESSERA_BUILD_TESTS)
+if(TESSERA_FUZZ)
+  add_subdirectory(tests/fuzz)
+elseif(TESSERA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()

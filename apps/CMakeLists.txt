@@ -1,6 +1,7 @@
 
-add_executable(tessera_cli tessera/main.cpp tessera/render_command.cpp tessera/cli_util.cpp)
-target_link_libraries(tessera_cli PRIVATE tessera_scenes CLI11::CLI11)
+add_executable(tessera_cli tessera/main.cpp tessera/render_command.cpp tessera/render_job.cpp tessera/batch_command.cpp
+  tessera/cli_util.cpp)
+target_link_libraries(tessera_cli PRIVATE tessera_scenes CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(tessera_cli PRIVATE TESSERA_VERSION="${PROJECT_VERSION}")
 set_target_properties(tessera_cli PROPERTIES OUTPUT_NAME tessera RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 install(TARGETS tessera_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

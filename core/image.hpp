@@ -31,6 +31,11 @@ Image readTexture(const Texture& texture, uint32_t mipLevel = 0, uint32_t layer 
 // sRGB-encoded 8-bit of the linear input; EXR output is linear half float with `layers` added.
 // Throws std::runtime_error naming the file on failure; an existing `path` is left untouched.
 void writeImage(const std::string& path, const Image& image, const std::vector<ImageLayer>& layers = {});
+// Installs SIGINT/SIGTERM handlers that delete an output's temporary file if the signal arrives
+// while it is being written, then end the process with the signal's default action: an
+// interrupted render leaves no partial file and any existing output untouched.
+void installInterruptCleanup();
+
 // Reads PNG (sRGB-decoded to linear) or EXR (linear) to RGBA.
 Image readImage(const std::string& path);
 

@@ -3,6 +3,8 @@
 #include "core/format.hpp"
 
 #include <OpenImageIO/imageio.h>
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
@@ -22,6 +24,24 @@ Image readTexture(const Texture& t, uint32_t mip, uint32_t layer) {
 }
 
 namespace {
+// The temporary file being written, for the signal handler (a fixed buffer: async-signal-safe).
+char gPendingTemp[4096];
+std::atomic<bool> gPending{false};
+
+void onInterrupt(int sig) {
+  if (gPending.load()) ::unlink(gPendingTemp);
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+struct PendingTemp {
+  explicit PendingTemp(const std::string& path) {
+    std::snprintf(gPendingTemp, sizeof gPendingTemp, "%s", path.c_str());
+    gPending.store(true);
+  }
+  ~PendingTemp() { gPending.store(false); }
+};
+
 std::string extensionOf(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
@@ -36,6 +56,7 @@ void writeImage(const std::string& path, const Image& image, const std::vector<I
     throw std::runtime_error(fmt::format("{}: unsupported output type '{}' (use .png or .exr)", path, ext));
   // The temporary keeps the extension so OpenImageIO picks the right writer.
   std::string tmp = (fs::path(path).parent_path() / fmt::format(".{}.tmp-{}{}", fs::path(path).stem().string(), getpid(), ext)).string();
+  PendingTemp pending(tmp);
   auto out = OIIO::ImageOutput::create(tmp);
   if (!out) throw std::runtime_error(fmt::format("{}: cannot create an image writer", path));
   bool ok = false;
@@ -82,6 +103,11 @@ void writeImage(const std::string& path, const Image& image, const std::vector<I
     fs::remove(tmp, ec);
     throw std::runtime_error(fmt::format("{}: cannot move the finished image into place", path));
   }
+}
+
+void installInterruptCleanup() {
+  std::signal(SIGINT, onInterrupt);
+  std::signal(SIGTERM, onInterrupt);
 }
 
 Image readImage(const std::string& path) {

@@ -92,11 +92,20 @@ struct EntryPoint {
 // load time by the CPU (GCC/Clang function multi-versioning). `flatten` inlines the shader body
 // and its lane arithmetic into each clone, so every clone is vectorised for its own ISA. With FP
 // contraction off, all clones and the scalar reference round identically.
+// Clang (the fuzzing build) rejects flatten next to target_clones and does not inline into
+// clones through a helper, so it gets one baseline copy; GCC builds every clone.
+#if defined(__clang__)
+template <class Shader>
+void runFragmentSimd(FragmentInvocation<16>& f) {
+  Shader::template run<16>(f);
+}
+#else
 template <class Shader>
 [[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"), gnu::flatten]] void
 runFragmentSimd(FragmentInvocation<16>& f) {
   Shader::template run<16>(f);
 }
+#endif
 
 // Builds a fragment entry point from a shader struct with `template <int N> static void run(
 // FragmentInvocation<N>&)`: one source, instantiated as the reference and the SIMD path.

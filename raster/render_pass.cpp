@@ -284,8 +284,10 @@ void rasterTriangleInTileImpl(PassContext& pc, const Triangle& t, int tx0, int t
 
 // The tile kernel of the SIMD path, compiled per ISA and chosen at load time (see
 // runFragmentSimd in core/shader.hpp); the reference path stays baseline.
-[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]] void
-rasterTriangleInTileSimd(PassContext& pc, const Triangle& t, int tx0, int ty0, int tx1, int ty1) {
+#if !defined(__clang__) // see runFragmentSimd in core/shader.hpp
+[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
+#endif
+void rasterTriangleInTileSimd(PassContext& pc, const Triangle& t, int tx0, int ty0, int tx1, int ty1) {
   rasterTriangleInTileImpl<16>(pc, t, tx0, ty0, tx1, ty1);
 }
 

@@ -593,8 +593,9 @@ struct Loader {
     if (!haveJson) throw LoadError(c.file + ": GLB has no JSON chunk");
   }
 
-  Scene load(const std::string& path) {
-    std::string bytes = readFile(c, path, limits.maxFileBytes);
+  Scene load(const std::string& path) { return loadBytes(readFile(c, path, limits.maxFileBytes)); }
+
+  Scene loadBytes(const std::string& bytes) {
     if (bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0) parseGlb(bytes);
     else doc = parse(c, bytes);
     object(c, doc, "");
@@ -649,12 +650,28 @@ struct Loader {
 
 } // namespace
 
+Scene loadGltfBytes(const std::string& bytes, const std::string& name, const std::string& dir, const LoadLimits& limits) {
+  Loader l;
+  l.c.file = name;
+  l.dir = dir;
+  l.limits = limits;
+  try {
+    return l.loadBytes(bytes);
+  } catch (const nlohmann::json::exception& e) {
+    throw LoadError(name + ": " + e.what()); // any JSON access the checks above missed
+  }
+}
+
 Scene loadGltf(const std::string& path, const LoadLimits& limits) {
   Loader l;
   l.c.file = path;
   l.dir = fs::path(path).parent_path();
   l.limits = limits;
-  return l.load(path);
+  try {
+    return l.load(path);
+  } catch (const nlohmann::json::exception& e) {
+    throw LoadError(path + ": " + e.what());
+  }
 }
 
 } // namespace tessera

@@ -64,11 +64,12 @@ void numbersOr(const Ctx& c, const json& obj, const std::string& ptr, const char
 json parse(const Ctx& c, const std::string& text) {
   try {
     return json::parse(text);
-  } catch (const json::parse_error& e) {
-    // nlohmann's message carries the byte offset ("at line 3, column 7").
+  } catch (const json::exception& e) {
+    // parse_error carries the byte offset ("at line 3, column 7"); out_of_range is a number
+    // too large for any JSON number type (found by fuzzing).
     std::string what = e.what();
-    auto pos = what.find("parse error");
-    throw LoadError(c.file + ": invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
+    auto pos = what.find("] ");
+    throw LoadError(c.file + ": invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
   }
 }
 

@@ -69,7 +69,22 @@ MaterialData readMaterial(const Ctx& c, const json& m, const std::string& p) {
 
 Scene loadSceneFile(const std::string& path, const LoadLimits& limits) {
   Ctx c{path};
-  json doc = parse(c, readFile(c, path, limits.maxFileBytes));
+  return loadSceneFileBytes(readFile(c, path, limits.maxFileBytes), path, limits);
+}
+
+Scene loadSceneFileBytesChecked(const std::string& bytes, const std::string& path, const LoadLimits& limits);
+
+Scene loadSceneFileBytes(const std::string& bytes, const std::string& path, const LoadLimits& limits) {
+  try {
+    return loadSceneFileBytesChecked(bytes, path, limits);
+  } catch (const nlohmann::json::exception& e) {
+    throw LoadError(path + ": " + e.what()); // any JSON access the checks missed
+  }
+}
+
+Scene loadSceneFileBytesChecked(const std::string& bytes, const std::string& path, const LoadLimits& limits) {
+  Ctx c{path};
+  json doc = parse(c, bytes);
   object(c, doc, "");
   Scene scene;
   fs::path dir = fs::path(path).parent_path();

@@ -24,6 +24,10 @@ struct LoadLimits {
 
 Scene loadGltf(const std::string& path, const LoadLimits& limits = {});
 Scene loadSceneFile(const std::string& path, const LoadLimits& limits = {});
+// The same from memory (fuzzing, embedded content): `name` appears in errors; relative URIs and
+// glTF references resolve against `dir` (glTF) or the folder of `name` (scene files).
+Scene loadGltfBytes(const std::string& bytes, const std::string& name, const std::string& dir, const LoadLimits& limits = {});
+Scene loadSceneFileBytes(const std::string& bytes, const std::string& name, const LoadLimits& limits = {});
 // By extension: .gltf / .glb / .json; otherwise a built-in scene name (demo, ssao, ...).
 Scene loadSceneOrBuiltin(const std::string& pathOrName, const LoadLimits& limits = {});
 

@@ -3,6 +3,8 @@
 #include "cli_util.hpp"
 #include "commands.hpp"
 
+#include "core/image.hpp"
+
 #include <cstdio>
 #include <exception>
 
@@ -11,6 +13,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("tessera ") + TESSERA_VERSION);
   app.require_subcommand(1);
   auto render = tessera::cli::addRenderCommand(app);
+  auto batch = tessera::cli::addBatchCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -23,8 +26,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "tessera: %s\nRun 'tessera --help' for usage.\n", e.what());
     return 2;
   }
+  tessera::installInterruptCleanup();
   try {
     if (app.got_subcommand("render")) return render();
+    if (app.got_subcommand("batch")) return batch();
   } catch (const tessera::cli::UsageError& e) {
     std::fprintf(stderr, "tessera: %s\n", e.what());
     return 2;

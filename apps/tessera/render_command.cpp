@@ -2,6 +2,7 @@
 //                [--aov LIST] [--explain] [--stats] [--quiet]
 #include "cli_util.hpp"
 #include "commands.hpp"
+#include "render_job.hpp"
 
 #include "core/image.hpp"
 #include "raster/pixel_history.hpp"
@@ -18,175 +19,6 @@
 #include <sstream>
 
 namespace tessera::cli {
-
-namespace {
-
-struct RenderOptions {
-  std::string scene;
-  std::string output = "out.png";
-  std::string size;
-  uint32_t threads = 0;
-  std::string effects;
-  uint32_t msaa = 0;
-  std::string aov;
-  bool explain = false, quiet = false, stats = false;
-  std::string pixel, pixelJson, debugPixel;
-};
-
-AovRequest parseAovs(const std::string& list) {
-  AovRequest a;
-  if (list.empty()) return a;
-  std::stringstream ss(list);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    if (item == "depth") a.depth = true;
-    else if (item == "normal") a.normal = true;
-    else if (item == "albedo") a.albedo = true;
-    else if (item == "ao") a.ao = true;
-    else throw UsageError("unknown AOV '" + item + "' (known: depth, normal, albedo, ao)");
-  }
-  return a;
-}
-
-std::string lower(std::string s) {
-  for (auto& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-// Linear view distance (positive, world units) from a [0,1] depth value, via the inverse projection.
-float viewDistance(const float* invProj, float u, float v, float depth) {
-  glm::mat4 m;
-  std::memcpy(&m, invProj, 64);
-  glm::vec4 p = m * glm::vec4(u * 2 - 1, 1 - v * 2, depth, 1);
-  return depth >= 1.0f ? INFINITY : -p.z / p.w;
-}
-
-int run(const RenderOptions& o) {
-  const std::string ext = lower(std::filesystem::path(o.output).extension().string());
-  if (ext != ".png" && ext != ".exr") throw UsageError("-o must end in .png or .exr, got '" + o.output + "'");
-  AovRequest aovs = parseAovs(o.aov);
-  if ((aovs.depth || aovs.normal || aovs.albedo || aovs.ao) && ext != ".exr")
-    throw UsageError("--aov needs an .exr output (PNG has no extra layers)");
-
-  Scene scene = o.scene.empty() ? demoSpheresScene() : loadSceneOrBuiltin(o.scene);
-  FrameSettings s = scene.settings;
-  if (!o.size.empty()) parseSize(o.size, s.width, s.height);
-  if (!o.effects.empty()) {
-    try {
-      s.effects = parseEffects(o.effects);
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(std::string("--effects: ") + e.what());
-    }
-  }
-  if (o.msaa) {
-    if (o.msaa != 1 && o.msaa != 4) throw UsageError("--msaa must be 1 or 4");
-    s.msaa = o.msaa;
-  }
-  if (aovs.ao && !s.effects.ssao) throw UsageError("--aov ao needs the ssao effect");
-  s.outputFormat = ext == ".png" ? TextureFormat::RGBA8UnormSrgb : TextureFormat::RGBA16Float;
-  checkFrameLimits(s);
-
-  RasterOptions ro;
-  ro.threads = o.threads;
-  if (!o.debugPixel.empty()) {
-    int dummy = 0;
-    parsePixel(o.debugPixel, ro.debugPixelX, ro.debugPixelY, dummy);
-  }
-  auto device = createDevice(ro);
-  std::unique_ptr<PixelHistoryRecorder> history;
-  if (!o.pixel.empty() || !o.pixelJson.empty()) {
-    if (o.pixel.empty()) throw UsageError("--pixel-json needs --pixel X,Y");
-    int x, y, sample;
-    parsePixel(o.pixel, x, y, sample);
-    if (uint32_t(x) >= s.width || uint32_t(y) >= s.height)
-      throw UsageError(fmt::format("--pixel {} is outside the {}x{} frame", o.pixel, s.width, s.height));
-    bool explicitSample = std::count(o.pixel.begin(), o.pixel.end(), ',') == 2;
-    history = std::make_unique<PixelHistoryRecorder>(x, y, explicitSample ? sample : -1);
-    rasterizerOf(*device)->setPixelHistory(history.get());
-  }
-  SceneRenderer renderer(*device);
-  auto t0 = std::chrono::steady_clock::now();
-  GpuScene gpu = renderer.upload(scene, s);
-  if (o.explain) {
-    FrameGraph g;
-    FrameOutput fo;
-    renderer.frameRenderer().build(g, gpu, s, aovs, fo);
-    std::printf("frame %ux%u, msaa %u, effects %s\n%s", s.width, s.height, s.msaa, toString(s.effects).c_str(),
-                fo.explain.c_str());
-    return 0;
-  }
-  bool progress = !o.quiet && stderrIsTerminal();
-  if (progress) std::fprintf(stderr, "rendering %ux%u ...", s.width, s.height);
-  FrameOutput out = renderer.render(gpu, s, aovs);
-  if (progress) std::fprintf(stderr, "\r\033[K");
-  double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-
-  Image img = readTexture(*out.color);
-  std::vector<ImageLayer> layers;
-  const size_t n = size_t(s.width) * s.height;
-  if (out.depth) {
-    Image d = readTexture(*out.depth);
-    ImageLayer l{{"Z"}, std::vector<float>(n)};
-    for (uint32_t y = 0; y < s.height; ++y)
-      for (uint32_t x = 0; x < s.width; ++x)
-        l.values[size_t(y) * s.width + x] =
-            viewDistance(gpu.inverseProjection, (x + 0.5f) / s.width, (y + 0.5f) / s.height, d.pixel(x, y)[0]);
-    layers.push_back(std::move(l));
-  }
-  if (out.normal) {
-    Image nm = readTexture(*out.normal);
-    ImageLayer l{{"N.X", "N.Y", "N.Z"}, std::vector<float>(n * 3)};
-    for (size_t i = 0; i < n; ++i)
-      for (int c = 0; c < 3; ++c) l.values[i * 3 + c] = nm.rgba[i * 4 + c];
-    layers.push_back(std::move(l));
-  }
-  if (out.albedo) {
-    Image a = readTexture(*out.albedo);
-    ImageLayer l{{"albedo.R", "albedo.G", "albedo.B"}, std::vector<float>(n * 3)};
-    for (size_t i = 0; i < n; ++i)
-      for (int c = 0; c < 3; ++c) l.values[i * 3 + c] = a.rgba[i * 4 + c];
-    layers.push_back(std::move(l));
-  }
-  if (out.ao) {
-    Image a = readTexture(*out.ao);
-    ImageLayer l{{"AO"}, std::vector<float>(n)};
-    for (size_t i = 0; i < n; ++i) l.values[i] = a.rgba[i * 4];
-    layers.push_back(std::move(l));
-  }
-  writeImage(o.output, img, layers);
-  if (history) {
-    std::fputs(history->table().c_str(), stdout);
-    if (!o.pixelJson.empty()) {
-      std::string tmp = o.pixelJson + ".tmp";
-      if (FILE* f = std::fopen(tmp.c_str(), "w")) {
-        std::fputs(history->json().c_str(), f);
-        std::fclose(f);
-        std::filesystem::rename(tmp, o.pixelJson);
-      } else {
-        throw std::runtime_error(o.pixelJson + ": cannot write the pixel history");
-      }
-    }
-  }
-
-  if (o.stats) {
-    RasterStats& st = rasterizerOf(*device)->stats();
-    std::printf("frame %ux%u: %.2f ms total (upload included), threads %u, simd %s\n", s.width, s.height, ms,
-                rasterizerOf(*device)->options().threads, simdIsaName());
-    for (auto& [name, pms] : out.passTimesMs) std::printf("  pass %-20s %8.2f ms\n", name.c_str(), pms);
-    std::printf("  stages: vertex %.2f ms, clip/setup %.2f ms, binning %.2f ms, raster+shade+merge %.2f ms, "
-                "resolve/store %.2f ms\n",
-                st.vertexMs, st.setupMs, st.binMs, st.rasterMs, st.resolveMs);
-    std::printf("  work: %llu vertices, %llu triangles (%llu culled, %llu clipped), %llu draws, %llu passes\n",
-                (unsigned long long)st.vertices, (unsigned long long)st.triangles,
-                (unsigned long long)st.trianglesCulled, (unsigned long long)st.trianglesClipped,
-                (unsigned long long)st.draws, (unsigned long long)st.passes);
-    std::printf("  peak transient texture memory: %.2f MiB\n", double(out.peakTransientBytes) / (1 << 20));
-  }
-  if (!o.quiet) std::fprintf(stderr, "wrote %s (%ux%u, %.0f ms)\n", o.output.c_str(), s.width, s.height, ms);
-  return 0;
-}
-
-} // namespace
 
 std::function<int()> addRenderCommand(CLI::App& app) {
   auto o = std::make_shared<RenderOptions>();
@@ -209,7 +41,7 @@ std::function<int()> addRenderCommand(CLI::App& app) {
   r->add_option("--pixel-json", o->pixelJson, "With --pixel: also write the history as JSON to FILE");
   r->add_option("--debug-pixel", o->debugPixel,
                 "Run the scalar reference shaders for X,Y and call tessera_debug_fragment() first (for gdb)");
-  return [o] { return run(*o); };
+  return [o] { return runRender(*o); };
 }
 
 } // namespace tessera::cli

@@ -118,3 +118,27 @@ TEST_CASE("output bytes do not depend on the thread count", "[apps][cli][determi
   REQUIRE(slurp(a) == slurp(b));
   REQUIRE(slurp(a) == slurp(c));
 }
+
+TEST_CASE("an interrupted render leaves no partial file and the old output untouched", "[apps][cli][signal]") {
+  std::string out = tmp("interrupted.png");
+  std::ofstream(out) << "previous render";
+  // A render long enough to interrupt: SIGINT after 300 ms.
+  std::string cmd = std::string("timeout -s INT 0.3 ") + TESSERA_CLI + " render ssao --size 2400x1600 --quiet -o " + out;
+  int status = std::system(cmd.c_str());
+  REQUIRE(WIFEXITED(status));
+  REQUIRE(WEXITSTATUS(status) != 0); // timeout reports the interrupted command
+  REQUIRE(slurp(out) == "previous render");
+  for (auto& e : fs::directory_iterator(fs::path(out).parent_path()))
+    REQUIRE(e.path().filename().string().find(".tmp-") == std::string::npos);
+}
+
+TEST_CASE("pixel history on the command line: a table and JSON", "[apps][cli][history]") {
+  std::string out = tmp("hist.png"), json = tmp("hist.json");
+  Run r = run("render demo --size 80x45 --pixel 40,22 --pixel-json " + json + " --quiet -o " + out);
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Catch::Matchers::Contains("pixel history of (40, 22)") && Catch::Matchers::Contains("written") &&
+                          Catch::Matchers::Contains("after the pass"));
+  REQUIRE_THAT(slurp(json), Catch::Matchers::Contains("\"fate\": \"written\""));
+  REQUIRE(run("render --pixel 9999,1 -o " + out).code == 2);
+  REQUIRE(run("render --pixel-json x.json -o " + out).code == 2);
+}

@@ -205,3 +205,12 @@ TEST_CASE("the sRGB tables equal the transfer-function formulas bit for bit", "[
   REQUIRE(linearToSrgb8(-1.0f) == 0);
   REQUIRE(linearToSrgb8(INFINITY) == 255);
 }
+
+#include "core/sha256.hpp"
+
+TEST_CASE("SHA-256 matches the FIPS 180-4 test vectors", "[sha256]") {
+  REQUIRE(sha256Hex("abc", 3) == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  REQUIRE(sha256Hex("", 0) == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  std::string m = "abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq";
+  REQUIRE(sha256Hex(m.data(), m.size()) == "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+}

@@ -1,0 +1,38 @@
+// One render, shared by `tessera render` and `tessera batch`: a batch job renders exactly what
+// `tessera render` would with the same options, so outputs are byte-identical.
+#pragma once
+#include <cstdint>
+#include <glm/glm.hpp>
+#include <optional>
+#include <string>
+
+namespace tessera::cli {
+
+struct CameraOverride {
+  glm::vec3 position{0, 0, 5}, target{0, 0, 0};
+  float yfov = 0; // 0: keep the scene's
+};
+
+struct RenderOptions {
+  std::string scene;
+  std::string output = "out.png";
+  std::string size;
+  uint32_t threads = 0;
+  std::string effects;
+  uint32_t msaa = 0;
+  std::string aov;
+  bool explain = false, quiet = false, stats = false;
+  std::string pixel, pixelJson, debugPixel;
+  std::optional<CameraOverride> camera;
+};
+
+struct RenderSummary {
+  double ms = 0;
+  uint32_t width = 0, height = 0;
+  uint64_t triangles = 0, draws = 0, passes = 0, peakTransientBytes = 0;
+};
+
+// Renders to o.output (atomically). Throws UsageError / std::exception like the CLI reports.
+int runRender(const RenderOptions& o, RenderSummary* summary = nullptr);
+
+} // namespace tessera::cli
