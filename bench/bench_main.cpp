@@ -3,6 +3,7 @@
 // between them; prints medians, min/max and ratios and writes docs/performance.md (+ SVG plots).
 #include "core/image_compare.hpp"
 #include "core/trace_recorder.hpp"
+#include "raster/pixel_history.hpp"
 #include "raster/rasterizer.hpp"
 #include "scenes/demo_scenes.hpp"
 #include "scenes/primitives.hpp"
@@ -344,6 +345,33 @@ int main(int argc, char** argv) {
     tiny.push_back(ms(a, Clock::now()));
   }
 
+  // What each effect costs, and what asking for pixel history costs (Tessera, 1080p PBR scene).
+  std::vector<std::pair<std::string, double>> effectCosts;
+  auto timeEffects = [&](const std::string& effects, bool history) {
+    auto device = createDevice();
+    SceneRenderer r(*device);
+    Scene s = pbrWorkload();
+    FrameSettings fs = s.settings;
+    fs.width = W, fs.height = H;
+    fs.effects = parseEffects(effects);
+    auto gpu = r.upload(s, fs);
+    PixelHistoryRecorder hist(int(W / 2), int(H / 2));
+    if (history) rasterizerOf(*device)->setPixelHistory(&hist);
+    r.render(gpu, fs);
+    std::vector<double> v;
+    for (int i = 0; i < 3; ++i) {
+      auto a = Clock::now();
+      r.render(gpu, fs);
+      v.push_back(ms(a, Clock::now()));
+    }
+    return stats(v).median;
+  };
+  if (scaling) {
+    for (const char* e : {"none", "tonemap", "bloom,tonemap", "tonemap,grade,fxaa", "ssao,tonemap", "ssr,tonemap", "ssao,ssr,bloom,tonemap,grade,fxaa"})
+      effectCosts.push_back({e, timeEffects(e, false)});
+    effectCosts.push_back({"tonemap + pixel history of one pixel", timeEffects("tonemap", true)});
+  }
+
   // Scaling curves (Tessera): resolution, triangle count, threads.
   std::vector<std::pair<double, double>> byPixels, byTriangles;
   std::vector<std::pair<uint32_t, double>> byThreads;
@@ -398,6 +426,11 @@ int main(int argc, char** argv) {
        << fmt::format("- First frame of the PBR workload with device and pipeline creation: {} ms\n", fmtMs(f))
        << fmt::format("- Tiny render (64x64, new device + pipeline, one draw, readback, in-process): {} ms\n", fmtMs(ti));
     if (scaling) {
+      md << "\n## What each effect costs\n\nThe PBR workload at 1920x1080 with each effect list (the graph contains only the passes "
+            "the list asks for; `none` is one forward pass writing the output):\n\n| effects | ms |\n|---|---|\n";
+      for (auto& [e, t] : effectCosts) md << fmt::format("| {} | {:.1f} |\n", e, t);
+      md << "\nWithout a pixel-history recorder the rasterizer pays one pointer test per covered pixel; with one, tiles run "
+            "on one thread (events then come in primitive order), which is what the last row measures.\n";
       md << "\n## Scaling\n\n| megapixels | ms |\n|---|---|\n";
       for (auto& p : byPixels) md << fmt::format("| {:.2f} | {:.1f} |\n", p.first, p.second);
       md << "\n| million triangles | ms |\n|---|---|\n";

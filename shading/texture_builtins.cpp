@@ -156,9 +156,13 @@ vec4f loadTexel(const TextureView& t, int x, int y, uint32_t layer, uint32_t lev
 
 float sampleCompareLevel(const TextureView& t, const Sampler& s, SampleCoord c, float ref, float lod) {
   const auto& d = s.descriptor();
-  (void)lod; // comparison sampling reads level 0 of the view (textureSampleCompareLevel)
+  // textureSampleCompareLevel passes 0 (level 0); textureSampleCompare passes the implicit LOD,
+  // which picks the nearest level of the view.
+  lod = std::clamp(finiteOr0(lod), d.lodMinClamp, d.lodMaxClamp);
+  const uint32_t levels = t.mipLevelCount();
+  const uint32_t level = std::min(levels - 1, lod <= 0.5f ? 0u : uint32_t(std::ceil(lod + 0.5f)) - 1u);
   auto cmp = [&](int64_t x, int64_t y) {
-    float v = fetch(t, x, y, c.layer, 0).x;
+    float v = fetch(t, x, y, c.layer, level).x;
     float r = std::clamp(ref, 0.0f, 1.0f); // depth formats hold [0, 1]; the reference is clamped
     switch (d.compare) {
     case CompareFunction::Never: return 0.0f;
@@ -171,8 +175,8 @@ float sampleCompareLevel(const TextureView& t, const Sampler& s, SampleCoord c, 
     default: return 1.0f;
     }
   };
-  const int64_t w = t.width(), h = t.height();
-  if (d.magFilter == FilterMode::Nearest) {
+  const int64_t w = t.width(level), h = t.height(level);
+  if ((lod <= 0.0f ? d.magFilter : d.minFilter) == FilterMode::Nearest) {
     int64_t i = int64_t(std::floor(texelSpace(c.u, uint32_t(w)))), j = int64_t(std::floor(texelSpace(c.v, uint32_t(h))));
     return cmp(wrapIndex(i, w, d.addressModeU), wrapIndex(j, h, d.addressModeV));
   }

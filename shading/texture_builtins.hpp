@@ -78,6 +78,55 @@ Vec4<F32<N>> textureLoad(const TextureView& t, const F32<N>& x, const F32<N>& y,
   }
   return r;
 }
+// texture_2d_array<f32>: textureSample(t, s, uv, arrayIndex).
+template <int N>
+Vec4<F32<N>> textureSample(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv, uint32_t arrayIndex) {
+  Vec2<F32<N>> ddx{dpdx(uv.x), dpdx(uv.y)}, ddy{dpdy(uv.x), dpdy(uv.y)};
+  Vec4<F32<N>> r;
+  for (int i = 0; i < N; ++i) {
+    vec4f v = sampleGradScalar(t, s, {uv.x[i], uv.y[i], arrayIndex}, {ddx.x[i], ddx.y[i], ddy.x[i], ddy.y[i]}, 0.0f);
+    r.x[i] = v.x, r.y[i] = v.y, r.z[i] = v.z, r.w[i] = v.w;
+  }
+  return r;
+}
+
+// texture_cube<f32> (and cube arrays via baseArrayLayer): face per lane by the major axis; the
+// LOD comes from the direction's quad derivatives projected onto the face (|d dir| / |major|,
+// times half the face size), so it is continuous across face seams.
+template <int N>
+Vec4<F32<N>> textureSample(const TextureView& t, const Sampler& s, const Vec3<F32<N>>& dir) {
+  Vec3<F32<N>> dx{dpdx(dir.x), dpdx(dir.y), dpdx(dir.z)}, dy{dpdy(dir.x), dpdy(dir.y), dpdy(dir.z)};
+  Vec4<F32<N>> r;
+  for (int i = 0; i < N; ++i) {
+    SampleCoord c = cubeCoord(dir.x[i], dir.y[i], dir.z[i]);
+    float ma = std::fmax(std::fabs(dir.x[i]), std::fmax(std::fabs(dir.y[i]), std::fabs(dir.z[i])));
+    float gx = std::sqrt(dx.x[i] * dx.x[i] + dx.y[i] * dx.y[i] + dx.z[i] * dx.z[i]);
+    float gy = std::sqrt(dy.x[i] * dy.x[i] + dy.y[i] * dy.y[i] + dy.z[i] * dy.z[i]);
+    // In normalized face coordinates a direction change of g moves uv by g / (2 |major|).
+    float k = ma > 0 ? 0.5f / ma : 0.0f;
+    vec4f v = sampleGradScalar(t, s, c, {gx * k, 0.0f, 0.0f, gy * k}, 0.0f);
+    r.x[i] = v.x, r.y[i] = v.y, r.z[i] = v.z, r.w[i] = v.w;
+  }
+  return r;
+}
+
+// textureSampleCompare on texture_depth_2d: implicit LOD from the quad, nearest level.
+template <int N>
+F32<N> textureSampleCompare(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv, const F32<N>& ref) {
+  F32<N> ddxu = dpdx(uv.x), ddxv = dpdx(uv.y), ddyu = dpdy(uv.x), ddyv = dpdy(uv.y);
+  F32<N> r;
+  for (int i = 0; i < N; ++i) {
+    float lod = computeLod(t, {ddxu[i], ddxv[i], ddyu[i], ddyv[i]});
+    r[i] = sampleCompareLevel(t, s, {uv.x[i], uv.y[i], 0}, ref[i], lod);
+  }
+  return r;
+}
+// texture_depth_2d sampled with a non-filtering sampler: the depth value.
+template <int N>
+F32<N> textureSampleDepth(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv) {
+  return textureSample(t, s, uv).x;
+}
+
 inline Vec2<float> textureDimensions(const TextureView& t, uint32_t level = 0) {
   return {float(t.width(level)), float(t.height(level))};
 }

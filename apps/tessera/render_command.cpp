@@ -37,6 +37,13 @@ std::function<int()> addRenderCommand(CLI::App& app) {
   r->add_flag("--explain", o->explain, "Print the compiled frame graph and exit without rendering");
   r->add_flag("--stats", o->stats, "Print time per pass and per stage, and peak memory");
   r->add_flag("--quiet", o->quiet, "Print nothing on success");
+  r->add_option("--supersample", o->supersample, "Accuracy: N x N samples per pixel, box-filtered (ground truth)");
+  r->add_option("--filter", o->filter, "Accuracy: texture filtering for every material: nearest, bilinear, trilinear, aniso2..aniso16");
+  r->add_option("--ssao-samples", o->ssaoSamples, "Accuracy: SSAO kernel size (1..64)");
+  r->add_option("--ssao-radius", o->ssaoRadius, "Accuracy: SSAO radius (world units)");
+  r->add_option("--ssr-steps", o->ssrSteps, "Accuracy: SSR ray-march steps");
+  r->add_option("--ssr-thickness", o->ssrThickness, "Accuracy: SSR hit thickness (world units)");
+  r->add_option("--subpixel-bits", o->subpixelBits, "Accuracy: vertex snapping precision, 4 or 8 bits (default 8)");
   r->add_option("--pixel", o->pixel, "Pixel history: every event of the frame at X,Y[,SAMPLE], as a table on stdout");
   r->add_option("--pixel-json", o->pixelJson, "With --pixel: also write the history as JSON to FILE");
   r->add_option("--debug-pixel", o->debugPixel,

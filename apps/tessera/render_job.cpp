@@ -81,11 +81,57 @@ int runRender(const RenderOptions& o, RenderSummary* summary) {
     s.msaa = o.msaa;
   }
   if (aovs.ao && !s.effects.ssao) throw UsageError("--aov ao needs the ssao effect");
+  if (o.ssaoSamples) {
+    if (o.ssaoSamples > 64) throw UsageError("--ssao-samples must be 1..64");
+    s.ssao.samples = o.ssaoSamples;
+  }
+  if (o.ssaoRadius > 0) s.ssao.radius = o.ssaoRadius;
+  if (o.ssrSteps) s.ssr.steps = o.ssrSteps;
+  if (o.ssrThickness > 0) s.ssr.thickness = o.ssrThickness;
+  if (!o.filter.empty()) {
+    SamplerDescriptor d;
+    d.addressModeU = d.addressModeV = AddressMode::Repeat;
+    d.magFilter = d.minFilter = FilterMode::Linear;
+    d.mipmapFilter = MipmapFilterMode::Linear;
+    if (o.filter == "nearest") d.magFilter = d.minFilter = FilterMode::Nearest, d.mipmapFilter = MipmapFilterMode::Nearest;
+    else if (o.filter == "bilinear") d.mipmapFilter = MipmapFilterMode::Nearest;
+    else if (o.filter == "trilinear") {
+    } else if (o.filter.rfind("aniso", 0) == 0) {
+      int n = std::atoi(o.filter.c_str() + 5);
+      if (n != 2 && n != 4 && n != 8 && n != 16) throw UsageError("--filter aniso must be aniso2, aniso4, aniso8 or aniso16");
+      d.maxAnisotropy = uint16_t(n);
+    } else {
+      throw UsageError("--filter must be nearest, bilinear, trilinear or anisoN, got '" + o.filter + "'");
+    }
+    for (auto& m : scene.materials) {
+      AddressMode u = m.sampler.addressModeU, v = m.sampler.addressModeV;
+      m.sampler = d;
+      m.sampler.addressModeU = u, m.sampler.addressModeV = v;
+    }
+  }
+  const uint32_t ss = std::max(1u, o.supersample);
+  if (ss > 8) throw UsageError("--supersample must be 1..8 (N x N samples per pixel)");
+  const uint32_t outW = s.width, outH = s.height;
+  const TextureFormat finalFormat = s.outputFormat;
+  if (ss > 1) {
+    // Render N x N larger in linear float, then box-filter: the ground truth for anti-aliasing.
+    s.width *= ss, s.height *= ss;
+    s.outputFormat = TextureFormat::RGBA16Float;
+    if (!aovs.depth && !aovs.normal && !aovs.albedo && !aovs.ao) {
+    } else {
+      throw UsageError("--supersample does not combine with --aov");
+    }
+  }
   s.outputFormat = ext == ".png" ? TextureFormat::RGBA8UnormSrgb : TextureFormat::RGBA16Float;
   checkFrameLimits(s);
+  (void)finalFormat;
 
   RasterOptions ro;
   ro.threads = o.threads;
+  if (o.subpixelBits) {
+    if (o.subpixelBits != 4 && o.subpixelBits != 8) throw UsageError("--subpixel-bits must be 4 or 8");
+    ro.subpixelBits = o.subpixelBits;
+  }
   if (!o.debugPixel.empty()) {
     int dummy = 0;
     parsePixel(o.debugPixel, ro.debugPixelX, ro.debugPixelY, dummy);
@@ -120,6 +166,19 @@ int runRender(const RenderOptions& o, RenderSummary* summary) {
   double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 
   Image img = readTexture(*out.color);
+  if (ss > 1) {
+    Image small;
+    small.width = outW, small.height = outH;
+    small.rgba.assign(size_t(outW) * outH * 4, 0.0f);
+    const float k = 1.0f / float(ss * ss);
+    for (uint32_t y = 0; y < outH; ++y)
+      for (uint32_t x = 0; x < outW; ++x)
+        for (uint32_t j = 0; j < ss; ++j)
+          for (uint32_t i = 0; i < ss; ++i)
+            for (int c = 0; c < 4; ++c) small.pixel(x, y)[c] += img.pixel(x * ss + i, y * ss + j)[c] * k;
+    img = std::move(small);
+    s.width = outW, s.height = outH;
+  }
   std::vector<ImageLayer> layers;
   const size_t n = size_t(s.width) * s.height;
   if (out.depth) {

@@ -208,3 +208,72 @@ TEST_CASE("sRGB textures decode on sample and the mip chain averages in linear s
   REQUIRE(sampleLevel(*view, *s, {0.5f, 0.5f, 0}, 1.0f).x == Approx(std::pow((188 / 255.0 + 0.055) / 1.055, 2.4)).margin(1e-6));
   REQUIRE(sampleLevel(*view, *s, {0.75f, 0.5f, 0}, 0.0f).x == 1.0f);
 }
+
+namespace {
+// A texture with `layers` layers of 2x2 texels, layer l filled with value l + 1 (R channel).
+std::shared_ptr<Texture> layered(Device& d, uint32_t layers, uint32_t size = 2) {
+  TextureDescriptor td;
+  td.size = {size, size, layers};
+  td.format = TextureFormat::R32Float;
+  td.usage = TextureUsage::TextureBinding | TextureUsage::CopyDst;
+  auto t = d.createTexture(td);
+  for (uint32_t l = 0; l < layers; ++l) {
+    std::vector<float> v(size * size, float(l + 1));
+    d.queue().writeTexture({t, 0, {0, 0, l}}, v.data(), v.size() * 4, {0, size * 4, size}, {size, size, 1});
+  }
+  return t;
+}
+} // namespace
+
+TEST_CASE("texture_2d_array samples the requested layer; cube views pick the face", "[shading][sampling][array][cube]") {
+  auto device = createDevice();
+  auto s = device->createSampler();
+  auto arr = layered(*device, 3);
+  TextureViewDescriptor vd;
+  vd.dimension = TextureViewDimension::D2Array;
+  auto view = arr->createView(vd);
+  Vec2<F32<4>> uv(F32<4>(0.5f), F32<4>(0.5f));
+  REQUIRE(textureSample(*view, *s, uv, 2u).x[0] == 3.0f);
+  REQUIRE(textureSample(*view, *s, uv, 0u).x[3] == 1.0f);
+  auto cube = layered(*device, 6);
+  vd.dimension = TextureViewDimension::Cube;
+  auto cv = cube->createView(vd);
+  // +X, -X, +Y, -Y, +Z, -Z hold 1..6.
+  float dirs[6][3] = {{1, 0.1f, 0.2f}, {-1, 0.1f, 0.2f}, {0.1f, 1, 0.2f}, {0.1f, -1, 0.2f}, {0.1f, 0.2f, 1}, {0.1f, 0.2f, -1}};
+  for (int f = 0; f < 6; ++f) {
+    Vec3<F32<4>> d(F32<4>(dirs[f][0]), F32<4>(dirs[f][1]), F32<4>(dirs[f][2]));
+    REQUIRE(textureSample(*cv, *s, d).x[0] == float(f + 1));
+  }
+  vd.arrayLayerCount = 5;
+  device->pushErrorScope(ErrorFilter::Validation);
+  cube->createView(vd);
+  REQUIRE(device->popErrorScope()); // a cube view needs exactly 6 layers
+}
+
+TEST_CASE("textureSampleCompare uses the implicit LOD's level", "[shading][sampling][compare]") {
+  auto device = createDevice();
+  TextureDescriptor td;
+  td.size = {4, 4, 1};
+  td.mipLevelCount = 3;
+  td.format = TextureFormat::Depth32Float;
+  td.usage = TextureUsage::TextureBinding | TextureUsage::RenderAttachment;
+  auto t = device->createTexture(td);
+  // Level 0 holds 0.25, level 1 holds 0.75.
+  for (uint32_t l = 0; l < 2; ++l)
+    for (uint32_t y = 0; y < t->mipHeight(l); ++y)
+      for (uint32_t x = 0; x < t->mipWidth(l); ++x) {
+        float v = l == 0 ? 0.25f : 0.75f;
+        std::memcpy(t->texel(l, 0, x, y), &v, 4);
+      }
+  SamplerDescriptor sd;
+  sd.compare = CompareFunction::Less;
+  auto s = device->createSampler(sd);
+  auto view = t->createView();
+  // Quad UVs one texel of level 0 apart per pixel: LOD 0 -> 0.5 < 0.25 fails.
+  F32<4> u, v;
+  for (int i = 0; i < 4; ++i) u[i] = 0.5f + (i & 1) * 0.25f, v[i] = 0.5f + (i >> 1) * 0.25f;
+  REQUIRE(textureSampleCompare(*view, *s, Vec2<F32<4>>(u, v), F32<4>(0.5f))[0] == 0.0f);
+  // Two texels per pixel: LOD 1 -> 0.5 < 0.75 passes.
+  for (int i = 0; i < 4; ++i) u[i] = 0.25f + (i & 1) * 0.5f, v[i] = 0.25f + (i >> 1) * 0.5f;
+  REQUIRE(textureSampleCompare(*view, *s, Vec2<F32<4>>(u, v), F32<4>(0.5f))[0] == 1.0f);
+}
