@@ -122,14 +122,12 @@ void FrameGraph::compile() {
   compiled_flag_ = true;
 }
 
-void FrameGraph::execute(Device& device) {
+void FrameGraph::execute(Device& device, TexturePool* external) {
   if (!compiled_flag_) compile();
-  struct PoolEntry {
-    GraphTextureDesc desc;
-    std::shared_ptr<Texture> texture;
-    bool inUse;
-  };
-  std::vector<PoolEntry> pool;
+  TexturePool local;
+  TexturePool& tp = external ? *external : local;
+  for (auto& e : tp.entries) e.inUse = false;
+  auto& pool = tp.entries;
   passTimes_.clear();
   PassResources res;
   res.device_ = &device;
@@ -143,7 +141,7 @@ void FrameGraph::execute(Device& device) {
         r.texture = r.imported;
         continue;
       }
-      PoolEntry* e = nullptr;
+      TexturePool::Entry* e = nullptr;
       for (auto& pe : pool)
         if (!pe.inUse && pe.desc == r.desc) e = &pe;
       if (!e) {
@@ -157,6 +155,12 @@ void FrameGraph::execute(Device& device) {
                    (r.desc.sampleCount == 1 ? TextureUsage::TextureBinding : 0u);
         pool.push_back({r.desc, device.createTexture(td), false});
         e = &pool.back();
+      }
+      if (r.output) {
+        // The caller keeps outputs: take the texture out of the pool.
+        r.texture = e->texture;
+        pool.erase(pool.begin() + (e - pool.data()));
+        continue;
       }
       e->inUse = true;
       r.texture = e->texture;

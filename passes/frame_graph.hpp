@@ -54,6 +54,18 @@ struct CompiledPass {
   bool culled = false;
 };
 
+// Textures kept between frames, so repeated renders reuse transient memory instead of
+// allocating (and faulting in) fresh targets every frame. Outputs are handed to the caller and
+// leave the pool.
+struct TexturePool {
+  struct Entry {
+    GraphTextureDesc desc;
+    std::shared_ptr<Texture> texture;
+    bool inUse = false;
+  };
+  std::vector<Entry> entries;
+};
+
 class FrameGraph {
 public:
   ResourceId createTexture(std::string name, const GraphTextureDesc& desc);
@@ -63,7 +75,7 @@ public:
                std::function<void(const PassResources&)> execute);
 
   void compile();
-  void execute(Device& device);
+  void execute(Device& device, TexturePool* pool = nullptr);
   // The compiled graph as text: passes kept and culled, resources with size and lifetime, and
   // the peak memory of transient textures.
   std::string explain() const;

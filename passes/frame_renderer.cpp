@@ -16,6 +16,7 @@ struct FrameRenderer::Impl {
   std::map<std::tuple<TextureFormat, uint32_t>, std::shared_ptr<RenderPipeline>> pbrPipelines;
   PostPasses post;
   ScreenSpacePasses screenSpace;
+  TexturePool pool; // transient targets reused from frame to frame
 
   explicit Impl(Device& d) : device(d), post(d), screenSpace(d) {
     using E = BindGroupLayoutEntry;
@@ -139,7 +140,7 @@ FrameOutput FrameRenderer::render(const GpuScene& scene, const FrameSettings& s,
   FrameGraph g;
   FrameOutput out;
   build(g, scene, s, aovs, out);
-  g.execute(impl_->device);
+  g.execute(impl_->device, &impl_->pool);
   for (auto& p : g.compiledPasses())
     if (!p.culled) out.passesRun.push_back(p.name);
   out.passTimesMs = g.passTimesMs();

@@ -148,6 +148,14 @@ void shadeQuads(PassContext& pc, const Triangle& t, const EdgeSetup& es, const Q
   const float* v1 = d.vertex(t.v[1]);
   const float* v2 = d.vertex(t.v[2]);
   const float* vp = d.vertex(t.provoking);
+  // Perspective-correct weights once per lane: q_i = l_i / w_i and their sum (the same
+  // operations, in the same order, as evaluating them per component).
+  float pw[N][4];
+  for (int lane = 0; lane < N; ++lane) {
+    const float* l = lam[lane];
+    pw[lane][0] = l[0] * t.invW[0], pw[lane][1] = l[1] * t.invW[1], pw[lane][2] = l[2] * t.invW[2];
+    pw[lane][3] = pw[lane][0] + pw[lane][1] + pw[lane][2];
+  }
   for (uint32_t loc = 0; loc < d.locations; ++loc) {
     InterpolationType it = d.interpolation[loc];
     for (int c = 0; c < 4; ++c) {
@@ -158,8 +166,8 @@ void shadeQuads(PassContext& pc, const Triangle& t, const EdgeSetup& es, const Q
         if (it == InterpolationType::Flat) value = vp[k];
         else if (it == InterpolationType::Linear) value = l[0] * v0[k] + l[1] * v1[k] + l[2] * v2[k];
         else {
-          float q0 = l[0] * t.invW[0], q1 = l[1] * t.invW[1], q2 = l[2] * t.invW[2];
-          value = (q0 * v0[k] + q1 * v1[k] + q2 * v2[k]) / (q0 + q1 + q2);
+          const float* q = pw[lane];
+          value = (q[0] * v0[k] + q[1] * v1[k] + q[2] * v2[k]) / q[3];
         }
         inv.inputs[loc][c][lane] = value;
       }

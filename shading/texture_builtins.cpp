@@ -3,6 +3,9 @@
 #include "core/format.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstring>
+#include "core/half.hpp"
 #include <cmath>
 
 namespace tessera::wgsl {
@@ -37,12 +40,49 @@ double texelSpace(float u, uint32_t size) {
   return std::clamp(x, -4.0e15, 4.0e15);
 }
 
-vec4f fetch(const TextureView& t, int64_t x, int64_t y, uint32_t layer, uint32_t level) {
-  const Texture& tex = t.texture();
-  float v[4];
-  decodeTexel(t.format(), tex.texel(t.baseMipLevel() + level, t.baseArrayLayer() + layer, uint32_t(x), uint32_t(y)), v);
-  return {v[0], v[1], v[2], v[3]};
-}
+// One mip level of one layer of a view, resolved once per lookup so each tap is an index and a
+// decode. The common formats decode inline (the same arithmetic as decodeTexel: unorm by
+// division through a table, sRGB through its table, half by bits).
+struct Level {
+  const std::byte* base;
+  int64_t width;
+  uint32_t texelBytes;
+  TextureFormat format;
+  Level(const TextureView& t, uint32_t layer, uint32_t level)
+      : base(t.texture().texel(t.baseMipLevel() + level, t.baseArrayLayer() + layer, 0, 0)), width(t.width(level)),
+        texelBytes(t.texture().texelBytes()), format(t.format()) {}
+  vec4f operator()(int64_t x, int64_t y) const {
+    const std::byte* p = base + (size_t(y) * size_t(width) + size_t(x)) * texelBytes;
+    switch (format) {
+    case TextureFormat::RGBA8Unorm: {
+      const float* u = unorm8Table();
+      return {u[uint8_t(p[0])], u[uint8_t(p[1])], u[uint8_t(p[2])], u[uint8_t(p[3])]};
+    }
+    case TextureFormat::RGBA8UnormSrgb:
+      return {srgb8ToLinear(uint8_t(p[0])), srgb8ToLinear(uint8_t(p[1])), srgb8ToLinear(uint8_t(p[2])), unorm8Table()[uint8_t(p[3])]};
+    case TextureFormat::RGBA16Float: {
+      uint16_t h[4];
+      std::memcpy(h, p, 8);
+      return {halfToFloat(h[0]), halfToFloat(h[1]), halfToFloat(h[2]), halfToFloat(h[3])};
+    }
+    default: {
+      float v[4];
+      decodeTexel(format, p, v);
+      return {v[0], v[1], v[2], v[3]};
+    }
+    }
+  }
+  static const float* unorm8Table() {
+    static const auto table = [] {
+      std::array<float, 256> t{};
+      for (int i = 0; i < 256; ++i) t[i] = unormToFloat(uint32_t(i), 8);
+      return t;
+    }();
+    return table.data();
+  }
+};
+
+vec4f fetch(const TextureView& t, int64_t x, int64_t y, uint32_t layer, uint32_t level) { return Level(t, layer, level)(x, y); }
 
 vec4f lerp4(const vec4f& a, const vec4f& b, float t) {
   return {a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t, a.z + (b.z - a.z) * t, a.w + (b.w - a.w) * t};
@@ -52,10 +92,11 @@ vec4f lerp4(const vec4f& a, const vec4f& b, float t) {
 vec4f sampleOneLevel(const TextureView& t, const Sampler& s, SampleCoord c, uint32_t level, FilterMode filter) {
   const auto& d = s.descriptor();
   const int64_t w = t.width(level), h = t.height(level);
+  const Level lv(t, c.layer, level);
   if (filter == FilterMode::Nearest) {
     int64_t i = int64_t(std::floor(texelSpace(c.u, uint32_t(w))));
     int64_t j = int64_t(std::floor(texelSpace(c.v, uint32_t(h))));
-    return fetch(t, wrapIndex(i, w, d.addressModeU), wrapIndex(j, h, d.addressModeV), c.layer, level);
+    return lv(wrapIndex(i, w, d.addressModeU), wrapIndex(j, h, d.addressModeV));
   }
   double x = texelSpace(c.u, uint32_t(w)) - 0.5, y = texelSpace(c.v, uint32_t(h)) - 0.5;
   double fx = std::floor(x), fy = std::floor(y);
@@ -63,8 +104,8 @@ vec4f sampleOneLevel(const TextureView& t, const Sampler& s, SampleCoord c, uint
   int64_t i0 = int64_t(fx), j0 = int64_t(fy);
   int64_t xi[2] = {wrapIndex(i0, w, d.addressModeU), wrapIndex(i0 + 1, w, d.addressModeU)};
   int64_t yj[2] = {wrapIndex(j0, h, d.addressModeV), wrapIndex(j0 + 1, h, d.addressModeV)};
-  vec4f t00 = fetch(t, xi[0], yj[0], c.layer, level), t10 = fetch(t, xi[1], yj[0], c.layer, level);
-  vec4f t01 = fetch(t, xi[0], yj[1], c.layer, level), t11 = fetch(t, xi[1], yj[1], c.layer, level);
+  vec4f t00 = lv(xi[0], yj[0]), t10 = lv(xi[1], yj[0]);
+  vec4f t01 = lv(xi[0], yj[1]), t11 = lv(xi[1], yj[1]);
   return lerp4(lerp4(t00, t10, ax), lerp4(t01, t11, ax), ay);
 }
 
