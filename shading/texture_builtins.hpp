@@ -127,6 +127,32 @@ F32<N> textureSampleDepth(const TextureView& t, const Sampler& s, const Vec2<F32
   return textureSample(t, s, uv).x;
 }
 
+// texture_2d_array / texture_depth_2d_array: textureLoad with an array index.
+template <int N>
+Vec4<F32<N>> textureLoad(const TextureView& t, const F32<N>& x, const F32<N>& y, uint32_t arrayIndex, uint32_t level) {
+  Vec4<F32<N>> r;
+  for (int i = 0; i < N; ++i) {
+    vec4f v = loadTexel(t, int(std::floor(x[i])), int(std::floor(y[i])), arrayIndex, level);
+    r.x[i] = v.x, r.y[i] = v.y, r.z[i] = v.z, r.w[i] = v.w;
+  }
+  return r;
+}
+// texture_depth_2d_array: comparison at level 0 of a layer.
+template <int N>
+F32<N> textureSampleCompareLevel(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv, uint32_t arrayIndex,
+                                 const F32<N>& ref) {
+  F32<N> r;
+  for (int i = 0; i < N; ++i) r[i] = sampleCompareLevel(t, s, {uv.x[i], uv.y[i], arrayIndex}, ref[i], 0.0f);
+  return r;
+}
+// texture_depth_cube: comparison at level 0 of the face the direction selects.
+template <int N>
+F32<N> textureSampleCompareLevel(const TextureView& t, const Sampler& s, const Vec3<F32<N>>& dir, const F32<N>& ref) {
+  F32<N> r;
+  for (int i = 0; i < N; ++i) r[i] = sampleCompareLevel(t, s, cubeCoord(dir.x[i], dir.y[i], dir.z[i]), ref[i], 0.0f);
+  return r;
+}
+
 inline Vec2<float> textureDimensions(const TextureView& t, uint32_t level = 0) {
   return {float(t.width(level)), float(t.height(level))};
 }

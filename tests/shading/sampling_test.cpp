@@ -277,3 +277,33 @@ TEST_CASE("textureSampleCompare uses the implicit LOD's level", "[shading][sampl
   for (int i = 0; i < 4; ++i) u[i] = 0.25f + (i & 1) * 0.5f, v[i] = 0.25f + (i >> 1) * 0.5f;
   REQUIRE(textureSampleCompare(*view, *s, Vec2<F32<4>>(u, v), F32<4>(0.5f))[0] == 1.0f);
 }
+
+TEST_CASE("depth array and cube forms: load and compare pick the layer or face", "[shading][sampling][depth]") {
+  auto device = createDevice();
+  TextureDescriptor td;
+  td.size = {2, 2, 6};
+  td.format = TextureFormat::Depth32Float;
+  td.usage = TextureUsage::TextureBinding | TextureUsage::RenderAttachment;
+  auto t = device->createTexture(td);
+  for (uint32_t l = 0; l < 6; ++l)
+    for (uint32_t y = 0; y < 2; ++y)
+      for (uint32_t x = 0; x < 2; ++x) {
+        float v = 0.1f * float(l + 1);
+        std::memcpy(t->texel(0, l, x, y), &v, 4);
+      }
+  TextureViewDescriptor vd;
+  vd.dimension = TextureViewDimension::D2Array;
+  auto arr = t->createView(vd);
+  REQUIRE(textureLoad(*arr, F32<4>(1.0f), F32<4>(1.0f), 4u, 0u).x[0] == 0.5f);
+  SamplerDescriptor sd;
+  sd.compare = CompareFunction::Greater;
+  auto s = device->createSampler(sd);
+  Vec2<F32<4>> uv(F32<4>(0.5f), F32<4>(0.5f));
+  REQUIRE(textureSampleCompareLevel(*arr, *s, uv, 2u, F32<4>(0.35f))[0] == 1.0f); // 0.35 > 0.3
+  REQUIRE(textureSampleCompareLevel(*arr, *s, uv, 3u, F32<4>(0.35f))[0] == 0.0f); // 0.35 > 0.4 fails
+  vd.dimension = TextureViewDimension::Cube;
+  auto cube = t->createView(vd);
+  Vec3<F32<4>> minusY(F32<4>(0.1f), F32<4>(-1.0f), F32<4>(0.2f)); // face 3 holds 0.4
+  REQUIRE(textureSampleCompareLevel(*cube, *s, minusY, F32<4>(0.45f))[0] == 1.0f);
+  REQUIRE(textureSampleCompareLevel(*cube, *s, minusY, F32<4>(0.35f))[0] == 0.0f);
+}
