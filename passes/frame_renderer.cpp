@@ -50,11 +50,7 @@ struct FrameRenderer::Impl {
     pd.layout = pbrLayout;
     pd.vertex.module = pbrModule;
     pd.vertex.entryPoint = "vs_main";
-    VertexBufferLayout vbl;
-    vbl.arrayStride = kVertexFloats * 4;
-    vbl.attributes = {{VertexFormat::Float32x3, 0, 0}, {VertexFormat::Float32x3, 12, 1},
-                      {VertexFormat::Float32x2, 24, 2}, {VertexFormat::Float32x4, 32, 3}};
-    pd.vertex.buffers = {vbl};
+    pd.vertex.buffers = {sceneVertexLayout()};
     pd.primitive.cullMode = CullMode::Back;
     pd.depthStencil = DepthStencilState{TextureFormat::Depth32Float, true, CompareFunction::Less};
     pd.multisample.count = samples;
@@ -107,20 +103,10 @@ void FrameRenderer::build(FrameGraph& g, const GpuScene& scene, const FrameSetti
           ca.loadOp = LoadOp::Clear, ca.storeOp = samples > 1 ? StoreOp::Discard : StoreOp::Store;
           ca.clearValue = Color{0, 0, 0, 1};
           rp.colorAttachments.push_back(ca);
-          RenderPassDepthStencilAttachment da;
-          da.view = r.view(depth);
-          da.depthClearValue = 1.0f, da.depthLoadOp = LoadOp::Clear, da.depthStoreOp = StoreOp::Store;
-          rp.depthStencilAttachment = da;
+          rp.depthStencilAttachment = clearedDepth(r.view(depth));
           auto pass = enc->beginRenderPass(rp);
           pass->setPipeline(pipeline);
-          for (auto& d : scene.draws) {
-            pass->insertDebugMarker(d.label);
-            pass->setBindGroup(0, d.material);
-            pass->setBindGroup(1, d.object);
-            pass->setVertexBuffer(0, d.vertexBuffer);
-            pass->setIndexBuffer(d.indexBuffer, IndexFormat::Uint32);
-            pass->drawIndexed(d.indexCount);
-          }
+          drawScene(*pass, scene);
           pass->end();
           r.device().queue().submit({enc->finish()});
         });

@@ -31,4 +31,11 @@ struct GpuScene {
 // Vertex layout of every mesh the scene path uploads: 12 floats (48 bytes) per vertex.
 constexpr uint32_t kVertexFloats = 12;
 
+// The vertex buffer layout of that format (position, normal, uv, tangent at locations 0..3).
+VertexBufferLayout sceneVertexLayout();
+// A depth attachment cleared to 1 (far) and stored, as every scene pass uses it.
+RenderPassDepthStencilAttachment clearedDepth(std::shared_ptr<TextureView> view);
+// Records every draw of the scene with its material and object bind groups.
+void drawScene(RenderPassEncoder& pass, const GpuScene& scene);
+
 } // namespace tessera
