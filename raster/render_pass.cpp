@@ -306,6 +306,21 @@ void rasterTriangleInTileImpl(PassContext& pc, const Triangle& t, int tx0, int t
   int x0 = std::max(t.minX, tx0), y0 = std::max(t.minY, ty0);
   int x1 = std::min(t.maxX, tx1), y1 = std::min(t.maxY, ty1);
   if (x0 > x1 || y0 > y1) return;
+  // Early depth test: where a failing fragment can have no effect (no frag_depth, no stencil
+  // writes, no pixel history), samples that fail the depth test are dropped before shading.
+  // The depth is computed exactly as the merge computes it, so the results do not change.
+  const DrawData& dd = pc.draws[t.draw];
+  const auto& pdesc = dd.pipeline->descriptor();
+  const EntryPoint* fsEntry = dd.pipeline->fragmentEntry();
+  const DepthStencilState* dss = pdesc.depthStencil ? &*pdesc.depthStencil : nullptr;
+  bool stencilWrites = false;
+  if (dss && pc.depth.tex && formatInfo(pc.depth.format).hasStencil)
+    for (const StencilFaceState* f : {&dss->stencilFront, &dss->stencilBack})
+      stencilWrites |= f->failOp != StencilOperation::Keep || f->depthFailOp != StencilOperation::Keep ||
+                       f->passOp != StencilOperation::Keep || f->compare != CompareFunction::Always;
+  const bool earlyZ = !pc.history && dss && pc.depth.tex && formatInfo(pc.depth.format).isDepth &&
+                      dss->depthCompare != CompareFunction::Always && !stencilWrites && !(fsEntry && fsEntry->writesFragDepth);
+  const Viewport& vpt = dd.cmd->viewport;
   QuadWork batch[N / 4];
   int n = 0;
   for (int qy = y0 & ~1; qy <= y1; qy += 2)
@@ -320,6 +335,16 @@ void rasterTriangleInTileImpl(PassContext& pc, const Triangle& t, int tx0, int t
           int64_t X = px * S + pc.sampleX[s], Y = py * S + pc.sampleY[s];
           bool in = true;
           for (int i = 0; i < 3 && in; ++i) in = es.A[i] * X + es.B[i] * Y + es.C[i] + t.edgeBias[i] >= 0;
+          if (in && earlyZ) {
+            float l[3];
+            for (int i = 0; i < 3; ++i) l[i] = float(double(es.A[i] * X + es.B[i] * Y + es.C[i]) * es.invArea);
+            float z = l[0] * t.z[0] + l[1] * t.z[1] + l[2] * t.z[2];
+            z += t.depthBias;
+            z = std::fmin(std::fmax(z, vpt.minDepth), vpt.maxDepth);
+            float stored[4];
+            decodeTexel(pc.depth.format, pc.depth.tex->texel(pc.depth.level, pc.depth.layer, px, py, s), stored);
+            in = compare(dss->depthCompare, z, stored[0]);
+          }
           cov |= uint16_t(in) << s;
         }
         qw.coverage[p] = cov;

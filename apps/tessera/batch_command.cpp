@@ -196,14 +196,14 @@ int runBatch(const BatchOptions& o) {
       std::fprintf(stderr, "tessera batch: %s: %s\n", job.name.c_str(), e.what());
     }
     summary.push_back(entry);
-    if (!o.quiet) {
+    if (!o.quiet && stderrIsTerminal()) {
       double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       size_t doneJobs = k + 1;
       double eta = rendered ? elapsed / doneJobs * double(mine.size() - doneJobs) : 0;
       std::fprintf(stderr, "\r[shard %u/%u] %zu/%zu jobs, ETA %.0f s   ", shard, shards, doneJobs, mine.size(), eta);
     }
   }
-  if (!o.quiet) std::fprintf(stderr, "\n");
+  if (!o.quiet && stderrIsTerminal()) std::fprintf(stderr, "\n");
   std::string summaryPath = o.summary.empty() ? (fs::path(o.out) / fmt::format("summary-{}-of-{}.json", shard, shards)).string() : o.summary;
   writeAtomically(summaryPath, json{{"manifest", o.manifest}, {"shard", shard}, {"shards", shards}, {"rendered", rendered},
                                     {"skipped", skipped}, {"failed", failures}, {"jobs", summary}}
