@@ -430,23 +430,44 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
   auto t0 = std::chrono::steady_clock::now();
   pc.draws.resize(pass.draws.size());
   SetupContext sctx{pass.width, pass.height, pc.subpixelBits, pc.depth.format, pc.history};
-  std::vector<AssembledPrimitive> prims;
-  double vertexMs = 0, setupMs = 0;
+  // Draws run their geometry in parallel (each into its own triangle list, concatenated in
+  // draw order, so the bins see submission order); with a pixel-history recorder, serially.
+  struct DrawGeometry {
+    std::vector<Triangle> tris;
+    uint64_t clipped = 0, culled = 0, vertices = 0;
+    double vertexMs = 0, setupMs = 0;
+  };
+  std::vector<DrawGeometry> geo(pass.draws.size());
+  auto geometry = [&](size_t i) {
+    DrawData& d = pc.draws[i];
+    d.cmd = &pass.draws[i];
+    d.pipeline = pass.draws[i].pipeline.get();
+    auto tv = std::chrono::steady_clock::now();
+    std::vector<AssembledPrimitive> prims = runVertexStage(d, workers_->threads);
+    geo[i].vertexMs = msSince(tv);
+    geo[i].vertices = d.vertices.size() / d.stride;
+    auto ts = std::chrono::steady_clock::now();
+    for (auto& p : prims) clipAndSetup(d, uint32_t(i), p, sctx, geo[i].tris, geo[i].clipped, geo[i].culled);
+    geo[i].setupMs = msSince(ts);
+  };
+  auto tg = std::chrono::steady_clock::now();
   workers_->arena.execute([&] {
-    for (size_t i = 0; i < pass.draws.size(); ++i) {
-      DrawData& d = pc.draws[i];
-      d.cmd = &pass.draws[i];
-      d.pipeline = pass.draws[i].pipeline.get();
-      auto tv = std::chrono::steady_clock::now();
-      prims = runVertexStage(d, workers_->threads);
-      vertexMs += msSince(tv);
-      stats_.vertices += d.vertices.size() / d.stride;
-      auto ts = std::chrono::steady_clock::now();
-      for (auto& p : prims) clipAndSetup(d, uint32_t(i), p, sctx, pc.tris, stats_.trianglesClipped, stats_.trianglesCulled);
-      setupMs += msSince(ts);
-      stats_.draws++;
-    }
+    if (workers_->threads > 1 && !pc.history && pass.draws.size() > 1)
+      tbb::parallel_for(size_t(0), pass.draws.size(), [&](size_t i) { geometry(i); });
+    else
+      for (size_t i = 0; i < pass.draws.size(); ++i) geometry(i);
   });
+  double geometryWall = msSince(tg), vsum = 0, ssum = 0;
+  size_t total = 0;
+  for (auto& g : geo) total += g.tris.size(), vsum += g.vertexMs, ssum += g.setupMs;
+  pc.tris.reserve(total);
+  for (auto& g : geo) {
+    pc.tris.insert(pc.tris.end(), g.tris.begin(), g.tris.end());
+    stats_.trianglesClipped += g.clipped, stats_.trianglesCulled += g.culled, stats_.vertices += g.vertices;
+    stats_.draws++;
+  }
+  // Stage times are the wall time of the geometry phase split by the stages' shares.
+  double vertexMs = vsum + ssum > 0 ? geometryWall * vsum / (vsum + ssum) : 0, setupMs = geometryWall - vertexMs;
   for (const DrawData& d : pc.draws)
     if (d.webglDepthTriangles && !d.pipeline->descriptor().primitive.unclippedDepth)
       device.errors().warnOnce(
