@@ -27,7 +27,7 @@ TEST_CASE("8-bit unorm formats round-trip every value", "[format]") {
   }
 }
 
-TEST_CASE("unorm encode rounds to nearest and clamps; NaN encodes to 0", "[format]") {
+TEST_CASE("unorm encode rounds to nearest and clamps, and NaN encodes to 0", "[format]") {
   REQUIRE(floatToUnorm(0.5f / 255.0f + 1e-6f, 8) == 1);
   REQUIRE(floatToUnorm(0.5f / 255.0f - 1e-6f, 8) == 0);
   REQUIRE(floatToUnorm(-3.0f, 8) == 0);
