@@ -132,9 +132,12 @@ void FrameGraph::execute(Device& device, TexturePool* external) {
   PassResources res;
   res.device_ = &device;
   res.graph_ = this;
+  size_t kept = 0, done = 0;
+  for (auto& p : passes_) kept += !p.culled;
   for (size_t i = 0; i < passes_.size(); ++i) {
     Pass& p = passes_[i];
     if (p.culled) continue;
+    if (progress_) progress_(done++, kept, p.name);
     for (auto& r : resources_) {
       if (r.firstUse != int(i)) continue;
       if (r.imported) {

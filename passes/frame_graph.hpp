@@ -76,6 +76,8 @@ public:
 
   void compile();
   void execute(Device& device, TexturePool* pool = nullptr);
+  // Called before each kept pass runs (index among kept passes, their count, the pass name).
+  void setProgress(std::function<void(size_t, size_t, const std::string&)> cb) { progress_ = std::move(cb); }
   // The compiled graph as text: passes kept and culled, resources with size and lifetime, and
   // the peak memory of transient textures.
   std::string explain() const;
@@ -116,6 +118,7 @@ private:
   bool compiled_flag_ = false;
   uint64_t peakBytes_ = 0;
   std::vector<std::pair<std::string, double>> passTimes_;
+  std::function<void(size_t, size_t, const std::string&)> progress_;
 };
 
 uint64_t textureBytes(const GraphTextureDesc& d);

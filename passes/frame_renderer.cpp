@@ -126,6 +126,7 @@ FrameOutput FrameRenderer::render(const GpuScene& scene, const FrameSettings& s,
   FrameGraph g;
   FrameOutput out;
   build(g, scene, s, aovs, out);
+  if (progress_) g.setProgress(progress_);
   g.execute(impl_->device, &impl_->pool);
   for (auto& p : g.compiledPasses())
     if (!p.culled) out.passesRun.push_back(p.name);

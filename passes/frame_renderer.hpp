@@ -39,10 +39,13 @@ public:
   void build(FrameGraph& graph, const GpuScene& scene, const FrameSettings& settings, const AovRequest& aovs,
              FrameOutput& out);
   FrameOutput render(const GpuScene& scene, const FrameSettings& settings, const AovRequest& aovs = {});
+  // Progress of render(): called before each pass (done, total, pass name).
+  void setProgress(std::function<void(size_t, size_t, const std::string&)> cb) { progress_ = std::move(cb); }
 
 private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  std::function<void(size_t, size_t, const std::string&)> progress_;
 };
 
 } // namespace tessera

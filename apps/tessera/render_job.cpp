@@ -160,7 +160,13 @@ int runRender(const RenderOptions& o, RenderSummary* summary) {
     return 0;
   }
   bool progress = !o.quiet && stderrIsTerminal();
-  if (progress) std::fprintf(stderr, "rendering %ux%u ...", s.width, s.height);
+  if (progress)
+    renderer.frameRenderer().setProgress([](size_t done, size_t total, const std::string& pass) {
+      const int width = 30;
+      int filled = int(width * done / std::max<size_t>(total, 1));
+      std::fprintf(stderr, "\r\033[K[%s%s] pass %zu/%zu %s", std::string(size_t(filled), '#').c_str(),
+                   std::string(size_t(width - filled), '.').c_str(), done + 1, total, pass.c_str());
+    });
   FrameOutput out = renderer.render(gpu, s, aovs);
   if (progress) std::fprintf(stderr, "\r\033[K");
   double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
