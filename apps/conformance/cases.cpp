@@ -309,6 +309,48 @@ const std::vector<Case>& allCases() {
         return sampleCase(d, fm.f, checker(8, 8), 8, 8, sd, 0, 1, 16, 16);
       });
     }
+    // Unfilterable formats, read with textureLoad.
+    for (Fmt fm : {Fmt{"r32float", TextureFormat::R32Float}, {"rg32float", TextureFormat::RG32Float},
+                   {"rgba32float", TextureFormat::RGBA32Float}}) {
+      add(std::string("format-") + fm.name, exact(), "", [fm](Device& d) {
+        Frame f(d);
+        TextureDescriptor td;
+        td.label = "unfilterable";
+        td.size = {8, 8, 1};
+        td.format = fm.f;
+        td.usage = TextureUsage::TextureBinding | TextureUsage::CopyDst;
+        auto tex = d.createTexture(td);
+        auto texels = checker(8, 8);
+        uint32_t tb = formatInfo(fm.f).bytesPerTexel;
+        std::vector<std::byte> bytes(64 * tb);
+        for (size_t i = 0; i < 64; ++i) encodeTexel(fm.f, &texels[i * 4], &bytes[i * tb]);
+        d.queue().writeTexture({tex}, bytes.data(), bytes.size(), {0, 8 * tb, 8}, {8, 8, 1});
+        auto target = f.target(16, 16, TextureFormat::RGBA16Float);
+        auto pd = f.pipeline(TextureFormat::RGBA16Float, "vs_color", "fs_load_texture");
+        auto pipeline = d.createRenderPipeline(pd);
+        BindGroupEntry te;
+        te.binding = 0, te.textureView = tex->createView();
+        auto group = d.createBindGroup({"load", pipeline->getBindGroupLayout(0), {te}});
+        std::vector<V> v = {{-1, -1, 0.5f, 1, 0, 1, 0, 1}, {1, -1, 0.5f, 1, 1, 1, 0, 1}, {1, 1, 0.5f, 1, 1, 0, 0, 1},
+                            {-1, -1, 0.5f, 1, 0, 1, 0, 1}, {1, 1, 0.5f, 1, 1, 0, 0, 1}, {-1, 1, 0.5f, 1, 0, 0, 0, 1}};
+        f.pass(target, {{pd, f.vertices(v), 6, [group](RenderPassEncoder& p) { p.setBindGroup(0, group); }, pipeline}});
+        return std::vector<Target>{{"color", target}};
+      });
+    }
+    // Rendering into every renderable colour format: a vertex-colour gradient, encoded on write.
+    for (Fmt fm : {Fmt{"r8unorm", TextureFormat::R8Unorm}, {"rg8unorm", TextureFormat::RG8Unorm}, {"bgra8unorm", TextureFormat::BGRA8Unorm},
+                   {"bgra8unorm-srgb", TextureFormat::BGRA8UnormSrgb}, {"rgb10a2unorm", TextureFormat::RGB10A2Unorm},
+                   {"r16float", TextureFormat::R16Float}, {"rg16float", TextureFormat::RG16Float}, {"r32float", TextureFormat::R32Float},
+                   {"rg32float", TextureFormat::RG32Float}, {"rgba32float", TextureFormat::RGBA32Float}}) {
+      add(std::string("target-") + fm.name, oneStep(), "", [fm](Device& d) {
+        Frame f(d);
+        auto t = f.target(32, 8, fm.f);
+        std::vector<V> v = {{-1, -1, 0.5f, 1, 0, 1, 0.25f, 0}, {1, -1, 0.5f, 1, 1, 0, 0.75f, 1}, {1, 1, 0.5f, 1, 1, 0.5f, 0, 1},
+                            {-1, -1, 0.5f, 1, 0, 1, 0.25f, 0}, {1, 1, 0.5f, 1, 1, 0.5f, 0, 1}, {-1, 1, 0.5f, 1, 0, 0.5f, 1, 0}};
+        f.pass(t, {{f.pipeline(fm.f), f.vertices(v), 6}});
+        return std::vector<Target>{{"color", t}};
+      });
+    }
     for (AddressMode am : {AddressMode::ClampToEdge, AddressMode::Repeat, AddressMode::MirrorRepeat})
       for (FilterMode fmode : {FilterMode::Nearest, FilterMode::Linear}) {
         std::string n = std::string("address-") + (am == AddressMode::ClampToEdge ? "clamp" : am == AddressMode::Repeat ? "repeat" : "mirror") +

@@ -3,6 +3,8 @@
 #include "shading/shaders/fullscreen_vs.hpp"
 #include "shading/texture_builtins.hpp"
 
+#include <cmath>
+
 namespace tessera::test {
 
 namespace {
@@ -61,6 +63,21 @@ struct FsSampleTexture {
   }
 };
 
+struct FsLoadTexture {
+  template <int N>
+  static void run(FragmentInvocation<N>& f) {
+    const TextureView& t = f.bindings->texture(0, 0);
+    float w = float(t.width()), h = float(t.height());
+    F32<N> x, y;
+    for (int i = 0; i < N; ++i) {
+      x[i] = std::fmin(std::fmax(f.inputs[0][0][i] * w, 0.0f), w - 1.0f);
+      y[i] = std::fmin(std::fmax(f.inputs[0][1][i] * h, 0.0f), h - 1.0f);
+    }
+    auto c = wgsl::textureLoad(t, x, y);
+    f.color[0][0] = c.x, f.color[0][1] = c.y, f.color[0][2] = c.z, f.color[0][3] = c.w;
+  }
+};
+
 EntryPoint colorFs(EntryPoint e, InterpolationType interp = InterpolationType::Perspective) {
   e.inputs = {{0, ShaderBaseType::F32, 4, interp}};
   e.outputs = {{0, ShaderBaseType::F32, 4}};
@@ -94,6 +111,8 @@ ShaderModuleDescriptor testShaderModule() {
   depthTex.bindings = {{0, 0, K::DepthTexture, TextureViewDimension::D2, TextureSampleType::Depth, 0},
                        {0, 1, K::Sampler, {}, {}, 0}};
   depthTex.textureSamplerPairs = {{0, 0, 0, 1}};
+  EntryPoint load = colorFs(fragmentEntry<FsLoadTexture>("fs_load_texture"));
+  load.bindings = {{0, 0, K::Texture, TextureViewDimension::D2, TextureSampleType::UnfilterableFloat, 0}};
   EntryPoint fsDepth = colorFs(fragmentEntry<FsDepth>("fs_depth"));
   fsDepth.writesFragDepth = true;
   EntryPoint fsDiscard = colorFs(fragmentEntry<FsDiscard>("fs_discard"));
@@ -105,7 +124,7 @@ ShaderModuleDescriptor testShaderModule() {
           {vs, vsFlat, vsLinear, vsi, shaders::fullscreenVertexEntry(), colorFs(fragmentEntry<FsColor>("fs_color")),
            colorFs(fragmentEntry<FsColor>("fs_color_flat"), InterpolationType::Flat),
            colorFs(fragmentEntry<FsColor>("fs_color_linear"), InterpolationType::Linear), fsDiscard, fsDepth, front,
-           ones, tex, depthTex}};
+           ones, tex, depthTex, load}};
 }
 
 } // namespace tessera::test

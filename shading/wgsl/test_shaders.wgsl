@@ -91,3 +91,12 @@ struct DepthOut {
 @fragment fn fs_sample_texture(in: ColorOut) -> @location(0) vec4f {
   return textureSample(colorTex, colorSampler, in.color.xy);
 }
+
+@group(0) @binding(0) var loadTex: texture_2d<f32>;
+
+// textureLoad at the texel colour.xy selects (for unfilterable formats such as r32float).
+@fragment fn fs_load_texture(in: ColorOut) -> @location(0) vec4f {
+  let size = vec2f(textureDimensions(loadTex));
+  let texel = vec2i(clamp(in.color.xy * size, vec2f(0.0), size - vec2f(1.0)));
+  return textureLoad(loadTex, texel, 0);
+}

@@ -155,7 +155,7 @@ async function replay(tracePath) {
   }
   const texelBytes = { 'r8unorm': 1, 'rg8unorm': 2, 'rgba8unorm': 4, 'rgba8unorm-srgb': 4, 'bgra8unorm': 4,
     'bgra8unorm-srgb': 4, 'rgb10a2unorm': 4, 'r16float': 2, 'rg16float': 4, 'rgba16float': 8, 'r32float': 4,
-    'rg32float': 8, 'rgba32float': 16, 'depth32float': 4, 'depth16unorm': 2 };
+    'rg32float': 8, 'rgba32float': 16, 'depth32float': 4, 'depth16unorm': 2, 'rg11b10ufloat': 4 };
   const outDir = path.join(opt.out, path.basename(tracePath, '.json'));
   fs.mkdirSync(outDir, { recursive: true });
   const manifest = [];
