@@ -1,6 +1,6 @@
 add_library(tessera_core
   error.cpp format.cpp half.cpp vertex_format.cpp device.cpp pipeline.cpp resources.cpp
-  commands.cpp queue.cpp image_io.cpp trace_recorder.cpp image_compare.cpp sha256.cpp)
+  commands.cpp queue.cpp image_io.cpp trace_recorder.cpp image_compare.cpp sha256.cpp trace_reader.cpp)
 add_library(tessera::core ALIAS tessera_core)
 target_include_directories(tessera_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>

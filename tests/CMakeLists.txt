@@ -13,7 +13,7 @@ function(tessera_test name)
 endfunction()
 
 tessera_test(test_core core/format_test.cpp core/half_test.cpp core/validation_test.cpp core/copy_test.cpp
-  core/error_scope_test.cpp)
+  core/error_scope_test.cpp core/trace_test.cpp)
 tessera_test(test_raster raster/coordinates_test.cpp raster/fill_rule_test.cpp raster/interpolation_test.cpp
   raster/output_merge_test.cpp raster/topology_test.cpp raster/msaa_test.cpp raster/determinism_test.cpp
   raster/vertex_fetch_test.cpp raster/pixel_history_test.cpp

@@ -3,6 +3,7 @@
 // outside its tolerance (or the replay fails), 0 otherwise.
 #include "cases.hpp"
 
+#include "core/trace_reader.hpp"
 #include "core/trace_recorder.hpp"
 #include "raster/pixel_history.hpp"
 #include "raster/rasterizer.hpp"
@@ -85,6 +86,8 @@ int main(int argc, char** argv) {
     }
     std::string stem = (fs::path(out) / "traces" / c.name).string();
     rec.write(stem);
+    // Self-check: the trace reads back cleanly before any replay sees it.
+    readTrace(slurp(stem + ".json"), fs::file_size(stem + ".bin"));
     traceList += " '" + stem + ".json'";
     cases.push_back(&c);
   }
