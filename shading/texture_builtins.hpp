@@ -32,13 +32,18 @@ float sampleCompareLevel(const TextureView& t, const Sampler& s, SampleCoord c, 
 SampleCoord cubeCoord(float x, float y, float z);
 
 // --- WGSL built-ins over lanes ----------------------------------------------------------------
+// Writes one lane of a lane vector from a scalar lookup result.
+template <int N>
+void storeLane(Vec4<F32<N>>& r, int i, const vec4f& v) {
+  r.x[i] = v.x, r.y[i] = v.y, r.z[i] = v.z, r.w[i] = v.w;
+}
+
 template <int N>
 Vec4<F32<N>> textureSampleGrad(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv,
                                const Vec2<F32<N>>& ddx, const Vec2<F32<N>>& ddy, float bias = 0.0f) {
   Vec4<F32<N>> r;
   for (int i = 0; i < N; ++i) {
-    vec4f v = sampleGradScalar(t, s, {uv.x[i], uv.y[i], 0}, {ddx.x[i], ddx.y[i], ddy.x[i], ddy.y[i]}, bias);
-    r.x[i] = v.x, r.y[i] = v.y, r.z[i] = v.z, r.w[i] = v.w;
+    storeLane(r, i, sampleGradScalar(t, s, {uv.x[i], uv.y[i], 0}, {ddx.x[i], ddx.y[i], ddy.x[i], ddy.y[i]}, bias));
   }
   return r;
 }
@@ -57,8 +62,7 @@ template <int N>
 Vec4<F32<N>> textureSampleLevel(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv, const F32<N>& lod) {
   Vec4<F32<N>> r;
   for (int i = 0; i < N; ++i) {
-    vec4f v = sampleLevel(t, s, {uv.x[i], uv.y[i], 0}, lod[i]);
-    r.x[i] = v.x, r.y[i] = v.y, r.z[i] = v.z, r.w[i] = v.w;
+    storeLane(r, i, sampleLevel(t, s, {uv.x[i], uv.y[i], 0}, lod[i]));
   }
   return r;
 }
@@ -73,8 +77,7 @@ template <int N>
 Vec4<F32<N>> textureLoad(const TextureView& t, const F32<N>& x, const F32<N>& y, uint32_t level = 0) {
   Vec4<F32<N>> r;
   for (int i = 0; i < N; ++i) {
-    vec4f v = loadTexel(t, int(std::floor(x[i])), int(std::floor(y[i])), 0, level);
-    r.x[i] = v.x, r.y[i] = v.y, r.z[i] = v.z, r.w[i] = v.w;
+    storeLane(r, i, loadTexel(t, int(std::floor(x[i])), int(std::floor(y[i])), 0, level));
   }
   return r;
 }
@@ -84,8 +87,7 @@ Vec4<F32<N>> textureSample(const TextureView& t, const Sampler& s, const Vec2<F3
   Vec2<F32<N>> ddx{dpdx(uv.x), dpdx(uv.y)}, ddy{dpdy(uv.x), dpdy(uv.y)};
   Vec4<F32<N>> r;
   for (int i = 0; i < N; ++i) {
-    vec4f v = sampleGradScalar(t, s, {uv.x[i], uv.y[i], arrayIndex}, {ddx.x[i], ddx.y[i], ddy.x[i], ddy.y[i]}, 0.0f);
-    r.x[i] = v.x, r.y[i] = v.y, r.z[i] = v.z, r.w[i] = v.w;
+    storeLane(r, i, sampleGradScalar(t, s, {uv.x[i], uv.y[i], arrayIndex}, {ddx.x[i], ddx.y[i], ddy.x[i], ddy.y[i]}, 0.0f));
   }
   return r;
 }
@@ -104,8 +106,7 @@ Vec4<F32<N>> textureSample(const TextureView& t, const Sampler& s, const Vec3<F3
     float gy = std::sqrt(dy.x[i] * dy.x[i] + dy.y[i] * dy.y[i] + dy.z[i] * dy.z[i]);
     // In normalized face coordinates a direction change of g moves uv by g / (2 |major|).
     float k = ma > 0 ? 0.5f / ma : 0.0f;
-    vec4f v = sampleGradScalar(t, s, c, {gx * k, 0.0f, 0.0f, gy * k}, 0.0f);
-    r.x[i] = v.x, r.y[i] = v.y, r.z[i] = v.z, r.w[i] = v.w;
+    storeLane(r, i, sampleGradScalar(t, s, c, {gx * k, 0.0f, 0.0f, gy * k}, 0.0f));
   }
   return r;
 }
@@ -132,8 +133,7 @@ template <int N>
 Vec4<F32<N>> textureLoad(const TextureView& t, const F32<N>& x, const F32<N>& y, uint32_t arrayIndex, uint32_t level) {
   Vec4<F32<N>> r;
   for (int i = 0; i < N; ++i) {
-    vec4f v = loadTexel(t, int(std::floor(x[i])), int(std::floor(y[i])), arrayIndex, level);
-    r.x[i] = v.x, r.y[i] = v.y, r.z[i] = v.z, r.w[i] = v.w;
+    storeLane(r, i, loadTexel(t, int(std::floor(x[i])), int(std::floor(y[i])), arrayIndex, level));
   }
   return r;
 }

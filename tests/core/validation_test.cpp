@@ -8,16 +8,6 @@ using namespace tessera;
 using namespace tessera::test;
 using Catch::Matchers::Contains;
 
-namespace {
-// Runs `f` inside a validation error scope and returns the captured message ("" if none).
-template <class F>
-std::string captured(Device& d, F&& f) {
-  d.pushErrorScope(ErrorFilter::Validation);
-  f();
-  auto e = d.popErrorScope();
-  return e ? e->message : std::string();
-}
-} // namespace
 
 TEST_CASE("a texture with RENDER_ATTACHMENT needs a renderable format", "[validation]") {
   Harness h;
@@ -49,9 +39,7 @@ TEST_CASE("a render attachment without RENDER_ATTACHMENT usage fails at finish()
   d.usage = TextureUsage::TextureBinding;
   auto t = h.device->createTexture(d);
   auto enc = h.device->createCommandEncoder({"frame"});
-  RenderPassColorAttachment ca;
-  ca.view = t->createView();
-  ca.loadOp = LoadOp::Clear, ca.storeOp = StoreOp::Store;
+  RenderPassColorAttachment ca = clearStore(t);
   auto pass = enc->beginRenderPass({"p", {ca}, {}}); // no error yet: the encoder is invalidated
   pass->end();
   REQUIRE_THROWS_WITH(enc->finish(), Contains("'sampled only'") && Contains("RENDER_ATTACHMENT"));
@@ -88,9 +76,7 @@ TEST_CASE("a bind group must match the pipeline's layout", "[validation]") {
   auto group = h.device->createBindGroup({"mismatched group", otherLayout, {{0, nullptr, 0, {}, h.device->createSampler()}}});
   auto vb = h.vertices(quad(-1, -1, 1, 1, 0, 0, 0, 0, 1));
   auto enc = h.device->createCommandEncoder();
-  RenderPassColorAttachment ca;
-  ca.view = target->createView();
-  ca.loadOp = LoadOp::Clear, ca.storeOp = StoreOp::Store;
+  RenderPassColorAttachment ca = clearStore(target);
   auto pass = enc->beginRenderPass({"p", {ca}, {}});
   pass->setPipeline(pipeline);
   pass->setBindGroup(0, group);
@@ -142,9 +128,7 @@ TEST_CASE("a texture is never sampled in the pass that has it as an attachment",
   se.binding = 1, se.sampler = h.device->createSampler(sd);
   auto group = h.device->createBindGroup({"feedback", pipeline->getBindGroupLayout(0), {te, se}});
   auto enc = h.device->createCommandEncoder();
-  RenderPassColorAttachment ca;
-  ca.view = target->createView();
-  ca.loadOp = LoadOp::Clear, ca.storeOp = StoreOp::Store;
+  RenderPassColorAttachment ca = clearStore(target);
   auto pass = enc->beginRenderPass({"p", {ca}, {}});
   pass->setBindGroup(0, group);
   pass->end();
@@ -158,9 +142,7 @@ TEST_CASE("vertex and index buffers must hold what the draw reads", "[validation
   auto vb = h.vertices(quad(-1, -1, 1, 1, 0, 1, 1, 1, 1)); // 6 vertices
   auto record = [&](auto&& body) {
     auto enc = h.device->createCommandEncoder();
-    RenderPassColorAttachment ca;
-    ca.view = target->createView();
-    ca.loadOp = LoadOp::Clear, ca.storeOp = StoreOp::Store;
+    RenderPassColorAttachment ca = clearStore(target);
     auto pass = enc->beginRenderPass({"p", {ca}, {}});
     pass->setPipeline(pipeline);
     pass->setVertexBuffer(0, vb);
@@ -259,9 +241,7 @@ TEST_CASE("a layout-auto pipeline accepts only bind groups made from its own lay
   auto group = h.device->createBindGroup({"made for a", a->getBindGroupLayout(0), {te, se}});
   auto record = [&](const std::shared_ptr<RenderPipeline>& p) {
     auto enc = h.device->createCommandEncoder();
-    RenderPassColorAttachment ca;
-    ca.view = target->createView();
-    ca.loadOp = LoadOp::Clear, ca.storeOp = StoreOp::Store;
+    RenderPassColorAttachment ca = clearStore(target);
     auto pass = enc->beginRenderPass({"p", {ca}, {}});
     pass->setPipeline(p);
     pass->setBindGroup(0, group);

@@ -53,10 +53,7 @@ void Harness::draw(const std::shared_ptr<Texture>& color, const RenderPipelineDe
                    float depthClear, const std::function<void(RenderPassEncoder&)>& extra) {
   auto pipeline = device->createRenderPipeline(pd);
   auto enc = device->createCommandEncoder();
-  RenderPassColorAttachment ca;
-  ca.view = color->createView();
-  ca.loadOp = LoadOp::Clear, ca.storeOp = StoreOp::Store, ca.clearValue = clear;
-  RenderPassDescriptor rp{"test pass", {ca}, {}};
+  RenderPassDescriptor rp{"test pass", {clearStore(color, clear)}, {}};
   if (depth) {
     RenderPassDepthStencilAttachment da;
     da.view = depth->createView();
@@ -99,6 +96,13 @@ Image Harness::read(const std::shared_ptr<Texture>& t, uint32_t mip) {
   for (size_t i = 0; i < size_t(img.width) * img.height; ++i)
     decodeTexel(t->format(), reinterpret_cast<const std::byte*>(bytes.data() + i * tb), &img.rgba[i * 4]);
   return img;
+}
+
+RenderPassColorAttachment clearStore(const std::shared_ptr<Texture>& t, Color clear) {
+  RenderPassColorAttachment ca;
+  ca.view = t->createView();
+  ca.loadOp = LoadOp::Clear, ca.storeOp = StoreOp::Store, ca.clearValue = clear;
+  return ca;
 }
 
 std::vector<ColorVertex> quad(float x0, float y0, float x1, float y1, float z, float r, float g, float b, float a) {

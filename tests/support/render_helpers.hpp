@@ -38,6 +38,9 @@ struct Harness {
   std::vector<uint8_t> readBytes(const std::shared_ptr<Texture>& t);
 };
 
+// A colour attachment on `t` that clears to `clear` and stores.
+RenderPassColorAttachment clearStore(const std::shared_ptr<Texture>& t, Color clear = {0, 0, 0, 0});
+
 // A quad of two triangles covering the clip-space rectangle [x0,x1]x[y0,y1] at depth z.
 std::vector<ColorVertex> quad(float x0, float y0, float x1, float y1, float z, float r, float g, float b, float a);
 
