@@ -232,6 +232,7 @@ int main(int argc, char** argv) {
   std::string out = "build/bench", replay, wgsl = "shading/wgsl", report;
   int frames = 5;
   bool skipDawn = false, scaling = true;
+  std::string only; // profiling aid: time one workload, nothing else
   uint32_t W = 1920, H = 1080;
   app.add_option("--out", out)->capture_default_str();
   app.add_option("--replay", replay, "Command that runs the Dawn replay (node .../replay.mjs)");
@@ -240,11 +241,13 @@ int main(int argc, char** argv) {
   app.add_option("--frames", frames, "Timed frames per backend (after one warm-up)")->capture_default_str();
   app.add_flag("--no-dawn", skipDawn, "Time Tessera only");
   app.add_flag("!--no-scaling", scaling, "Skip the scaling curves");
+  app.add_option("--only", only, "Time only this workload (fullscreen-1080p, pbr-spheres, ssao-frame); no report");
   CLI11_PARSE(app, argc, argv);
   fs::create_directories(out);
 
   std::vector<Measured> results;
   auto bench = [&](Workload w) {
+    if (!only.empty() && w.name != only) return;
     // Tessera: setup (with capture), warm-up, timed frames.
     auto device = createDevice();
     TraceRecorder rec;
@@ -293,6 +296,7 @@ int main(int argc, char** argv) {
     sceneWorkload(w, std::make_shared<SceneRun>(), ssaoWorkload(), W, H);
     bench(w);
   }
+  if (!only.empty()) return 0;
   // First frame of the PBR workload, pipeline creation included: a fresh device each time.
   std::vector<double> first;
   for (int i = 0; i < frames; ++i) {

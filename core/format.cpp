@@ -2,6 +2,7 @@
 
 #include "core/half.hpp"
 
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -88,6 +89,15 @@ const SrgbTables& srgbTables() {
 } // namespace
 
 float srgb8ToLinear(uint8_t v) { return srgbTables().decode[v]; }
+const float* srgb8DecodeTable() { return srgbTables().decode; }
+const float* unorm8DecodeTable() {
+  static const auto table = [] {
+    std::array<float, 256> t{};
+    for (int i = 0; i < 256; ++i) t[i] = unormToFloat(uint32_t(i), 8);
+    return t;
+  }();
+  return table.data();
+}
 
 uint8_t linearToSrgb8(float l) {
   if (!(l > 0.0f)) return 0;

@@ -43,6 +43,10 @@ float linearToSrgb(float l);
 // floatToUnorm(linearToSrgb(l), 8), without a pow per channel (the tables are built from those
 // functions; tests/core/format_test.cpp checks the equivalence).
 float srgb8ToLinear(uint8_t v);
+// The decode tables themselves (256 floats each: sRGB byte -> linear, unorm byte -> v / 255), for
+// loops that hoist the lookup of the table out of the per-texel work.
+const float* srgb8DecodeTable();
+const float* unorm8DecodeTable();
 uint8_t linearToSrgb8(float l);
 
 // Unorm conversion of the spec (round to nearest after clamping to [0,1]; NaN converts to 0).

@@ -51,18 +51,6 @@ uint16_t floatToHalf(float f) {
   return uint16_t(sign | encodeSmallFloat(std::fabs(f), 10));
 }
 
-float halfToFloat(uint16_t h) {
-  // Bit-level conversion (exact): rebias the exponent; subnormals scale by 2^-24.
-  uint32_t sign = uint32_t(h & 0x8000u) << 16;
-  uint32_t exp = (h >> 10) & 31u, mant = h & 1023u;
-  if (exp == 31) return std::bit_cast<float>(sign | 0x7f800000u | (mant << 13));
-  if (exp == 0) {
-    float v = float(mant) * (1.0f / 16777216.0f); // mant * 2^-24, exact
-    return sign ? -v : v;
-  }
-  return std::bit_cast<float>(sign | ((exp + 112u) << 23) | (mant << 13));
-}
-
 uint32_t floatToUfloat(float f, int mantissaBits) {
   if (std::isnan(f)) return encodeSmallFloat(f, mantissaBits);
   if (!(f > 0.0f)) return 0;

@@ -40,94 +40,110 @@ double texelSpace(float u, uint32_t size) {
   return std::clamp(x, -4.0e15, 4.0e15);
 }
 
-// One mip level of one layer of a view, resolved once per lookup so each tap is an index and a
-// decode. The common formats decode inline (the same arithmetic as decodeTexel: unorm by
-// division through a table, sRGB through its table, half by bits).
-struct Level {
-  const std::byte* base;
-  int64_t width;
-  uint32_t texelBytes;
-  TextureFormat format;
-  Level(const TextureView& t, uint32_t layer, uint32_t level)
-      : base(t.texture().texel(t.baseMipLevel() + level, t.baseArrayLayer() + layer, 0, 0)), width(t.width(level)),
-        texelBytes(t.texture().texelBytes()), format(t.format()) {}
-  vec4f operator()(int64_t x, int64_t y) const {
-    const std::byte* p = base + (size_t(y) * size_t(width) + size_t(x)) * texelBytes;
-    switch (format) {
-    case TextureFormat::RGBA8Unorm: {
-      const float* u = unorm8Table();
-      return {u[uint8_t(p[0])], u[uint8_t(p[1])], u[uint8_t(p[2])], u[uint8_t(p[3])]};
-    }
+vec4f lerp4(const vec4f& a, const vec4f& b, float t) {
+  return {a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t, a.z + (b.z - a.z) * t, a.w + (b.w - a.w) * t};
+}
+
+// Mip levels a view can have: log2(16384) + 1 for the largest 2D size the device allows.
+constexpr uint32_t kMaxViewLevels = 15;
+
+// What one built-in call needs of its view and sampler, resolved once for all of the call's
+// lanes: each level's base pointer and size, the format's decoder and its tables. Each tap is
+// then an index and a decode (the same arithmetic as decodeTexel: unorm through the v / 255
+// table, sRGB through its table, half by bits).
+class Lookup {
+public:
+  Lookup(const TextureView& t, const SamplerDescriptor* d, uint32_t layer)
+      : d_(d), levelCount_(std::min(t.mipLevelCount(), kMaxViewLevels)), texelBytes_(t.texture().texelBytes()),
+        format_(t.format()), unorm8_(unorm8DecodeTable()), srgb8_(srgb8DecodeTable()) {
+    for (uint32_t l = 0; l < levelCount_; ++l)
+      levels_[l] = {t.texture().texel(t.baseMipLevel() + l, t.baseArrayLayer() + layer, 0, 0), int64_t(t.width(l)),
+                    int64_t(t.height(l))};
+  }
+  uint32_t levelCount() const { return levelCount_; }
+  int64_t width(uint32_t level) const { return levels_[level].w; }
+  int64_t height(uint32_t level) const { return levels_[level].h; }
+
+  vec4f texel(uint32_t level, int64_t x, int64_t y) const {
+    const LevelRef& lv = levels_[level];
+    const std::byte* p = lv.base + (size_t(y) * size_t(lv.w) + size_t(x)) * texelBytes_;
+    switch (format_) {
+    case TextureFormat::RGBA8Unorm:
+      return {unorm8_[uint8_t(p[0])], unorm8_[uint8_t(p[1])], unorm8_[uint8_t(p[2])], unorm8_[uint8_t(p[3])]};
     case TextureFormat::RGBA8UnormSrgb:
-      return {srgb8ToLinear(uint8_t(p[0])), srgb8ToLinear(uint8_t(p[1])), srgb8ToLinear(uint8_t(p[2])), unorm8Table()[uint8_t(p[3])]};
+      return {srgb8_[uint8_t(p[0])], srgb8_[uint8_t(p[1])], srgb8_[uint8_t(p[2])], unorm8_[uint8_t(p[3])]};
     case TextureFormat::RGBA16Float: {
       uint16_t h[4];
       std::memcpy(h, p, 8);
       return {halfToFloat(h[0]), halfToFloat(h[1]), halfToFloat(h[2]), halfToFloat(h[3])};
     }
+    case TextureFormat::R32Float:
+    case TextureFormat::Depth32Float: {
+      float v;
+      std::memcpy(&v, p, 4);
+      return {v, 0.0f, 0.0f, 1.0f};
+    }
     default: {
       float v[4];
-      decodeTexel(format, p, v);
+      decodeTexel(format_, p, v);
       return {v[0], v[1], v[2], v[3]};
     }
     }
   }
-  static const float* unorm8Table() {
-    static const auto table = [] {
-      std::array<float, 256> t{};
-      for (int i = 0; i < 256; ++i) t[i] = unormToFloat(uint32_t(i), 8);
-      return t;
-    }();
-    return table.data();
+
+  // One level, one filter: nearest or bilinear.
+  vec4f sampleOneLevel(SampleCoord c, uint32_t level, FilterMode filter) const {
+    const int64_t w = width(level), h = height(level);
+    if (filter == FilterMode::Nearest) {
+      int64_t i = int64_t(std::floor(texelSpace(c.u, uint32_t(w))));
+      int64_t j = int64_t(std::floor(texelSpace(c.v, uint32_t(h))));
+      return texel(level, wrap(i, w, d_->addressModeU), wrap(j, h, d_->addressModeV));
+    }
+    double x = texelSpace(c.u, uint32_t(w)) - 0.5, y = texelSpace(c.v, uint32_t(h)) - 0.5;
+    double fx = std::floor(x), fy = std::floor(y);
+    float ax = float(x - fx), ay = float(y - fy);
+    int64_t i0 = int64_t(fx), j0 = int64_t(fy);
+    int64_t x0 = wrap(i0, w, d_->addressModeU), x1 = wrap(i0 + 1, w, d_->addressModeU);
+    int64_t y0 = wrap(j0, h, d_->addressModeV), y1 = wrap(j0 + 1, h, d_->addressModeV);
+    vec4f t00 = texel(level, x0, y0), t10 = texel(level, x1, y0);
+    vec4f t01 = texel(level, x0, y1), t11 = texel(level, x1, y1);
+    return lerp4(lerp4(t00, t10, ax), lerp4(t01, t11, ax), ay);
   }
+
+  // Mip selection and filtering at a given LOD (already biased and clamped).
+  vec4f sampleAtLod(SampleCoord c, float lod) const {
+    // LOD <= 0 magnifies (magFilter), otherwise minifies (minFilter).
+    FilterMode filter = lod <= 0.0f ? d_->magFilter : d_->minFilter;
+    float lodc = std::clamp(lod, 0.0f, float(levelCount_ - 1));
+    if (d_->mipmapFilter == MipmapFilterMode::Nearest || levelCount_ == 1) {
+      // Vulkan's nearest mip rule: level = ceil(lod + 0.5) - 1 for lod > 0.5, else 0.
+      uint32_t level = lodc <= 0.5f ? 0u : uint32_t(std::ceil(lodc + 0.5f)) - 1u;
+      return sampleOneLevel(c, std::min(level, levelCount_ - 1), filter);
+    }
+    uint32_t l0 = uint32_t(std::floor(lodc));
+    uint32_t l1 = std::min(l0 + 1, levelCount_ - 1);
+    float f = lodc - float(l0);
+    vec4f a = sampleOneLevel(c, l0, filter);
+    if (f == 0.0f || l1 == l0) return a;
+    return lerp4(a, sampleOneLevel(c, l1, filter), f);
+  }
+
+private:
+  struct LevelRef {
+    const std::byte* base;
+    int64_t w, h;
+  };
+  // In-range indices (nearly every tap) skip the modulo of wrapIndex.
+  static int64_t wrap(int64_t i, int64_t size, AddressMode mode) {
+    return uint64_t(i) < uint64_t(size) ? i : wrapIndex(i, size, mode);
+  }
+  const SamplerDescriptor* d_;
+  uint32_t levelCount_, texelBytes_;
+  TextureFormat format_;
+  const float* unorm8_;
+  const float* srgb8_;
+  LevelRef levels_[kMaxViewLevels];
 };
-
-vec4f fetch(const TextureView& t, int64_t x, int64_t y, uint32_t layer, uint32_t level) { return Level(t, layer, level)(x, y); }
-
-vec4f lerp4(const vec4f& a, const vec4f& b, float t) {
-  return {a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t, a.z + (b.z - a.z) * t, a.w + (b.w - a.w) * t};
-}
-
-// One level, one filter: nearest or bilinear.
-vec4f sampleOneLevel(const TextureView& t, const Sampler& s, SampleCoord c, uint32_t level, FilterMode filter) {
-  const auto& d = s.descriptor();
-  const int64_t w = t.width(level), h = t.height(level);
-  const Level lv(t, c.layer, level);
-  if (filter == FilterMode::Nearest) {
-    int64_t i = int64_t(std::floor(texelSpace(c.u, uint32_t(w))));
-    int64_t j = int64_t(std::floor(texelSpace(c.v, uint32_t(h))));
-    return lv(wrapIndex(i, w, d.addressModeU), wrapIndex(j, h, d.addressModeV));
-  }
-  double x = texelSpace(c.u, uint32_t(w)) - 0.5, y = texelSpace(c.v, uint32_t(h)) - 0.5;
-  double fx = std::floor(x), fy = std::floor(y);
-  float ax = float(x - fx), ay = float(y - fy);
-  int64_t i0 = int64_t(fx), j0 = int64_t(fy);
-  int64_t xi[2] = {wrapIndex(i0, w, d.addressModeU), wrapIndex(i0 + 1, w, d.addressModeU)};
-  int64_t yj[2] = {wrapIndex(j0, h, d.addressModeV), wrapIndex(j0 + 1, h, d.addressModeV)};
-  vec4f t00 = lv(xi[0], yj[0]), t10 = lv(xi[1], yj[0]);
-  vec4f t01 = lv(xi[0], yj[1]), t11 = lv(xi[1], yj[1]);
-  return lerp4(lerp4(t00, t10, ax), lerp4(t01, t11, ax), ay);
-}
-
-// Mip selection and filtering at a given LOD (already biased and clamped).
-vec4f sampleAtLod(const TextureView& t, const Sampler& s, SampleCoord c, float lod) {
-  const auto& d = s.descriptor();
-  const uint32_t levels = t.mipLevelCount();
-  // LOD <= 0 magnifies (magFilter), otherwise minifies (minFilter).
-  FilterMode filter = lod <= 0.0f ? d.magFilter : d.minFilter;
-  float lodc = std::clamp(lod, 0.0f, float(levels - 1));
-  if (d.mipmapFilter == MipmapFilterMode::Nearest || levels == 1) {
-    // Vulkan's nearest mip rule: level = ceil(lod + 0.5) - 1 for lod > 0.5, else 0.
-    uint32_t level = lodc <= 0.5f ? 0u : uint32_t(std::ceil(lodc + 0.5f)) - 1u;
-    return sampleOneLevel(t, s, c, std::min(level, levels - 1), filter);
-  }
-  uint32_t l0 = uint32_t(std::floor(lodc));
-  uint32_t l1 = std::min(l0 + 1, levels - 1);
-  float f = lodc - float(l0);
-  vec4f a = sampleOneLevel(t, s, c, l0, filter);
-  if (f == 0.0f || l1 == l0) return a;
-  return lerp4(a, sampleOneLevel(t, s, c, l1, filter), f);
-}
 
 // Anisotropy and LOD from a footprint: probes along the major axis (the spec leaves the
 // anisotropic filter to the implementation; this is the usual EWA-free "N probes" scheme).
@@ -137,14 +153,14 @@ struct LodPlan {
   float du, dv; // major axis in normalized coordinates
 };
 
-LodPlan planLod(const TextureView& t, const Sampler& s, const Footprint& fp, float bias) {
-  const float w = float(t.width()), h = float(t.height());
+LodPlan planLod(const Lookup& lk, const SamplerDescriptor& d, const Footprint& fp, float bias) {
+  const float w = float(lk.width(0)), h = float(lk.height(0));
   float dxu = finiteOr0(fp.dudx) * w, dxv = finiteOr0(fp.dvdx) * h;
   float dyu = finiteOr0(fp.dudy) * w, dyv = finiteOr0(fp.dvdy) * h;
   float px = std::sqrt(dxu * dxu + dxv * dxv), py = std::sqrt(dyu * dyu + dyv * dyv);
   float pmax = std::max(px, py), pmin = std::min(px, py);
   LodPlan plan{0.0f, 1, 0.0f, 0.0f};
-  int maxAniso = std::max<int>(1, s.descriptor().maxAnisotropy);
+  int maxAniso = std::max<int>(1, d.maxAnisotropy);
   if (maxAniso > 1 && pmax > 0.0f) {
     float ratio = pmin > 0.0f ? pmax / pmin : float(maxAniso);
     plan.probes = std::clamp(int(std::ceil(ratio)), 1, maxAniso);
@@ -157,9 +173,23 @@ LodPlan planLod(const TextureView& t, const Sampler& s, const Footprint& fp, flo
   float lod = pmax > 0.0f ? std::log2(pmax) : -1000.0f;
   if (!std::isfinite(lod)) lod = lod > 0 ? 1000.0f : -1000.0f;
   lod += bias;
-  plan.lod = std::clamp(lod, s.descriptor().lodMinClamp, s.descriptor().lodMaxClamp);
+  plan.lod = std::clamp(lod, d.lodMinClamp, d.lodMaxClamp);
   return plan;
 }
+
+vec4f sampleWithPlan(const Lookup& lk, SampleCoord c, const LodPlan& plan) {
+  if (plan.probes == 1) return lk.sampleAtLod(c, plan.lod);
+  vec4f sum{0, 0, 0, 0};
+  for (int i = 0; i < plan.probes; ++i) {
+    float o = (float(i) + 0.5f) / float(plan.probes) - 0.5f;
+    vec4f v = lk.sampleAtLod({c.u + plan.du * o, c.v + plan.dv * o, c.layer}, plan.lod);
+    sum = {sum.x + v.x, sum.y + v.y, sum.z + v.z, sum.w + v.w};
+  }
+  float k = 1.0f / float(plan.probes);
+  return {sum.x * k, sum.y * k, sum.z * k, sum.w * k};
+}
+
+bool sameFootprint(const Footprint& a, const Footprint& b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 } // namespace
 
@@ -171,20 +201,12 @@ float computeLod(const TextureView& t, const Footprint& fp) {
 
 vec4f sampleLevel(const TextureView& t, const Sampler& s, SampleCoord c, float lod) {
   lod = std::clamp(finiteOr0(lod), s.descriptor().lodMinClamp, s.descriptor().lodMaxClamp);
-  return sampleAtLod(t, s, c, lod);
+  return Lookup(t, &s.descriptor(), c.layer).sampleAtLod(c, lod);
 }
 
 vec4f sampleGradScalar(const TextureView& t, const Sampler& s, SampleCoord c, const Footprint& fp, float bias) {
-  LodPlan plan = planLod(t, s, fp, bias);
-  if (plan.probes == 1) return sampleAtLod(t, s, c, plan.lod);
-  vec4f sum{0, 0, 0, 0};
-  for (int i = 0; i < plan.probes; ++i) {
-    float o = (float(i) + 0.5f) / float(plan.probes) - 0.5f;
-    vec4f v = sampleAtLod(t, s, {c.u + plan.du * o, c.v + plan.dv * o, c.layer}, plan.lod);
-    sum = {sum.x + v.x, sum.y + v.y, sum.z + v.z, sum.w + v.w};
-  }
-  float k = 1.0f / float(plan.probes);
-  return {sum.x * k, sum.y * k, sum.z * k, sum.w * k};
+  Lookup lk(t, &s.descriptor(), c.layer);
+  return sampleWithPlan(lk, c, planLod(lk, s.descriptor(), fp, bias));
 }
 
 vec4f loadTexel(const TextureView& t, int x, int y, uint32_t layer, uint32_t level) {
@@ -192,7 +214,42 @@ vec4f loadTexel(const TextureView& t, int x, int y, uint32_t layer, uint32_t lev
   if (level >= t.mipLevelCount() || layer >= t.arrayLayerCount() || x < 0 || y < 0 || uint32_t(x) >= t.width(level) ||
       uint32_t(y) >= t.height(level))
     return {0, 0, 0, 0};
-  return fetch(t, x, y, layer, level);
+  return Lookup(t, nullptr, layer).texel(level, x, y);
+}
+
+void sampleGradLanes(const TextureView& t, const Sampler& s, uint32_t layer, int n, const float* u, const float* v,
+                     const float* dudx, const float* dvdx, const float* dudy, const float* dvdy, float bias, LaneOut out) {
+  const Lookup lk(t, &s.descriptor(), layer);
+  Footprint prev{};
+  LodPlan plan{};
+  for (int i = 0; i < n; ++i) {
+    // Implicit derivatives are one per quad: the plan (sqrt, log2) is computed once per footprint.
+    Footprint fp{dudx[i], dvdx[i], dudy[i], dvdy[i]};
+    if (i == 0 || !sameFootprint(fp, prev)) plan = planLod(lk, s.descriptor(), fp, bias), prev = fp;
+    out.store(i, sampleWithPlan(lk, {u[i], v[i], layer}, plan));
+  }
+}
+
+void sampleLevelLanes(const TextureView& t, const Sampler& s, uint32_t layer, int n, const float* u, const float* v,
+                      const float* lod, LaneOut out) {
+  const Lookup lk(t, &s.descriptor(), layer);
+  const auto& d = s.descriptor();
+  for (int i = 0; i < n; ++i)
+    out.store(i, lk.sampleAtLod({u[i], v[i], layer}, std::clamp(finiteOr0(lod[i]), d.lodMinClamp, d.lodMaxClamp)));
+}
+
+void loadLanes(const TextureView& t, uint32_t layer, uint32_t level, int n, const float* x, const float* y, LaneOut out) {
+  if (level >= t.mipLevelCount() || level >= kMaxViewLevels || layer >= t.arrayLayerCount()) {
+    for (int i = 0; i < n; ++i) out.store(i, {0, 0, 0, 0});
+    return;
+  }
+  const Lookup lk(t, nullptr, layer);
+  const int64_t w = lk.width(level), h = lk.height(level);
+  for (int i = 0; i < n; ++i) {
+    // Out-of-bounds loads return 0 (one of the results the spec allows), never a stray read.
+    int xi = int(std::floor(x[i])), yi = int(std::floor(y[i]));
+    out.store(i, xi >= 0 && yi >= 0 && xi < w && yi < h ? lk.texel(level, xi, yi) : vec4f{0, 0, 0, 0});
+  }
 }
 
 float sampleCompareLevel(const TextureView& t, const Sampler& s, SampleCoord c, float ref, float lod) {
@@ -202,8 +259,9 @@ float sampleCompareLevel(const TextureView& t, const Sampler& s, SampleCoord c, 
   lod = std::clamp(finiteOr0(lod), d.lodMinClamp, d.lodMaxClamp);
   const uint32_t levels = t.mipLevelCount();
   const uint32_t level = std::min(levels - 1, lod <= 0.5f ? 0u : uint32_t(std::ceil(lod + 0.5f)) - 1u);
+  const Lookup lk(t, &d, c.layer);
   auto cmp = [&](int64_t x, int64_t y) {
-    float v = fetch(t, x, y, c.layer, level).x;
+    float v = lk.texel(level, x, y).x;
     float r = std::clamp(ref, 0.0f, 1.0f); // depth formats hold [0, 1]; the reference is clamped
     switch (d.compare) {
     case CompareFunction::Never: return 0.0f;

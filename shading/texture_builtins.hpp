@@ -4,6 +4,7 @@
 // Scalar functions do one texel lookup; the lane versions take derivatives from the 2x2 quad.
 #pragma once
 #include "core/resources.hpp"
+#include <algorithm>
 #include "shading/derivatives.hpp"
 #include "shading/wgsl_math.hpp"
 
@@ -31,6 +32,23 @@ float sampleCompareLevel(const TextureView& t, const Sampler& s, SampleCoord c, 
 // Cube direction to (face, u, v) per the Vulkan/WebGPU cube map face selection table.
 SampleCoord cubeCoord(float x, float y, float z);
 
+// --- lane batches ------------------------------------------------------------------------------
+// Where a batch writes its results: one array per component.
+struct LaneOut {
+  float *x, *y, *z, *w;
+  void store(int i, const vec4f& v) const { x[i] = v.x, y[i] = v.y, z[i] = v.z, w[i] = v.w; }
+};
+template <int N>
+LaneOut laneOut(Vec4<F32<N>>& r) {
+  return {r.x.v, r.y.v, r.z.v, r.w.v};
+}
+// n lanes of one call on one layer: the view and sampler are resolved once for all of them.
+void sampleGradLanes(const TextureView& t, const Sampler& s, uint32_t layer, int n, const float* u, const float* v,
+                     const float* dudx, const float* dvdx, const float* dudy, const float* dvdy, float bias, LaneOut out);
+void sampleLevelLanes(const TextureView& t, const Sampler& s, uint32_t layer, int n, const float* u, const float* v,
+                      const float* lod, LaneOut out);
+void loadLanes(const TextureView& t, uint32_t layer, uint32_t level, int n, const float* x, const float* y, LaneOut out);
+
 // --- WGSL built-ins over lanes ----------------------------------------------------------------
 // Writes one lane of a lane vector from a scalar lookup result.
 template <int N>
@@ -42,9 +60,7 @@ template <int N>
 Vec4<F32<N>> textureSampleGrad(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv,
                                const Vec2<F32<N>>& ddx, const Vec2<F32<N>>& ddy, float bias = 0.0f) {
   Vec4<F32<N>> r;
-  for (int i = 0; i < N; ++i) {
-    storeLane(r, i, sampleGradScalar(t, s, {uv.x[i], uv.y[i], 0}, {ddx.x[i], ddx.y[i], ddy.x[i], ddy.y[i]}, bias));
-  }
+  sampleGradLanes(t, s, 0, N, uv.x.v, uv.y.v, ddx.x.v, ddx.y.v, ddy.x.v, ddy.y.v, bias, laneOut(r));
   return r;
 }
 
@@ -61,9 +77,7 @@ Vec4<F32<N>> textureSampleBias(const TextureView& t, const Sampler& s, const Vec
 template <int N>
 Vec4<F32<N>> textureSampleLevel(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv, const F32<N>& lod) {
   Vec4<F32<N>> r;
-  for (int i = 0; i < N; ++i) {
-    storeLane(r, i, sampleLevel(t, s, {uv.x[i], uv.y[i], 0}, lod[i]));
-  }
+  sampleLevelLanes(t, s, 0, N, uv.x.v, uv.y.v, lod.v, laneOut(r));
   return r;
 }
 template <int N>
@@ -76,9 +90,7 @@ F32<N> textureSampleCompareLevel(const TextureView& t, const Sampler& s, const V
 template <int N>
 Vec4<F32<N>> textureLoad(const TextureView& t, const F32<N>& x, const F32<N>& y, uint32_t level = 0) {
   Vec4<F32<N>> r;
-  for (int i = 0; i < N; ++i) {
-    storeLane(r, i, loadTexel(t, int(std::floor(x[i])), int(std::floor(y[i])), 0, level));
-  }
+  loadLanes(t, 0, level, N, x.v, y.v, laneOut(r));
   return r;
 }
 // texture_2d_array<f32>: textureSample(t, s, uv, arrayIndex).
@@ -86,9 +98,9 @@ template <int N>
 Vec4<F32<N>> textureSample(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv, uint32_t arrayIndex) {
   Vec2<F32<N>> ddx{dpdx(uv.x), dpdx(uv.y)}, ddy{dpdy(uv.x), dpdy(uv.y)};
   Vec4<F32<N>> r;
-  for (int i = 0; i < N; ++i) {
-    storeLane(r, i, sampleGradScalar(t, s, {uv.x[i], uv.y[i], arrayIndex}, {ddx.x[i], ddx.y[i], ddy.x[i], ddy.y[i]}, 0.0f));
-  }
+  // An index past the last layer samples the last layer (Vulkan clamps the array coordinate).
+  const uint32_t layer = std::min(arrayIndex, t.arrayLayerCount() - 1);
+  sampleGradLanes(t, s, layer, N, uv.x.v, uv.y.v, ddx.x.v, ddx.y.v, ddy.x.v, ddy.y.v, 0.0f, laneOut(r));
   return r;
 }
 
@@ -132,9 +144,7 @@ F32<N> textureSampleDepth(const TextureView& t, const Sampler& s, const Vec2<F32
 template <int N>
 Vec4<F32<N>> textureLoad(const TextureView& t, const F32<N>& x, const F32<N>& y, uint32_t arrayIndex, uint32_t level) {
   Vec4<F32<N>> r;
-  for (int i = 0; i < N; ++i) {
-    storeLane(r, i, loadTexel(t, int(std::floor(x[i])), int(std::floor(y[i])), arrayIndex, level));
-  }
+  loadLanes(t, arrayIndex, level, N, x.v, y.v, laneOut(r));
   return r;
 }
 // texture_depth_2d_array: comparison at level 0 of a layer.
@@ -142,7 +152,8 @@ template <int N>
 F32<N> textureSampleCompareLevel(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv, uint32_t arrayIndex,
                                  const F32<N>& ref) {
   F32<N> r;
-  for (int i = 0; i < N; ++i) r[i] = sampleCompareLevel(t, s, {uv.x[i], uv.y[i], arrayIndex}, ref[i], 0.0f);
+  const uint32_t layer = std::min(arrayIndex, t.arrayLayerCount() - 1); // as textureSample clamps it
+  for (int i = 0; i < N; ++i) r[i] = sampleCompareLevel(t, s, {uv.x[i], uv.y[i], layer}, ref[i], 0.0f);
   return r;
 }
 // texture_depth_cube: comparison at level 0 of the face the direction selects.
