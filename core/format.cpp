@@ -110,12 +110,6 @@ uint8_t linearToSrgb8(float l) {
   return uint8_t(k);
 }
 
-uint32_t floatToUnorm(float v, int bits) {
-  if (!(v > 0.0f)) return 0; // NaN and negatives
-  if (v >= 1.0f) return (1u << bits) - 1u;
-  return uint32_t(std::floor(double(v) * double((1u << bits) - 1u) + 0.5));
-}
-
 void encodeTexel(TextureFormat f, const float rgba[4], std::byte* dst) {
   auto u8 = [&](int c) { return uint8_t(floatToUnorm(rgba[c], 8)); };
   auto s8 = [&](int c) { return linearToSrgb8(rgba[c]); };

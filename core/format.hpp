@@ -3,6 +3,7 @@
 #pragma once
 #include "core/enums.hpp"
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 
@@ -50,7 +51,11 @@ const float* unorm8DecodeTable();
 uint8_t linearToSrgb8(float l);
 
 // Unorm conversion of the spec (round to nearest after clamping to [0,1]; NaN converts to 0).
-uint32_t floatToUnorm(float v, int bits);
+inline uint32_t floatToUnorm(float v, int bits) {
+  if (!(v > 0.0f)) return 0; // NaN and negatives
+  if (v >= 1.0f) return (1u << bits) - 1u;
+  return uint32_t(std::floor(double(v) * double((1u << bits) - 1u) + 0.5)); // exact product, then round
+}
 inline float unormToFloat(uint32_t v, int bits) { return float(v) / float((1u << bits) - 1u); }
 
 } // namespace tessera

@@ -2,7 +2,11 @@
 // as the WebGPU spec's "output merging" steps define them.
 #pragma once
 #include "core/commands.hpp"
+#include "core/format.hpp"
+#include "core/half.hpp"
 #include "core/pipeline.hpp"
+
+#include <cstring>
 
 #include <cmath>
 
@@ -87,6 +91,40 @@ inline void blend(const BlendState& b, bool unorm, const float* srcIn, float* ds
                      blendFactor(comp.dstFactor, src, dst, k, c));
   }
   for (int c = 0; c < 4; ++c) dst[c] = out[c];
+}
+
+// The attachment formats the standard passes use, encoded and decoded inline with the same
+// arithmetic as encodeTexel / decodeTexel (which handle every other format).
+inline void storeTexel(TextureFormat f, const float* v, std::byte* dst) {
+  switch (f) {
+  case TextureFormat::RGBA8Unorm:
+    for (int c = 0; c < 4; ++c) dst[c] = std::byte(floatToUnorm(v[c], 8));
+    return;
+  case TextureFormat::RGBA16Float: {
+    uint16_t h[4] = {floatToHalf(v[0]), floatToHalf(v[1]), floatToHalf(v[2]), floatToHalf(v[3])};
+    std::memcpy(dst, h, 8);
+    return;
+  }
+  case TextureFormat::R32Float:
+  case TextureFormat::Depth32Float: std::memcpy(dst, v, 4); return;
+  case TextureFormat::RGBA32Float: std::memcpy(dst, v, 16); return;
+  default: encodeTexel(f, v, dst);
+  }
+}
+inline void loadTexel(TextureFormat f, const std::byte* src, float* v) {
+  switch (f) {
+  case TextureFormat::RGBA16Float: {
+    uint16_t h[4];
+    std::memcpy(h, src, 8);
+    for (int c = 0; c < 4; ++c) v[c] = halfToFloat(h[c]);
+    return;
+  }
+  case TextureFormat::R32Float:
+  case TextureFormat::Depth32Float:
+    std::memcpy(v, src, 4), v[1] = v[2] = 0.0f, v[3] = 1.0f;
+    return;
+  default: decodeTexel(f, src, v);
+  }
 }
 
 } // namespace tessera::raster

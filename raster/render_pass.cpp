@@ -52,6 +52,10 @@ struct Attachment {
   uint32_t level = 0, layer = 0;
   TextureFormat format = TextureFormat::Undefined;
   bool unorm = false;
+  // Addressing of the one subresource a pass writes, resolved at the pass start.
+  std::byte* base = nullptr;
+  size_t width = 0, samples = 1, texelBytes = 0;
+  std::byte* at(int x, int y, uint32_t s) const { return base + ((size_t(y) * width + size_t(x)) * samples + s) * texelBytes; }
 };
 
 struct PassContext {
@@ -103,7 +107,7 @@ struct QuadWork {
 
 // Shades up to N/4 quads of one triangle and merges their covered samples.
 template <int N>
-void shadeQuads(PassContext& pc, const Triangle& t, const EdgeSetup& es, const QuadWork* quads, int nQuads) {
+[[gnu::always_inline]] inline void shadeQuads(PassContext& pc, const Triangle& t, const EdgeSetup& es, const QuadWork* quads, int nQuads) {
   const DrawData& d = pc.draws[t.draw];
   const RenderPipeline& pipe = *d.pipeline;
   const auto& desc = pipe.descriptor();
@@ -117,32 +121,34 @@ void shadeQuads(PassContext& pc, const Triangle& t, const EdgeSetup& es, const Q
   inv.helperMask = 0;
   inv.activeMask = 0;
   inv.discardMask = 0;
-  float lam[N][3];
+  // Pixel coordinates per lane; unused lanes repeat lane 0 so their arithmetic stays finite (they
+  // are never merged).
+  int lx[N], ly[N];
   for (int q = 0; q < N / 4; ++q) {
     if (q < nQuads) inv.quadX[q] = quads[q].x, inv.quadY[q] = quads[q].y;
     for (int p = 0; p < 4; ++p) {
       int lane = q * 4 + p;
-      if (q >= nQuads) {
-        // Unused lanes: copy lane 0 so arithmetic stays finite; never merged.
-        lam[lane][0] = lam[0][0], lam[lane][1] = lam[0][1], lam[lane][2] = lam[0][2];
-        inv.position[0][lane] = inv.position[0][0], inv.position[1][lane] = inv.position[1][0];
-        continue;
-      }
-      int px = quads[q].x + (p & 1), py = quads[q].y + (p >> 1);
-      int64_t X = px * S + S / 2, Y = py * S + S / 2;
-      for (int i = 0; i < 3; ++i) lam[lane][i] = float(double(es.A[i] * X + es.B[i] * Y + es.C[i]) * es.invArea);
-      inv.position[0][lane] = float(px) + 0.5f;
-      inv.position[1][lane] = float(py) + 0.5f;
+      bool used = q < nQuads;
+      lx[lane] = used ? quads[q].x + (p & 1) : quads[0].x;
+      ly[lane] = used ? quads[q].y + (p >> 1) : quads[0].y;
+      if (!used) continue;
       inv.activeMask |= 1u << lane;
       if (!quads[q].coverage[p]) inv.helperMask |= 1u << lane;
     }
   }
+  // Barycentrics at pixel centres from the fixed-point edge functions (structure of arrays, so
+  // every loop below runs across the lanes).
+  float lam[3][N];
+  for (int i = 0; i < 3; ++i)
+    for (int lane = 0; lane < N; ++lane) {
+      int64_t X = lx[lane] * S + S / 2, Y = ly[lane] * S + S / 2;
+      lam[i][lane] = float(double(es.A[i] * X + es.B[i] * Y + es.C[i]) * es.invArea);
+    }
   for (int lane = 0; lane < N; ++lane) {
-    const float* l = lam[lane];
-    float z = l[0] * t.z[0] + l[1] * t.z[1] + l[2] * t.z[2];
-    float w = l[0] * t.invW[0] + l[1] * t.invW[1] + l[2] * t.invW[2];
-    inv.position[2][lane] = z;
-    inv.position[3][lane] = w;
+    inv.position[0][lane] = float(lx[lane]) + 0.5f;
+    inv.position[1][lane] = float(ly[lane]) + 0.5f;
+    inv.position[2][lane] = lam[0][lane] * t.z[0] + lam[1][lane] * t.z[1] + lam[2][lane] * t.z[2];
+    inv.position[3][lane] = lam[0][lane] * t.invW[0] + lam[1][lane] * t.invW[1] + lam[2][lane] * t.invW[2];
   }
   const float* v0 = d.vertex(t.v[0]);
   const float* v1 = d.vertex(t.v[1]);
@@ -150,27 +156,24 @@ void shadeQuads(PassContext& pc, const Triangle& t, const EdgeSetup& es, const Q
   const float* vp = d.vertex(t.provoking);
   // Perspective-correct weights once per lane: q_i = l_i / w_i and their sum (the same
   // operations, in the same order, as evaluating them per component).
-  float pw[N][4];
+  float pw[4][N];
   for (int lane = 0; lane < N; ++lane) {
-    const float* l = lam[lane];
-    pw[lane][0] = l[0] * t.invW[0], pw[lane][1] = l[1] * t.invW[1], pw[lane][2] = l[2] * t.invW[2];
-    pw[lane][3] = pw[lane][0] + pw[lane][1] + pw[lane][2];
+    pw[0][lane] = lam[0][lane] * t.invW[0], pw[1][lane] = lam[1][lane] * t.invW[1], pw[2][lane] = lam[2][lane] * t.invW[2];
+    pw[3][lane] = pw[0][lane] + pw[1][lane] + pw[2][lane];
   }
   for (uint32_t loc = 0; loc < d.locations; ++loc) {
-    InterpolationType it = d.interpolation[loc];
+    const InterpolationType it = d.interpolation[loc];
     for (int c = 0; c < 4; ++c) {
-      int k = 4 + 4 * int(loc) + c;
-      for (int lane = 0; lane < N; ++lane) {
-        const float* l = lam[lane];
-        float value;
-        if (it == InterpolationType::Flat) value = vp[k];
-        else if (it == InterpolationType::Linear) value = l[0] * v0[k] + l[1] * v1[k] + l[2] * v2[k];
-        else {
-          const float* q = pw[lane];
-          value = (q[0] * v0[k] + q[1] * v1[k] + q[2] * v2[k]) / q[3];
-        }
-        inv.inputs[loc][c][lane] = value;
-      }
+      const int k = 4 + 4 * int(loc) + c;
+      const float a0 = v0[k], a1 = v1[k], a2 = v2[k];
+      float* out = inv.inputs[loc][c].v;
+      if (it == InterpolationType::Flat)
+        for (int lane = 0; lane < N; ++lane) out[lane] = vp[k];
+      else if (it == InterpolationType::Linear)
+        for (int lane = 0; lane < N; ++lane) out[lane] = lam[0][lane] * a0 + lam[1][lane] * a1 + lam[2][lane] * a2;
+      else
+        for (int lane = 0; lane < N; ++lane)
+          out[lane] = (pw[0][lane] * a0 + pw[1][lane] * a1 + pw[2][lane] * a2) / pw[3][lane];
     }
   }
   if (fs) {
@@ -227,9 +230,9 @@ void shadeQuads(PassContext& pc, const Triangle& t, const EdgeSetup& es, const Q
         }
         z += t.depthBias;
         z = std::fmin(std::fmax(z, cmd.viewport.minDepth), cmd.viewport.maxDepth);
-        std::byte* dsTexel = pc.depth.tex ? pc.depth.tex->texel(pc.depth.level, pc.depth.layer, px, py, s) : nullptr;
+        std::byte* dsTexel = pc.depth.tex ? pc.depth.at(px, py, s) : nullptr;
         float stored[4] = {0, 0, 0, 1};
-        if (hasDepth) decodeTexel(pc.depth.format, dsTexel, stored);
+        if (hasDepth) loadTexel(pc.depth.format, dsTexel, stored);
         // Stencil test, then depth test, then the stencil op for the outcome.
         if (hasStencil) {
           uint8_t cur = decodeStencil(pc.depth.format, dsTexel);
@@ -252,7 +255,7 @@ void shadeQuads(PassContext& pc, const Triangle& t, const EdgeSetup& es, const Q
         }
         if (hasDepth && depthWrite) {
           float nz[4] = {z, 0, 0, 0};
-          encodeTexel(pc.depth.format, nz, dsTexel);
+          storeTexel(pc.depth.format, nz, dsTexel);
         }
         bool anyWrite = false;
         for (size_t i = 0; i < nTargets && i < pc.colorCount; ++i) {
@@ -260,11 +263,11 @@ void shadeQuads(PassContext& pc, const Triangle& t, const EdgeSetup& es, const Q
           const Attachment& att = pc.colors[i];
           if (!att.tex || ts.writeMask == 0) continue;
           anyWrite = true;
-          std::byte* texel = att.tex->texel(att.level, att.layer, px, py, s);
+          std::byte* texel = att.at(px, py, s);
           float src[4] = {inv.color[i][0][lane], inv.color[i][1][lane], inv.color[i][2][lane], inv.color[i][3][lane]};
           float dst[4];
           bool needDst = ts.blend || ts.writeMask != ColorWrite::All;
-          if (needDst) decodeTexel(att.format, texel, dst);
+          if (needDst) loadTexel(att.format, texel, dst);
           float before[4] = {dst[0], dst[1], dst[2], dst[3]};
           float result[4] = {src[0], src[1], src[2], src[3]};
           if (ts.blend) {
@@ -274,7 +277,7 @@ void shadeQuads(PassContext& pc, const Triangle& t, const EdgeSetup& es, const Q
           if (ts.writeMask != ColorWrite::All)
             for (int c = 0; c < 4; ++c)
               if (!((ts.writeMask >> c) & 1u)) result[c] = before[c];
-          encodeTexel(att.format, result, texel);
+          storeTexel(att.format, result, texel);
           if (hist && i == 0 && hist->watchesSample(s)) {
             float stored4[4];
             decodeTexel(att.format, texel, stored4);
@@ -342,7 +345,7 @@ void rasterTriangleInTileImpl(PassContext& pc, const Triangle& t, int tx0, int t
             z += t.depthBias;
             z = std::fmin(std::fmax(z, vpt.minDepth), vpt.maxDepth);
             float stored[4];
-            decodeTexel(pc.depth.format, pc.depth.tex->texel(pc.depth.level, pc.depth.layer, px, py, s), stored);
+            loadTexel(pc.depth.format, pc.depth.at(px, py, s), stored);
             in = compare(dss->depthCompare, z, stored[0]);
           }
           cov |= uint16_t(in) << s;
@@ -360,12 +363,21 @@ void rasterTriangleInTileImpl(PassContext& pc, const Triangle& t, int tx0, int t
   if (n) shadeQuads<N>(pc, t, es, batch, n);
 }
 
+// Fills a subresource with one encoded texel: the texel is repeated into a block, the block
+// copied over the storage (a per-texel call would cost as much as shading a simple pass).
+void fillWithTexel(std::vector<std::byte>& sub, const std::byte* texel, size_t texelBytes) {
+  constexpr size_t kBlockTexels = 1024; // a 4-16 KiB block: large copies, still in L1/L2
+  std::vector<std::byte> block(kBlockTexels * texelBytes);
+  for (size_t i = 0; i < kBlockTexels; ++i) std::memcpy(block.data() + i * texelBytes, texel, texelBytes);
+  for (size_t off = 0; off < sub.size(); off += block.size())
+    std::memcpy(sub.data() + off, block.data(), std::min(block.size(), sub.size() - off));
+}
+
 void clearAttachment(Texture& tex, uint32_t level, uint32_t layer, const float value[4]) {
   std::vector<std::byte> texel(tex.texelBytes());
   std::memset(texel.data(), 0, texel.size());
   encodeTexel(tex.format(), value, texel.data());
-  auto& sub = tex.subresource(level, layer);
-  for (size_t off = 0; off < sub.size(); off += texel.size()) std::memcpy(sub.data() + off, texel.data(), texel.size());
+  fillWithTexel(tex.subresource(level, layer), texel.data(), texel.size());
 }
 
 Attachment attachmentOf(const TextureView& v) {
@@ -375,6 +387,10 @@ Attachment attachmentOf(const TextureView& v) {
   a.layer = v.baseArrayLayer();
   a.format = v.format();
   a.unorm = isUnorm(v.format());
+  a.base = a.tex->texel(a.level, a.layer, 0, 0);
+  a.width = a.tex->mipWidth(a.level);
+  a.samples = a.tex->sampleCount();
+  a.texelBytes = a.tex->texelBytes();
   return a;
 }
 
@@ -416,9 +432,15 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
     Texture& t = *pc.depth.tex;
     bool clearDepth = fi.isDepth && da.depthLoadOp == LoadOp::Clear;
     bool clearStencil = fi.hasStencil && da.stencilLoadOp == LoadOp::Clear;
-    if (clearDepth || clearStencil) {
-      auto& sub = t.subresource(pc.depth.level, pc.depth.layer);
-      float v[4] = {da.depthClearValue, 0, 0, 0};
+    auto& sub = t.subresource(pc.depth.level, pc.depth.layer);
+    float v[4] = {da.depthClearValue, 0, 0, 0};
+    if (clearDepth && (clearStencil || !fi.hasStencil)) {
+      // Every aspect cleared: one texel pattern for the whole subresource.
+      std::vector<std::byte> texel(t.texelBytes(), std::byte{0});
+      encodeTexel(pc.depth.format, v, texel.data());
+      if (clearStencil) encodeStencil(pc.depth.format, uint8_t(da.stencilClearValue), texel.data());
+      fillWithTexel(sub, texel.data(), texel.size());
+    } else if (clearDepth || clearStencil) {
       for (size_t off = 0; off < sub.size(); off += t.texelBytes()) {
         if (clearDepth) encodeTexel(pc.depth.format, v, sub.data() + off);
         if (clearStencil) encodeStencil(pc.depth.format, uint8_t(da.stencilClearValue), sub.data() + off);
