@@ -291,7 +291,8 @@ template <int N>
 }
 
 template <int N>
-void rasterTriangleInTileImpl(PassContext& pc, const Triangle& t, int tx0, int ty0, int tx1, int ty1);
+[[gnu::always_inline]] inline void rasterTriangleInTileImpl(PassContext& pc, const Triangle& t, int tx0, int ty0, int tx1,
+                                                          int ty1);
 
 // The tile kernel of the SIMD path, compiled per ISA and chosen at load time (see
 // runFragmentSimd in core/shader.hpp); the reference path stays baseline.
@@ -303,7 +304,8 @@ void rasterTriangleInTileSimd(PassContext& pc, const Triangle& t, int tx0, int t
 }
 
 template <int N>
-void rasterTriangleInTileImpl(PassContext& pc, const Triangle& t, int tx0, int ty0, int tx1, int ty1) {
+[[gnu::always_inline]] inline void rasterTriangleInTileImpl(PassContext& pc, const Triangle& t, int tx0, int ty0, int tx1,
+                                                          int ty1) {
   const EdgeSetup es = edgesOf(t);
   const int64_t S = int64_t(1) << pc.subpixelBits;
   int x0 = std::max(t.minX, tx0), y0 = std::max(t.minY, ty0);

@@ -128,7 +128,103 @@ public:
     return lerp4(a, sampleOneLevel(c, l1, filter), f);
   }
 
+  // The lane forms of sampleOneLevel / sampleAtLod: the same arithmetic, as loops across lanes
+  // (coordinates, then each tap's index, then its decode), so they vectorize. n <= kMaxLanes.
+  static constexpr int kMaxLanes = 16; // the SIMD path's lane count
+  using LaneBlock = float[4][kMaxLanes];
+
+  void filterLanes(uint32_t level, FilterMode filter, int n, const float* u, const float* v, LaneBlock& o) const {
+    const int64_t w = width(level), h = height(level);
+    int64_t idx[4][kMaxLanes];
+    if (filter == FilterMode::Nearest) {
+      int64_t i[kMaxLanes], j[kMaxLanes];
+      for (int l = 0; l < n; ++l) {
+        i[l] = int64_t(std::floor(texelSpace(u[l], uint32_t(w))));
+        j[l] = int64_t(std::floor(texelSpace(v[l], uint32_t(h))));
+      }
+      wrapLanes(n, i, w, d_->addressModeU), wrapLanes(n, j, h, d_->addressModeV);
+      for (int l = 0; l < n; ++l) idx[0][l] = j[l] * w + i[l];
+      decodeLanes(level, n, idx[0], o);
+      return;
+    }
+    float ax[kMaxLanes], ay[kMaxLanes];
+    int64_t x0[kMaxLanes], x1[kMaxLanes], y0[kMaxLanes], y1[kMaxLanes];
+    for (int l = 0; l < n; ++l) {
+      double x = texelSpace(u[l], uint32_t(w)) - 0.5, y = texelSpace(v[l], uint32_t(h)) - 0.5;
+      double fx = std::floor(x), fy = std::floor(y);
+      ax[l] = float(x - fx), ay[l] = float(y - fy);
+      x0[l] = int64_t(fx), y0[l] = int64_t(fy);
+      x1[l] = x0[l] + 1, y1[l] = y0[l] + 1;
+    }
+    wrapLanes(n, x0, w, d_->addressModeU), wrapLanes(n, x1, w, d_->addressModeU);
+    wrapLanes(n, y0, h, d_->addressModeV), wrapLanes(n, y1, h, d_->addressModeV);
+    for (int l = 0; l < n; ++l) {
+      idx[0][l] = y0[l] * w + x0[l], idx[1][l] = y0[l] * w + x1[l];
+      idx[2][l] = y1[l] * w + x0[l], idx[3][l] = y1[l] * w + x1[l];
+    }
+    LaneBlock t[4];
+    for (int k = 0; k < 4; ++k) decodeLanes(level, n, idx[k], t[k]);
+    for (int c = 0; c < 4; ++c)
+      for (int l = 0; l < n; ++l) {
+        float top = t[0][c][l] + (t[1][c][l] - t[0][c][l]) * ax[l];
+        float bottom = t[2][c][l] + (t[3][c][l] - t[2][c][l]) * ax[l];
+        o[c][l] = top + (bottom - top) * ay[l];
+      }
+  }
+
+  // n lanes that share one LOD (already biased and clamped).
+  void sampleAtLodLanes(int n, const float* u, const float* v, float lod, LaneBlock& o) const {
+    FilterMode filter = lod <= 0.0f ? d_->magFilter : d_->minFilter;
+    float lodc = std::clamp(lod, 0.0f, float(levelCount_ - 1));
+    if (d_->mipmapFilter == MipmapFilterMode::Nearest || levelCount_ == 1) {
+      uint32_t level = lodc <= 0.5f ? 0u : uint32_t(std::ceil(lodc + 0.5f)) - 1u;
+      filterLanes(std::min(level, levelCount_ - 1), filter, n, u, v, o);
+      return;
+    }
+    uint32_t l0 = uint32_t(std::floor(lodc));
+    uint32_t l1 = std::min(l0 + 1, levelCount_ - 1);
+    float f = lodc - float(l0);
+    filterLanes(l0, filter, n, u, v, o);
+    if (f == 0.0f || l1 == l0) return;
+    LaneBlock b;
+    filterLanes(l1, filter, n, u, v, b);
+    for (int c = 0; c < 4; ++c)
+      for (int l = 0; l < n; ++l) o[c][l] = o[c][l] + (b[c][l] - o[c][l]) * f;
+  }
+
+  // Texels at linear indices of one level, decoded into o.
+  void decodeLanes(uint32_t level, int n, const int64_t* idx, LaneBlock& o) const {
+    const std::byte* base = levels_[level].base;
+    switch (format_) {
+    case TextureFormat::RGBA8Unorm:
+      for (int l = 0; l < n; ++l) {
+        const std::byte* p = base + size_t(idx[l]) * 4;
+        for (int c = 0; c < 4; ++c) o[c][l] = unorm8_[uint8_t(p[c])];
+      }
+      return;
+    case TextureFormat::RGBA8UnormSrgb:
+      for (int l = 0; l < n; ++l) {
+        const std::byte* p = base + size_t(idx[l]) * 4;
+        for (int c = 0; c < 3; ++c) o[c][l] = srgb8_[uint8_t(p[c])];
+        o[3][l] = unorm8_[uint8_t(p[3])];
+      }
+      return;
+    default:
+      for (int l = 0; l < n; ++l) {
+        vec4f t = texel(level, idx[l] % levels_[level].w, idx[l] / levels_[level].w);
+        o[0][l] = t.x, o[1][l] = t.y, o[2][l] = t.z, o[3][l] = t.w;
+      }
+    }
+  }
+
 private:
+  // Wraps n indices in place: a range check across the lanes, the modulo only for lanes outside.
+  static void wrapLanes(int n, int64_t* i, int64_t size, AddressMode mode) {
+    bool inside = true;
+    for (int l = 0; l < n; ++l) inside &= uint64_t(i[l]) < uint64_t(size);
+    if (inside) return;
+    for (int l = 0; l < n; ++l) i[l] = wrap(i[l], size, mode);
+  }
   struct LevelRef {
     const std::byte* base;
     int64_t w, h;
@@ -217,27 +313,58 @@ vec4f loadTexel(const TextureView& t, int x, int y, uint32_t layer, uint32_t lev
   return Lookup(t, nullptr, layer).texel(level, x, y);
 }
 
+namespace {
+void scatter(const Lookup::LaneBlock& b, int first, int n, LaneOut out) {
+  for (int l = 0; l < n; ++l) out.store(first + l, {b[0][l], b[1][l], b[2][l], b[3][l]});
+}
+} // namespace
+
+// The lane batches are compiled per ISA like the SIMD shaders (see runFragmentSimd in
+// core/shader.hpp; Clang, the fuzzing build, gets one baseline copy).
+#if !defined(__clang__)
+[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"), gnu::flatten]]
+#endif
 void sampleGradLanes(const TextureView& t, const Sampler& s, uint32_t layer, int n, const float* u, const float* v,
                      const float* dudx, const float* dvdx, const float* dudy, const float* dvdy, float bias, LaneOut out) {
   const Lookup lk(t, &s.descriptor(), layer);
-  Footprint prev{};
-  LodPlan plan{};
-  for (int i = 0; i < n; ++i) {
-    // Implicit derivatives are one per quad: the plan (sqrt, log2) is computed once per footprint.
-    Footprint fp{dudx[i], dvdx[i], dudy[i], dvdy[i]};
-    if (i == 0 || !sameFootprint(fp, prev)) plan = planLod(lk, s.descriptor(), fp, bias), prev = fp;
-    out.store(i, sampleWithPlan(lk, {u[i], v[i], layer}, plan));
+  // Implicit derivatives are one per quad: the plan (sqrt, log2) is computed once per footprint,
+  // and each run of lanes with one plan is filtered together.
+  for (int first = 0; first < n;) {
+    Footprint fp{dudx[first], dvdx[first], dudy[first], dvdy[first]};
+    const LodPlan plan = planLod(lk, s.descriptor(), fp, bias);
+    int end = first + 1;
+    while (end < n && end - first < Lookup::kMaxLanes && sameFootprint(fp, {dudx[end], dvdx[end], dudy[end], dvdy[end]})) ++end;
+    if (plan.probes == 1) {
+      Lookup::LaneBlock b;
+      lk.sampleAtLodLanes(end - first, u + first, v + first, plan.lod, b);
+      scatter(b, first, end - first, out);
+    } else {
+      for (int i = first; i < end; ++i) out.store(i, sampleWithPlan(lk, {u[i], v[i], layer}, plan));
+    }
+    first = end;
   }
 }
 
+#if !defined(__clang__)
+[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"), gnu::flatten]]
+#endif
 void sampleLevelLanes(const TextureView& t, const Sampler& s, uint32_t layer, int n, const float* u, const float* v,
                       const float* lod, LaneOut out) {
   const Lookup lk(t, &s.descriptor(), layer);
   const auto& d = s.descriptor();
-  for (int i = 0; i < n; ++i)
-    out.store(i, lk.sampleAtLod({u[i], v[i], layer}, std::clamp(finiteOr0(lod[i]), d.lodMinClamp, d.lodMaxClamp)));
+  for (int first = 0; first < n;) {
+    int end = first + 1;
+    while (end < n && end - first < Lookup::kMaxLanes && std::memcmp(&lod[end], &lod[first], sizeof(float)) == 0) ++end;
+    Lookup::LaneBlock b;
+    lk.sampleAtLodLanes(end - first, u + first, v + first, std::clamp(finiteOr0(lod[first]), d.lodMinClamp, d.lodMaxClamp), b);
+    scatter(b, first, end - first, out);
+    first = end;
+  }
 }
 
+#if !defined(__clang__)
+[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"), gnu::flatten]]
+#endif
 void loadLanes(const TextureView& t, uint32_t layer, uint32_t level, int n, const float* x, const float* y, LaneOut out) {
   if (level >= t.mipLevelCount() || level >= kMaxViewLevels || layer >= t.arrayLayerCount()) {
     for (int i = 0; i < n; ++i) out.store(i, {0, 0, 0, 0});
@@ -301,5 +428,6 @@ SampleCoord cubeCoord(float x, float y, float z) {
   if (!(ma > 0)) return {0.5f, 0.5f, 4};
   return {0.5f * (sc / ma + 1.0f), 0.5f * (tc / ma + 1.0f), face};
 }
+
 
 } // namespace tessera::wgsl
