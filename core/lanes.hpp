@@ -42,6 +42,12 @@ struct F32 {
   F32& operator/=(const F32& b) { return *this = *this / b; }
 };
 
+// IEEE 754 minNum / maxNum (a NaN operand yields the other one, as std::fmin / std::fmax), as
+// a compare and select: GCC calls libm's fminf / fmaxf out of line on x86, which also keeps the
+// lane loops that use them from vectorizing.
+inline float minNum(float a, float b) { return a < b || b != b ? a : b; }
+inline float maxNum(float a, float b) { return a > b || b != b ? a : b; }
+
 // A lane mask: bit i set means lane i is active.
 using LaneMask = uint32_t;
 

@@ -4,6 +4,7 @@
 #include "core/commands.hpp"
 #include "core/format.hpp"
 #include "core/half.hpp"
+#include "core/lanes.hpp"
 #include "core/pipeline.hpp"
 
 #include <cstring>
@@ -58,7 +59,7 @@ inline float blendFactor(BlendFactor f, const float* src, const float* dst, cons
   case BlendFactor::OneMinusDst: return 1.0f - dst[c];
   case BlendFactor::DstAlpha: return dst[3];
   case BlendFactor::OneMinusDstAlpha: return 1.0f - dst[3];
-  case BlendFactor::SrcAlphaSaturated: return c == 3 ? 1.0f : std::fmin(src[3], 1.0f - dst[3]);
+  case BlendFactor::SrcAlphaSaturated: return c == 3 ? 1.0f : minNum(src[3], 1.0f - dst[3]);
   case BlendFactor::Constant: return k[c];
   case BlendFactor::OneMinusConstant: return 1.0f - k[c];
   }
@@ -70,8 +71,8 @@ inline float blendOp(BlendOperation op, float s, float fs, float d, float fd) {
   case BlendOperation::Add: return s * fs + d * fd;
   case BlendOperation::Subtract: return s * fs - d * fd;
   case BlendOperation::ReverseSubtract: return d * fd - s * fs;
-  case BlendOperation::Min: return std::fmin(s, d); // min/max ignore the factors
-  case BlendOperation::Max: return std::fmax(s, d);
+  case BlendOperation::Min: return minNum(s, d); // min/max ignore the factors
+  case BlendOperation::Max: return maxNum(s, d);
   }
   return s;
 }
@@ -81,8 +82,8 @@ inline float blendOp(BlendOperation op, float s, float fs, float d, float fd) {
 inline void blend(const BlendState& b, bool unorm, const float* srcIn, float* dst, const float* kIn) {
   float src[4], k[4];
   for (int c = 0; c < 4; ++c) {
-    src[c] = unorm ? std::fmin(std::fmax(srcIn[c], 0.0f), 1.0f) : srcIn[c];
-    k[c] = unorm ? std::fmin(std::fmax(kIn[c], 0.0f), 1.0f) : kIn[c];
+    src[c] = unorm ? minNum(maxNum(srcIn[c], 0.0f), 1.0f) : srcIn[c];
+    k[c] = unorm ? minNum(maxNum(kIn[c], 0.0f), 1.0f) : kIn[c];
   }
   float out[4];
   for (int c = 0; c < 4; ++c) {

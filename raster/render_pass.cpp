@@ -229,7 +229,7 @@ template <int N>
           z = l[0] * t.z[0] + l[1] * t.z[1] + l[2] * t.z[2];
         }
         z += t.depthBias;
-        z = std::fmin(std::fmax(z, cmd.viewport.minDepth), cmd.viewport.maxDepth);
+        z = minNum(maxNum(z, cmd.viewport.minDepth), cmd.viewport.maxDepth);
         std::byte* dsTexel = pc.depth.tex ? pc.depth.at(px, py, s) : nullptr;
         float stored[4] = {0, 0, 0, 1};
         if (hasDepth) loadTexel(pc.depth.format, dsTexel, stored);
@@ -345,7 +345,7 @@ template <int N>
             for (int i = 0; i < 3; ++i) l[i] = float(double(es.A[i] * X + es.B[i] * Y + es.C[i]) * es.invArea);
             float z = l[0] * t.z[0] + l[1] * t.z[1] + l[2] * t.z[2];
             z += t.depthBias;
-            z = std::fmin(std::fmax(z, vpt.minDepth), vpt.maxDepth);
+            z = minNum(maxNum(z, vpt.minDepth), vpt.maxDepth);
             float stored[4];
             loadTexel(pc.depth.format, pc.depth.at(px, py, s), stored);
             in = compare(dss->depthCompare, z, stored[0]);

@@ -209,10 +209,18 @@ public:
         o[3][l] = unorm8_[uint8_t(p[3])];
       }
       return;
+    case TextureFormat::RGBA16Float:
+      for (int l = 0; l < n; ++l) {
+        uint16_t h[4];
+        std::memcpy(h, base + size_t(idx[l]) * 8, 8);
+        for (int c = 0; c < 4; ++c) o[c][l] = halfToFloat(h[c]);
+      }
+      return;
     default:
       for (int l = 0; l < n; ++l) {
-        vec4f t = texel(level, idx[l] % levels_[level].w, idx[l] / levels_[level].w);
-        o[0][l] = t.x, o[1][l] = t.y, o[2][l] = t.z, o[3][l] = t.w;
+        float v[4];
+        decodeTexel(format_, base + size_t(idx[l]) * texelBytes_, v);
+        for (int c = 0; c < 4; ++c) o[c][l] = v[c];
       }
     }
   }

@@ -113,7 +113,7 @@ Vec4<F32<N>> textureSample(const TextureView& t, const Sampler& s, const Vec3<F3
   Vec4<F32<N>> r;
   for (int i = 0; i < N; ++i) {
     SampleCoord c = cubeCoord(dir.x[i], dir.y[i], dir.z[i]);
-    float ma = std::fmax(std::fabs(dir.x[i]), std::fmax(std::fabs(dir.y[i]), std::fabs(dir.z[i])));
+    float ma = maxNum(std::fabs(dir.x[i]), maxNum(std::fabs(dir.y[i]), std::fabs(dir.z[i])));
     float gx = std::sqrt(dx.x[i] * dx.x[i] + dx.y[i] * dx.y[i] + dx.z[i] * dx.z[i]);
     float gy = std::sqrt(dy.x[i] * dy.x[i] + dy.y[i] * dy.y[i] + dy.z[i] * dy.z[i]);
     // In normalized face coordinates a direction change of g moves uv by g / (2 |major|).

@@ -20,8 +20,8 @@ inline float inverseSqrt(float x) { return 1.0f / std::sqrt(x); }
 inline float sin(float x) { return std::sin(x); }
 inline float cos(float x) { return std::cos(x); }
 // WGSL min/max: IEEE minNum/maxNum semantics, so a NaN operand yields the other operand.
-inline float min(float a, float b) { return std::fmin(a, b); }
-inline float max(float a, float b) { return std::fmax(a, b); }
+inline float min(float a, float b) { return minNum(a, b); }
+inline float max(float a, float b) { return maxNum(a, b); }
 inline float clamp(float x, float lo, float hi) { return min(max(x, lo), hi); }
 inline float saturate(float x) { return clamp(x, 0.0f, 1.0f); }
 inline float mix(float a, float b, float t) { return a * (1.0f - t) + b * t; }
@@ -55,9 +55,9 @@ F32<N> pow(const F32<N>& x, const F32<N>& y) { return F32<N>::zip(x, y, [](float
 template <int N>
 F32<N> inverseSqrt(const F32<N>& x) { return F32<N>::map(x, [](float v) { return 1.0f / std::sqrt(v); }); }
 template <int N>
-F32<N> min(const F32<N>& a, const F32<N>& b) { return F32<N>::zip(a, b, [](float x, float y) { return std::fmin(x, y); }); }
+F32<N> min(const F32<N>& a, const F32<N>& b) { return F32<N>::zip(a, b, [](float x, float y) { return minNum(x, y); }); }
 template <int N>
-F32<N> max(const F32<N>& a, const F32<N>& b) { return F32<N>::zip(a, b, [](float x, float y) { return std::fmax(x, y); }); }
+F32<N> max(const F32<N>& a, const F32<N>& b) { return F32<N>::zip(a, b, [](float x, float y) { return maxNum(x, y); }); }
 template <int N>
 F32<N> clamp(const F32<N>& x, const F32<N>& lo, const F32<N>& hi) { return min(max(x, lo), hi); }
 template <int N>

@@ -43,7 +43,7 @@ struct BloomPrefilter {
   static vec4f shade(const BindingTable& b, float u, float v) {
     const auto& p = b.uniform<BloomUniforms>(0, 2);
     vec3f c = box4(b.texture(0, 0), b.sampler(0, 1), p, u, v);
-    return {std::fmax(c.x - p.threshold, 0.0f), std::fmax(c.y - p.threshold, 0.0f), std::fmax(c.z - p.threshold, 0.0f), 1.0f};
+    return {maxNum(c.x - p.threshold, 0.0f), maxNum(c.y - p.threshold, 0.0f), maxNum(c.z - p.threshold, 0.0f), 1.0f};
   }
 };
 struct BloomDown {
@@ -92,12 +92,12 @@ struct Fxaa {
     float lM = luma(center.xyz());
     float lNW = luma(tap(-p.texelX, -p.texelY)), lNE = luma(tap(p.texelX, -p.texelY));
     float lSW = luma(tap(-p.texelX, p.texelY)), lSE = luma(tap(p.texelX, p.texelY));
-    float lMin = std::fmin(lM, std::fmin(std::fmin(lNW, lNE), std::fmin(lSW, lSE)));
-    float lMax = std::fmax(lM, std::fmax(std::fmax(lNW, lNE), std::fmax(lSW, lSE)));
-    if (lMax - lMin < std::fmax(kEdgeThresholdMin, lMax * kEdgeThreshold)) return center;
+    float lMin = minNum(lM, minNum(minNum(lNW, lNE), minNum(lSW, lSE)));
+    float lMax = maxNum(lM, maxNum(maxNum(lNW, lNE), maxNum(lSW, lSE)));
+    if (lMax - lMin < maxNum(kEdgeThresholdMin, lMax * kEdgeThreshold)) return center;
     float dx = -((lNW + lNE) - (lSW + lSE)), dy = (lNW + lSW) - (lNE + lSE);
-    float reduce = std::fmax((lNW + lNE + lSW + lSE) * 0.25f * kReduceMul, kReduceMin);
-    float rcpMin = 1.0f / (std::fmin(std::fabs(dx), std::fabs(dy)) + reduce);
+    float reduce = maxNum((lNW + lNE + lSW + lSE) * 0.25f * kReduceMul, kReduceMin);
+    float rcpMin = 1.0f / (minNum(std::fabs(dx), std::fabs(dy)) + reduce);
     dx = std::clamp(dx * rcpMin, -kSpanMax, kSpanMax) * p.texelX;
     dy = std::clamp(dy * rcpMin, -kSpanMax, kSpanMax) * p.texelY;
     vec3f a = (tap(dx * (1.0f / 3.0f - 0.5f), dy * (1.0f / 3.0f - 0.5f)) + tap(dx * (2.0f / 3.0f - 0.5f), dy * (2.0f / 3.0f - 0.5f))) * 0.5f;
@@ -112,16 +112,16 @@ struct Fxaa {
 
 void gradeColor(const GradeUniforms& p, float c[3]) {
   for (int i = 0; i < 3; ++i) {
-    float x = std::fmax(c[i], 0.0f);
+    float x = maxNum(c[i], 0.0f);
     x = p.gain[i] * (x + p.lift[i] * (1.0f - x));
-    x = std::pow(std::fmax(x, 0.0f), 1.0f / std::fmax(p.gamma[i], 1e-4f));
+    x = std::pow(maxNum(x, 0.0f), 1.0f / maxNum(p.gamma[i], 1e-4f));
     c[i] = x;
   }
   float l = c[0] * 0.2126f + c[1] * 0.7152f + c[2] * 0.0722f;
   for (int i = 0; i < 3; ++i) {
     float x = l * (1.0f - p.saturation) + c[i] * p.saturation;
     x = (x - 0.5f) * p.contrast + 0.5f;
-    c[i] = std::fmax(x, 0.0f);
+    c[i] = maxNum(x, 0.0f);
   }
 }
 

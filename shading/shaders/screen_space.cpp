@@ -64,7 +64,7 @@ struct FsSsao {
       float sd = load_depth(depthTex, int(su * p.width), int(sv * p.height), p.width, p.height);
       if (sd >= 1.0f) continue;
       float sceneZ = view_position(p.inverseProjection, su, sv, sd).z;
-      float rangeCheck = smoothstep(0.0f, 1.0f, p.radius / std::fmax(std::fabs(P.z - sceneZ), 1e-6f));
+      float rangeCheck = smoothstep(0.0f, 1.0f, p.radius / maxNum(std::fabs(P.z - sceneZ), 1e-6f));
       occlusion += (sceneZ >= s.z + p.bias ? 1.0f : 0.0f) * rangeCheck;
     }
     float ao = 1.0f - occlusion / float(std::max(count, 1u));
@@ -97,7 +97,7 @@ struct FsSsaoBlur {
 };
 
 float edge_fade(float u, float v) {
-  float d = std::fmin(std::fmin(u, 1.0f - u), std::fmin(v, 1.0f - v));
+  float d = minNum(minNum(u, 1.0f - u), minNum(v, 1.0f - v));
   return smoothstep(0.0f, 0.1f, d);
 }
 
@@ -166,7 +166,7 @@ std::vector<vec4f> ssaoKernel(uint32_t count) {
   for (uint32_t i = 0; i < count; ++i) {
     float t = (float(i) + 0.5f) / float(count);
     float z = 1.0f - t;                               // cos(theta), hemisphere z >= 0
-    float rxy = std::sqrt(std::fmax(0.0f, 1.0f - z * z));
+    float rxy = std::sqrt(maxNum(0.0f, 1.0f - z * z));
     float phi = float(i) * 2.39996323f;               // golden angle
     uint32_t bits = i;                                // base-2 radical inverse
     bits = (bits << 16u) | (bits >> 16u);

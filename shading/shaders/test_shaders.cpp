@@ -70,8 +70,8 @@ struct FsLoadTexture {
     float w = float(t.width()), h = float(t.height());
     F32<N> x, y;
     for (int i = 0; i < N; ++i) {
-      x[i] = std::fmin(std::fmax(f.inputs[0][0][i] * w, 0.0f), w - 1.0f);
-      y[i] = std::fmin(std::fmax(f.inputs[0][1][i] * h, 0.0f), h - 1.0f);
+      x[i] = minNum(maxNum(f.inputs[0][0][i] * w, 0.0f), w - 1.0f);
+      y[i] = minNum(maxNum(f.inputs[0][1][i] * h, 0.0f), h - 1.0f);
     }
     auto c = wgsl::textureLoad(t, x, y);
     f.color[0][0] = c.x, f.color[0][1] = c.y, f.color[0][2] = c.z, f.color[0][3] = c.w;
