@@ -99,16 +99,7 @@ const float* unorm8DecodeTable() {
   return table.data();
 }
 
-uint8_t linearToSrgb8(float l) {
-  if (!(l > 0.0f)) return 0;
-  if (l >= 1.0f) return 255;
-  const float* t = srgbTables().encodeThreshold;
-  // Largest k with t[k] <= l (binary search over the 256 thresholds).
-  int k = 0;
-  for (int step = 128; step > 0; step >>= 1)
-    if (t[k + step] <= l) k += step;
-  return uint8_t(k);
-}
+const float* srgb8EncodeThresholds() { return srgbTables().encodeThreshold; }
 
 void encodeTexel(TextureFormat f, const float rgba[4], std::byte* dst) {
   auto u8 = [&](int c) { return uint8_t(floatToUnorm(rgba[c], 8)); };

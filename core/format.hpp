@@ -48,7 +48,18 @@ float srgb8ToLinear(uint8_t v);
 // loops that hoist the lookup of the table out of the per-texel work.
 const float* srgb8DecodeTable();
 const float* unorm8DecodeTable();
-uint8_t linearToSrgb8(float l);
+// [k]: the smallest float l that encodes to at least k (256 entries).
+const float* srgb8EncodeThresholds();
+inline uint8_t linearToSrgb8(float l) {
+  if (!(l > 0.0f)) return 0;
+  if (l >= 1.0f) return 255;
+  static const float* const t = srgb8EncodeThresholds();
+  // Largest k with t[k] <= l (binary search over the 256 thresholds).
+  int k = 0;
+  for (int step = 128; step > 0; step >>= 1)
+    if (t[k + step] <= l) k += step;
+  return uint8_t(k);
+}
 
 // Unorm conversion of the spec (round to nearest after clamping to [0,1]; NaN converts to 0).
 inline uint32_t floatToUnorm(float v, int bits) {

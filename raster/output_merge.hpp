@@ -101,6 +101,10 @@ inline void storeTexel(TextureFormat f, const float* v, std::byte* dst) {
   case TextureFormat::RGBA8Unorm:
     for (int c = 0; c < 4; ++c) dst[c] = std::byte(floatToUnorm(v[c], 8));
     return;
+  case TextureFormat::RGBA8UnormSrgb:
+    for (int c = 0; c < 3; ++c) dst[c] = std::byte(linearToSrgb8(v[c]));
+    dst[3] = std::byte(floatToUnorm(v[3], 8));
+    return;
   case TextureFormat::RGBA16Float: {
     uint16_t h[4] = {floatToHalf(v[0]), floatToHalf(v[1]), floatToHalf(v[2]), floatToHalf(v[3])};
     std::memcpy(dst, h, 8);

@@ -1,4 +1,5 @@
 #include "shading/texture_builtins.hpp"
+#include "shading/texel_decode.hpp"
 
 #include "core/format.hpp"
 
@@ -66,29 +67,7 @@ public:
 
   vec4f texel(uint32_t level, int64_t x, int64_t y) const {
     const LevelRef& lv = levels_[level];
-    const std::byte* p = lv.base + (size_t(y) * size_t(lv.w) + size_t(x)) * texelBytes_;
-    switch (format_) {
-    case TextureFormat::RGBA8Unorm:
-      return {unorm8_[uint8_t(p[0])], unorm8_[uint8_t(p[1])], unorm8_[uint8_t(p[2])], unorm8_[uint8_t(p[3])]};
-    case TextureFormat::RGBA8UnormSrgb:
-      return {srgb8_[uint8_t(p[0])], srgb8_[uint8_t(p[1])], srgb8_[uint8_t(p[2])], unorm8_[uint8_t(p[3])]};
-    case TextureFormat::RGBA16Float: {
-      uint16_t h[4];
-      std::memcpy(h, p, 8);
-      return {halfToFloat(h[0]), halfToFloat(h[1]), halfToFloat(h[2]), halfToFloat(h[3])};
-    }
-    case TextureFormat::R32Float:
-    case TextureFormat::Depth32Float: {
-      float v;
-      std::memcpy(&v, p, 4);
-      return {v, 0.0f, 0.0f, 1.0f};
-    }
-    default: {
-      float v[4];
-      decodeTexel(format_, p, v);
-      return {v[0], v[1], v[2], v[3]};
-    }
-    }
+    return decodeTexelInline(format_, lv.base + (size_t(y) * size_t(lv.w) + size_t(x)) * texelBytes_);
   }
 
   // One level, one filter: nearest or bilinear.
@@ -313,13 +292,6 @@ vec4f sampleGradScalar(const TextureView& t, const Sampler& s, SampleCoord c, co
   return sampleWithPlan(lk, c, planLod(lk, s.descriptor(), fp, bias));
 }
 
-vec4f loadTexel(const TextureView& t, int x, int y, uint32_t layer, uint32_t level) {
-  // Out-of-bounds loads return 0 (one of the results the spec allows), never a stray read.
-  if (level >= t.mipLevelCount() || layer >= t.arrayLayerCount() || x < 0 || y < 0 || uint32_t(x) >= t.width(level) ||
-      uint32_t(y) >= t.height(level))
-    return {0, 0, 0, 0};
-  return Lookup(t, nullptr, layer).texel(level, x, y);
-}
 
 namespace {
 void scatter(const Lookup::LaneBlock& b, int first, int n, LaneOut out) {

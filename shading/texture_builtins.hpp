@@ -6,6 +6,7 @@
 #include "core/resources.hpp"
 #include <algorithm>
 #include "shading/derivatives.hpp"
+#include "shading/texel_decode.hpp"
 #include "shading/wgsl_math.hpp"
 
 namespace tessera::wgsl {
@@ -26,7 +27,13 @@ vec4f sampleLevel(const TextureView& t, const Sampler& s, SampleCoord c, float l
 vec4f sampleGradScalar(const TextureView& t, const Sampler& s, SampleCoord c, const Footprint& fp, float bias);
 // The LOD the spec's implicit rule gives for a footprint (before bias and clamps, no anisotropy).
 float computeLod(const TextureView& t, const Footprint& fp);
-vec4f loadTexel(const TextureView& t, int x, int y, uint32_t layer, uint32_t level);
+inline vec4f loadTexel(const TextureView& t, int x, int y, uint32_t layer, uint32_t level) {
+  // Out-of-bounds loads return 0 (one of the results the spec allows), never a stray read.
+  if (level >= t.mipLevelCount() || layer >= t.arrayLayerCount() || x < 0 || y < 0 || uint32_t(x) >= t.width(level) ||
+      uint32_t(y) >= t.height(level))
+    return {0, 0, 0, 0};
+  return decodeTexelInline(t.format(), t.texture().texel(t.baseMipLevel() + level, t.baseArrayLayer() + layer, uint32_t(x), uint32_t(y)));
+}
 // Depth comparison: depthRef compared against each texel, then filtered (0 or 1 per texel).
 float sampleCompareLevel(const TextureView& t, const Sampler& s, SampleCoord c, float depthRef, float lod);
 // Cube direction to (face, u, v) per the Vulkan/WebGPU cube map face selection table.
