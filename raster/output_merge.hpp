@@ -98,6 +98,7 @@ inline void blend(const BlendState& b, bool unorm, const float* srcIn, float* ds
 // arithmetic as encodeTexel / decodeTexel (which handle every other format).
 inline void storeTexel(TextureFormat f, const float* v, std::byte* dst) {
   switch (f) {
+  case TextureFormat::R8Unorm: dst[0] = std::byte(floatToUnorm(v[0], 8)); return;
   case TextureFormat::RGBA8Unorm:
     for (int c = 0; c < 4; ++c) dst[c] = std::byte(floatToUnorm(v[c], 8));
     return;

@@ -13,9 +13,11 @@ using namespace wgsl;
 
 namespace {
 
-vec3f view_position(const mat4x4f& invProj, float u, float v, float depth) {
-  vec4f p = invProj * vec4f(u * 2.0f - 1.0f, 1.0f - v * 2.0f, depth, 1.0f);
-  return vec3f(p.x, p.y, p.z) / p.w;
+// T is float (one pixel) or F32<N> (lanes).
+template <class T>
+Vec3<T> view_position(const mat4x4f& invProj, T u, T v, T depth) {
+  Vec4<T> p = invProj * Vec4<T>(u * T(2.0f) - T(1.0f), T(1.0f) - v * T(2.0f), depth, T(1.0f));
+  return Vec3<T>(p.x, p.y, p.z) / p.w;
 }
 
 vec3f hash_rotation(uint32_t x, uint32_t y) {
@@ -41,58 +43,89 @@ struct PerPixel {
   }
 };
 
+template <int N>
+void writeAo(FragmentInvocation<N>& f, const F32<N>& ao) {
+  f.color[0][0] = ao, f.color[0][1] = ao, f.color[0][2] = ao, f.color[0][3] = F32<N>(1.0f);
+}
+
+// The SSAO passes run across lanes: per-lane branches of the WGSL become masks, and a lane that
+// would `continue` adds exactly 0 to its sums, so every lane computes what the WGSL computes.
 struct FsSsao {
-  static vec4f shade(const BindingTable& b, int px, int py, float u, float v) {
+  template <int Lanes>
+  static void run(FragmentInvocation<Lanes>& f) {
+    using L = F32<Lanes>;
+    const BindingTable& b = *f.bindings;
     const auto& p = b.uniform<SsaoUniforms>(0, 2);
     const TextureView& depthTex = b.texture(0, 0);
-    float depth = loadTexel(depthTex, px, py, 0, 0).x;
-    if (depth >= 1.0f) return vec4f(1.0f);
-    vec3f P = view_position(p.inverseProjection, u, v, depth);
-    vec3f N = normalize(loadTexel(b.texture(0, 1), px, py, 0, 0).xyz());
-    vec3f r = hash_rotation(uint32_t(px), uint32_t(py));
-    vec3f T = normalize(r - N * dot(r, N) + vec3f(1e-6f, 0.0f, 0.0f));
-    vec3f B = cross(N, T);
-    float occlusion = 0.0f;
-    uint32_t count = std::min(p.sampleCount, kMaxSsaoSamples);
-    for (uint32_t i = 0; i < count; ++i) {
-      vec3f k = p.kernel[i].xyz();
-      vec3f s = P + (T * k.x + B * k.y + N * k.z) * p.radius;
-      vec4f c = p.projection * vec4f(s, 1.0f);
-      if (c.w <= 0.0f) continue;
-      float su = c.x / c.w * 0.5f + 0.5f, sv = 0.5f - c.y / c.w * 0.5f;
-      if (su < 0.0f || sv < 0.0f || su >= 1.0f || sv >= 1.0f) continue;
-      float sd = load_depth(depthTex, int(su * p.width), int(sv * p.height), p.width, p.height);
-      if (sd >= 1.0f) continue;
-      float sceneZ = view_position(p.inverseProjection, su, sv, sd).z;
-      float rangeCheck = smoothstep(0.0f, 1.0f, p.radius / maxNum(std::fabs(P.z - sceneZ), 1e-6f));
-      occlusion += (sceneZ >= s.z + p.bias ? 1.0f : 0.0f) * rangeCheck;
+    const L u = f.inputs[0][0], v = f.inputs[0][1];
+    const L depth = textureLoad(depthTex, f.position[0], f.position[1]).x;
+    const LaneMask sky = ~lessThan(depth, L(1.0f));
+    if ((f.activeMask & ~sky) == 0) return writeAo(f, L(1.0f)); // all sky: what every lane returns
+    const Vec3<L> P = view_position(p.inverseProjection, u, v, depth);
+    const Vec4<L> n4 = textureLoad(b.texture(0, 1), f.position[0], f.position[1]);
+    const Vec3<L> N = normalize(Vec3<L>(n4.x, n4.y, n4.z));
+    Vec3<L> r;
+    for (int i = 0; i < Lanes; ++i) {
+      vec3f ri = hash_rotation(uint32_t(f.position[0][i]), uint32_t(f.position[1][i]));
+      r.x[i] = ri.x, r.y[i] = ri.y, r.z[i] = ri.z;
     }
-    float ao = 1.0f - occlusion / float(std::max(count, 1u));
-    return {ao, ao, ao, 1.0f};
+    const Vec3<L> T = normalize(r - N * dot(r, N) + Vec3<L>(L(1e-6f), L(0.0f), L(0.0f)));
+    const Vec3<L> B = cross(N, T);
+    L occlusion(0.0f);
+    const uint32_t count = std::min(p.sampleCount, kMaxSsaoSamples);
+    for (uint32_t k = 0; k < count; ++k) {
+      const vec3f kk = p.kernel[k].xyz();
+      const Vec3<L> s = P + (T * L(kk.x) + B * L(kk.y) + N * L(kk.z)) * L(p.radius);
+      const Vec4<L> c = p.projection * Vec4<L>(s, L(1.0f));
+      const L su = c.x / c.w * L(0.5f) + L(0.5f), sv = L(0.5f) - c.y / c.w * L(0.5f);
+      L sd;
+      LaneMask valid = 0;
+      for (int i = 0; i < Lanes; ++i) {
+        bool in = c.w[i] > 0.0f && !(su[i] < 0.0f || sv[i] < 0.0f || su[i] >= 1.0f || sv[i] >= 1.0f);
+        sd[i] = in ? load_depth(depthTex, int(su[i] * p.width), int(sv[i] * p.height), p.width, p.height) : 1.0f;
+        valid |= LaneMask(in && sd[i] < 1.0f) << i;
+      }
+      const L sceneZ = view_position(p.inverseProjection, su, sv, sd).z;
+      const L rangeCheck = smoothstep(L(0.0f), L(1.0f), L(p.radius) / max(abs(P.z - sceneZ), L(1e-6f)));
+      const L hit = select(L(0.0f), L(1.0f), ~lessThan(sceneZ, s.z + L(p.bias)));
+      occlusion += select(L(0.0f), hit * rangeCheck, valid);
+    }
+    const L ao = select(L(1.0f) - occlusion / L(float(std::max(count, 1u))), L(1.0f), sky);
+    writeAo(f, ao);
   }
 };
 
 struct FsSsaoBlur {
-  static vec4f shade(const BindingTable& b, int px, int py, float u, float v) {
+  template <int N>
+  static void run(FragmentInvocation<N>& f) {
+    using L = F32<N>;
+    const BindingTable& b = *f.bindings;
     const auto& p = b.uniform<SsaoUniforms>(0, 2);
     const TextureView& depthTex = b.texture(0, 0);
     const TextureView& aoTex = b.texture(0, 3);
-    float depth = loadTexel(depthTex, px, py, 0, 0).x;
-    if (depth >= 1.0f) return vec4f(1.0f);
-    float zc = view_position(p.inverseProjection, u, v, depth).z;
-    int r = int(p.blurRadius);
-    float sum = 0.0f, weight = 0.0f;
+    const L depth = textureLoad(depthTex, f.position[0], f.position[1]).x;
+    const LaneMask sky = ~lessThan(depth, L(1.0f));
+    if ((f.activeMask & ~sky) == 0) return writeAo(f, L(1.0f));
+    const L zc = view_position(p.inverseProjection, f.inputs[0][0], f.inputs[0][1], depth).z;
+    const int r = int(p.blurRadius);
+    L sum(0.0f), weight(0.0f);
     for (int y = -r; y < r; ++y)
       for (int x = -r; x < r; ++x) {
-        int qx = std::clamp(px + x, 0, int(p.width) - 1), qy = std::clamp(py + y, 0, int(p.height) - 1);
-        float dq = loadTexel(depthTex, qx, qy, 0, 0).x;
-        float zq = view_position(p.inverseProjection, (float(qx) + 0.5f) / p.width, (float(qy) + 0.5f) / p.height, dq).z;
-        float w = (dq < 1.0f && std::fabs(zq - zc) <= 0.1f * std::fabs(zc)) ? 1.0f : 0.0f;
-        sum += loadTexel(aoTex, qx, qy, 0, 0).x * w;
+        L qx, qy;
+        for (int i = 0; i < N; ++i) {
+          qx[i] = float(std::clamp(int(f.position[0][i]) + x, 0, int(p.width) - 1));
+          qy[i] = float(std::clamp(int(f.position[1][i]) + y, 0, int(p.height) - 1));
+        }
+        const L dq = textureLoad(depthTex, qx, qy).x;
+        const L zq = view_position(p.inverseProjection, (qx + L(0.5f)) / L(p.width), (qy + L(0.5f)) / L(p.height), dq).z;
+        const LaneMask near = lessThan(dq, L(1.0f)) & ~greaterThan(abs(zq - zc), L(0.1f) * abs(zc));
+        const L w = select(L(0.0f), L(1.0f), near);
+        sum += textureLoad(aoTex, qx, qy).x * w;
         weight += w;
       }
-    float ao = weight > 0.0f ? sum / weight : loadTexel(aoTex, px, py, 0, 0).x;
-    return {ao, ao, ao, 1.0f};
+    const L own = textureLoad(aoTex, f.position[0], f.position[1]).x;
+    const L ao = select(select(own, sum / weight, greaterThan(weight, L(0.0f))), L(1.0f), sky);
+    writeAo(f, ao);
   }
 };
 
@@ -185,8 +218,8 @@ ShaderModuleDescriptor ssaoShaderModule() {
   uint64_t u = sizeof(SsaoUniforms);
   return {"ssao",
           "ssao.wgsl",
-          {fullscreenVertexEntry(), screenEntry(fragmentEntry<PerPixel<FsSsao>>("fs_ssao"), {tex(0, true), tex(1), ubo(2, u)}),
-           screenEntry(fragmentEntry<PerPixel<FsSsaoBlur>>("fs_ssao_blur"), {tex(0, true), ubo(2, u), tex(3)})}};
+          {fullscreenVertexEntry(), screenEntry(fragmentEntry<FsSsao>("fs_ssao"), {tex(0, true), tex(1), ubo(2, u)}),
+           screenEntry(fragmentEntry<FsSsaoBlur>("fs_ssao_blur"), {tex(0, true), ubo(2, u), tex(3)})}};
 }
 
 ShaderModuleDescriptor ssrShaderModule() {
