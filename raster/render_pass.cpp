@@ -326,41 +326,70 @@ template <int N>
   const bool earlyZ = !pc.history && dss && pc.depth.tex && formatInfo(pc.depth.format).isDepth &&
                       dss->depthCompare != CompareFunction::Always && !stencilWrites && !(fsEntry && fsEntry->writesFragDepth);
   const Viewport& vpt = dd.cmd->viewport;
+  // Sample offsets' extent, for the block tests below.
+  int64_t sxMin = pc.sampleX[0], sxMax = sxMin, syMin = pc.sampleY[0], syMax = syMin;
+  for (uint32_t s = 1; s < pc.samples; ++s) {
+    sxMin = std::min(sxMin, pc.sampleX[s]), sxMax = std::max(sxMax, pc.sampleX[s]);
+    syMin = std::min(syMin, pc.sampleY[s]), syMax = std::max(syMax, pc.sampleY[s]);
+  }
+  const uint16_t allSamples = uint16_t((1u << pc.samples) - 1u);
   QuadWork batch[N / 4];
   int n = 0;
-  for (int qy = y0 & ~1; qy <= y1; qy += 2)
-    for (int qx = x0 & ~1; qx <= x1; qx += 2) {
-      QuadWork qw{qx, qy, {0, 0, 0, 0}};
-      bool any = false;
-      for (int p = 0; p < 4; ++p) {
-        int px = qx + (p & 1), py = qy + (p >> 1);
-        if (px < x0 || px > x1 || py < y0 || py > y1) continue; // outside bbox/scissor/tile
-        uint16_t cov = 0;
-        for (uint32_t s = 0; s < pc.samples; ++s) {
-          int64_t X = px * S + pc.sampleX[s], Y = py * S + pc.sampleY[s];
-          bool in = true;
-          for (int i = 0; i < 3 && in; ++i) in = es.A[i] * X + es.B[i] * Y + es.C[i] + t.edgeBias[i] >= 0;
-          if (in && earlyZ) {
-            float l[3];
-            for (int i = 0; i < 3; ++i) l[i] = float(double(es.A[i] * X + es.B[i] * Y + es.C[i]) * es.invArea);
-            float z = l[0] * t.z[0] + l[1] * t.z[1] + l[2] * t.z[2];
-            z += t.depthBias;
-            z = minNum(maxNum(z, vpt.minDepth), vpt.maxDepth);
-            float stored[4];
-            loadTexel(pc.depth.format, pc.depth.at(px, py, s), stored);
-            in = compare(dss->depthCompare, z, stored[0]);
+  // 8x8-pixel blocks (llvmpipe's trivial accept / reject): each edge is evaluated at the block's
+  // extreme sample positions; a block outside one edge is skipped, a block inside all three needs
+  // no per-sample edge test. Blocks are quad-aligned, so no quad straddles two.
+  constexpr int kBlock = 8;
+  for (int by = y0 & ~(kBlock - 1); by <= y1; by += kBlock)
+    for (int bx = x0 & ~(kBlock - 1); bx <= x1; bx += kBlock) {
+      const int bxs = std::max(bx, x0), bys = std::max(by, y0);
+      const int bxe = std::min(bx + kBlock - 1, x1), bye = std::min(by + kBlock - 1, y1);
+      const int64_t Xlo = bxs * S + sxMin, Xhi = bxe * S + sxMax, Ylo = bys * S + syMin, Yhi = bye * S + syMax;
+      bool full = true, reject = false;
+      for (int i = 0; i < 3; ++i) {
+        int64_t lo = es.A[i] * (es.A[i] > 0 ? Xlo : Xhi) + es.B[i] * (es.B[i] > 0 ? Ylo : Yhi) + es.C[i] + t.edgeBias[i];
+        int64_t hi = es.A[i] * (es.A[i] > 0 ? Xhi : Xlo) + es.B[i] * (es.B[i] > 0 ? Yhi : Ylo) + es.C[i] + t.edgeBias[i];
+        reject |= hi < 0;
+        full &= lo >= 0;
+      }
+      if (reject) continue;
+      for (int qy = bys & ~1; qy <= bye; qy += 2)
+        for (int qx = bxs & ~1; qx <= bxe; qx += 2) {
+          QuadWork qw{qx, qy, {0, 0, 0, 0}};
+          bool any = false;
+          for (int p = 0; p < 4; ++p) {
+            int px = qx + (p & 1), py = qy + (p >> 1);
+            if (px < x0 || px > x1 || py < y0 || py > y1) continue; // outside bbox/scissor/tile
+            uint16_t cov = full ? allSamples : 0;
+            if (!full)
+              for (uint32_t s = 0; s < pc.samples; ++s) {
+                int64_t X = px * S + pc.sampleX[s], Y = py * S + pc.sampleY[s];
+                bool in = true;
+                for (int i = 0; i < 3 && in; ++i) in = es.A[i] * X + es.B[i] * Y + es.C[i] + t.edgeBias[i] >= 0;
+                cov |= uint16_t(in) << s;
+              }
+            if (earlyZ)
+              for (uint32_t s = 0; s < pc.samples; ++s) {
+                if (!((cov >> s) & 1u)) continue;
+                int64_t X = px * S + pc.sampleX[s], Y = py * S + pc.sampleY[s];
+                float l[3];
+                for (int i = 0; i < 3; ++i) l[i] = float(double(es.A[i] * X + es.B[i] * Y + es.C[i]) * es.invArea);
+                float z = l[0] * t.z[0] + l[1] * t.z[1] + l[2] * t.z[2];
+                z += t.depthBias;
+                z = minNum(maxNum(z, vpt.minDepth), vpt.maxDepth);
+                float stored[4];
+                loadTexel(pc.depth.format, pc.depth.at(px, py, s), stored);
+                if (!compare(dss->depthCompare, z, stored[0])) cov &= uint16_t(~(1u << s));
+              }
+            qw.coverage[p] = cov;
+            any |= cov != 0;
           }
-          cov |= uint16_t(in) << s;
+          if (!any) continue;
+          batch[n++] = qw;
+          if (n == N / 4) {
+            shadeQuads<N>(pc, t, es, batch, n);
+            n = 0;
+          }
         }
-        qw.coverage[p] = cov;
-        any |= cov != 0;
-      }
-      if (!any) continue;
-      batch[n++] = qw;
-      if (n == N / 4) {
-        shadeQuads<N>(pc, t, es, batch, n);
-        n = 0;
-      }
     }
   if (n) shadeQuads<N>(pc, t, es, batch, n);
 }
