@@ -28,6 +28,10 @@ private:
   PixelHistoryRecorder* history_ = nullptr;
   struct Workers;
   std::unique_ptr<Workers> workers_;
+  // Per-pass working memory (vertices, triangles, bins) kept between passes, so a frame does not
+  // map and fault in tens of MiB again for every pass; it holds the largest pass's needs.
+  struct Scratch;
+  std::unique_ptr<Scratch> scratch_;
 };
 
 std::unique_ptr<Device> createDevice(const RasterOptions& options = {}, const DeviceDescriptor& desc = {});

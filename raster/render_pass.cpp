@@ -25,10 +25,23 @@ struct TileRasterizer::Workers {
   tbb::task_arena arena;
 };
 
+// Each draw's geometry: its triangles after clipping and setup, in primitive order.
+struct DrawGeometry {
+  std::vector<Triangle> tris;
+  uint64_t clipped = 0, culled = 0, vertices = 0;
+  double vertexMs = 0, setupMs = 0;
+};
+struct TileRasterizer::Scratch {
+  std::vector<DrawData> draws;
+  std::vector<DrawGeometry> geo;
+  std::vector<std::vector<const Triangle*>> bins; // per tile, in primitive order
+};
+
 TileRasterizer::TileRasterizer(const RasterOptions& o) : options_(o) {
   uint32_t n = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
   options_.threads = n;
   workers_ = std::make_unique<Workers>(n);
+  scratch_ = std::make_unique<Scratch>();
 }
 TileRasterizer::~TileRasterizer() = default;
 
@@ -60,8 +73,7 @@ struct Attachment {
 
 struct PassContext {
   const RenderPassCommand* pass;
-  std::vector<DrawData> draws;
-  std::vector<Triangle> tris;
+  std::vector<DrawData>& draws;
   Attachment colors[kMaxColorAttachments];
   uint32_t colorCount = 0;
   Attachment depth;
@@ -205,6 +217,18 @@ template <int N>
   const uint32_t sampleMask = desc.multisample.mask;
   const size_t nTargets = desc.fragment ? desc.fragment->targets.size() : 0;
 
+  // rgba8unorm targets written without blending or masks take the shader's output as is: their
+  // bytes are encoded for all lanes at once (a loop the compiler vectorizes), then copied.
+  uint8_t packed[kMaxColorAttachments][N][4];
+  bool prePacked[kMaxColorAttachments] = {};
+  for (size_t i = 0; i < nTargets && i < pc.colorCount; ++i) {
+    const ColorTargetState& ts = desc.fragment->targets[i];
+    if (!pc.colors[i].tex || pc.colors[i].format != TextureFormat::RGBA8Unorm || ts.blend || ts.writeMask != ColorWrite::All) continue;
+    prePacked[i] = true;
+    for (int c = 0; c < 4; ++c)
+      for (int lane = 0; lane < N; ++lane) packed[i][lane][c] = uint8_t(floatToUnorm(inv.color[i][c][lane], 8));
+  }
+
   for (int q = 0; q < nQuads; ++q)
     for (int p = 0; p < 4; ++p) {
       int lane = q * 4 + p;
@@ -264,6 +288,10 @@ template <int N>
           if (!att.tex || ts.writeMask == 0) continue;
           anyWrite = true;
           std::byte* texel = att.at(px, py, s);
+          if (prePacked[i] && !hist) {
+            std::memcpy(texel, packed[i][lane], 4);
+            continue;
+          }
           float src[4] = {inv.color[i][0][lane], inv.color[i][1][lane], inv.color[i][2][lane], inv.color[i][3][lane]};
           float dst[4];
           bool needDst = ts.blend || ts.writeMask != ColorWrite::All;
@@ -428,8 +456,7 @@ Attachment attachmentOf(const TextureView& v) {
 } // namespace
 
 void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& pass) {
-  PassContext pc;
-  pc.pass = &pass;
+  PassContext pc{&pass, scratch_->draws};
   pc.samples = pass.sampleCount;
   pc.subpixelBits = options_.subpixelBits;
   pc.simd = options_.simd;
@@ -481,16 +508,20 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
 
   // Vertex stage, clipping and setup, draw by draw (primitive order is submission order).
   auto t0 = std::chrono::steady_clock::now();
+  // Reused buffers keep their capacity; everything else of a DrawData starts fresh.
   pc.draws.resize(pass.draws.size());
+  for (DrawData& d : pc.draws) {
+    std::vector<float> keep = std::move(d.vertices);
+    keep.clear();
+    d = DrawData{};
+    d.vertices = std::move(keep);
+  }
   SetupContext sctx{pass.width, pass.height, pc.subpixelBits, pc.depth.format, pc.history};
-  // Draws run their geometry in parallel (each into its own triangle list, concatenated in
-  // draw order, so the bins see submission order); with a pixel-history recorder, serially.
-  struct DrawGeometry {
-    std::vector<Triangle> tris;
-    uint64_t clipped = 0, culled = 0, vertices = 0;
-    double vertexMs = 0, setupMs = 0;
-  };
-  std::vector<DrawGeometry> geo(pass.draws.size());
+  // Draws run their geometry in parallel, each into its own triangle list (bins then see
+  // submission order); with a pixel-history recorder, serially.
+  std::vector<DrawGeometry>& geo = scratch_->geo;
+  geo.resize(pass.draws.size());
+  for (DrawGeometry& g : geo) g.tris.clear(), g.clipped = g.culled = g.vertices = 0, g.vertexMs = g.setupMs = 0;
   auto geometry = [&](size_t i) {
     DrawData& d = pc.draws[i];
     d.cmd = &pass.draws[i];
@@ -512,10 +543,8 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
   });
   double geometryWall = msSince(tg), vsum = 0, ssum = 0;
   size_t total = 0;
-  for (auto& g : geo) total += g.tris.size(), vsum += g.vertexMs, ssum += g.setupMs;
-  pc.tris.reserve(total);
   for (auto& g : geo) {
-    pc.tris.insert(pc.tris.end(), g.tris.begin(), g.tris.end());
+    total += g.tris.size(), vsum += g.vertexMs, ssum += g.setupMs;
     stats_.trianglesClipped += g.clipped, stats_.trianglesCulled += g.culled, stats_.vertices += g.vertices;
     stats_.draws++;
   }
@@ -531,35 +560,37 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
                       describe(d.pipeline->label()), d.webglDepthTriangles));
   stats_.vertexMs += vertexMs;
   stats_.setupMs += setupMs;
-  stats_.triangles += pc.tris.size();
+  stats_.triangles += total;
 
   // Binning: each tile lists its triangles in primitive order; a tile fully outside one edge
   // (tested at the tile corner that maximises the edge function) is skipped.
   auto tb = std::chrono::steady_clock::now();
   const int tilesX = int((pass.width + kTileSize - 1) / kTileSize);
   const int tilesY = int((pass.height + kTileSize - 1) / kTileSize);
-  std::vector<std::vector<uint32_t>> bins(size_t(tilesX) * tilesY);
-  for (uint32_t i = 0; i < pc.tris.size(); ++i) {
-    const Triangle& t = pc.tris[i];
-    int bx0 = t.minX >> kTileSizeLog2, bx1 = t.maxX >> kTileSizeLog2;
-    int by0 = t.minY >> kTileSizeLog2, by1 = t.maxY >> kTileSizeLog2;
-    bool single = bx0 == bx1 && by0 == by1;
-    EdgeSetup es;
-    if (!single) es = edgesOf(t);
-    for (int by = by0; by <= by1; ++by)
-      for (int bx = bx0; bx <= bx1; ++bx) {
-        if (!single) {
-          bool reject = false;
-          for (int e = 0; e < 3 && !reject; ++e) {
-            int64_t X = int64_t(es.A[e] > 0 ? (bx + 1) * kTileSize : bx * kTileSize) * S;
-            int64_t Y = int64_t(es.B[e] > 0 ? (by + 1) * kTileSize : by * kTileSize) * S;
-            reject = es.A[e] * X + es.B[e] * Y + es.C[e] < 0;
+  auto& bins = scratch_->bins;
+  bins.resize(size_t(tilesX) * tilesY);
+  for (auto& b : bins) b.clear();
+  for (const DrawGeometry& g : geo)
+    for (const Triangle& t : g.tris) {
+      int bx0 = t.minX >> kTileSizeLog2, bx1 = t.maxX >> kTileSizeLog2;
+      int by0 = t.minY >> kTileSizeLog2, by1 = t.maxY >> kTileSizeLog2;
+      bool single = bx0 == bx1 && by0 == by1;
+      EdgeSetup es;
+      if (!single) es = edgesOf(t);
+      for (int by = by0; by <= by1; ++by)
+        for (int bx = bx0; bx <= bx1; ++bx) {
+          if (!single) {
+            bool reject = false;
+            for (int e = 0; e < 3 && !reject; ++e) {
+              int64_t X = int64_t(es.A[e] > 0 ? (bx + 1) * kTileSize : bx * kTileSize) * S;
+              int64_t Y = int64_t(es.B[e] > 0 ? (by + 1) * kTileSize : by * kTileSize) * S;
+              reject = es.A[e] * X + es.B[e] * Y + es.C[e] < 0;
+            }
+            if (reject) continue;
           }
-          if (reject) continue;
+          bins[size_t(by) * tilesX + bx].push_back(&t);
         }
-        bins[size_t(by) * tilesX + bx].push_back(i);
-      }
-  }
+    }
   stats_.binMs += msSince(tb);
 
   // Tile rasterization.
@@ -569,9 +600,9 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
     int x0 = tx * kTileSize, y0 = ty * kTileSize;
     int x1 = std::min<int>(x0 + kTileSize, int(pass.width)) - 1;
     int y1 = std::min<int>(y0 + kTileSize, int(pass.height)) - 1;
-    for (uint32_t idx : bins[ti]) {
-      if (pc.simd) rasterTriangleInTileSimd(pc, pc.tris[idx], x0, y0, x1, y1);
-      else rasterTriangleInTileImpl<4>(pc, pc.tris[idx], x0, y0, x1, y1);
+    for (const Triangle* t : bins[ti]) {
+      if (pc.simd) rasterTriangleInTileSimd(pc, *t, x0, y0, x1, y1);
+      else rasterTriangleInTileImpl<4>(pc, *t, x0, y0, x1, y1);
     }
   };
   // Pixel history needs events in primitive order across the frame: run tiles serially then.
