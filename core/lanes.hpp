@@ -8,65 +8,98 @@
 
 namespace tessera {
 
-template <int N>
-struct F32 {
-  float v[N];
+// How a lane type evaluates sqrt, inverseSqrt, exp, exp2, log2 and pow (the shading-arithmetic
+// knob): ExactMath is IEEE arithmetic with libm (sqrt correctly rounded, the rest within libm's
+// ulp bounds), FastMath the documented approximations of shading/fast_math.hpp. Lanes of double
+// with ExactMath are the double-precision reference.
+struct ExactMath {};
+struct FastMath {};
 
-  F32() = default;
-  constexpr F32(float s) { // NOLINT: broadcast, as WGSL's scalar-vector arithmetic does
+template <class T, int N, class Math = ExactMath>
+struct Lanes {
+  using Scalar = T;
+  using MathPolicy = Math;
+  static constexpr int kCount = N;
+  T v[N];
+
+  Lanes() = default;
+  constexpr Lanes(T s) { // NOLINT: broadcast, as WGSL's scalar-vector arithmetic does
     for (int i = 0; i < N; ++i) v[i] = s;
   }
-  float& operator[](int i) { return v[i]; }
-  float operator[](int i) const { return v[i]; }
+  T& operator[](int i) { return v[i]; }
+  T operator[](int i) const { return v[i]; }
 
   template <class Op>
-  static F32 map(const F32& a, Op op) {
-    F32 r;
+  static Lanes map(const Lanes& a, Op op) {
+    Lanes r;
     for (int i = 0; i < N; ++i) r.v[i] = op(a.v[i]);
     return r;
   }
   template <class Op>
-  static F32 zip(const F32& a, const F32& b, Op op) {
-    F32 r;
+  static Lanes zip(const Lanes& a, const Lanes& b, Op op) {
+    Lanes r;
     for (int i = 0; i < N; ++i) r.v[i] = op(a.v[i], b.v[i]);
     return r;
   }
-  friend F32 operator+(const F32& a, const F32& b) { return zip(a, b, [](float x, float y) { return x + y; }); }
-  friend F32 operator-(const F32& a, const F32& b) { return zip(a, b, [](float x, float y) { return x - y; }); }
-  friend F32 operator*(const F32& a, const F32& b) { return zip(a, b, [](float x, float y) { return x * y; }); }
-  friend F32 operator/(const F32& a, const F32& b) { return zip(a, b, [](float x, float y) { return x / y; }); }
-  friend F32 operator-(const F32& a) { return map(a, [](float x) { return -x; }); }
-  F32& operator+=(const F32& b) { return *this = *this + b; }
-  F32& operator-=(const F32& b) { return *this = *this - b; }
-  F32& operator*=(const F32& b) { return *this = *this * b; }
-  F32& operator/=(const F32& b) { return *this = *this / b; }
+  friend Lanes operator+(const Lanes& a, const Lanes& b) { return zip(a, b, [](T x, T y) { return x + y; }); }
+  friend Lanes operator-(const Lanes& a, const Lanes& b) { return zip(a, b, [](T x, T y) { return x - y; }); }
+  friend Lanes operator*(const Lanes& a, const Lanes& b) { return zip(a, b, [](T x, T y) { return x * y; }); }
+  friend Lanes operator/(const Lanes& a, const Lanes& b) { return zip(a, b, [](T x, T y) { return x / y; }); }
+  friend Lanes operator-(const Lanes& a) { return map(a, [](T x) { return -x; }); }
+  Lanes& operator+=(const Lanes& b) { return *this = *this + b; }
+  Lanes& operator-=(const Lanes& b) { return *this = *this - b; }
+  Lanes& operator*=(const Lanes& b) { return *this = *this * b; }
+  Lanes& operator/=(const Lanes& b) { return *this = *this / b; }
 };
+
+// The lane type of fragment shaders' inputs and outputs: float lanes with exact arithmetic.
+template <int N>
+using F32 = Lanes<float, N>;
+
+// Converts lanes to another scalar or arithmetic policy (float inputs into the double reference,
+// its results back to float outputs).
+template <class To, class T, int N, class M>
+To convertLanes(const Lanes<T, N, M>& a) {
+  To r;
+  for (int i = 0; i < N; ++i) r.v[i] = typename To::Scalar(a.v[i]);
+  return r;
+}
+
+// Lane count of a scalar (1) or a lane type (N), for code generic over both.
+template <class T>
+constexpr int laneCount() {
+  if constexpr (requires { T::kCount; }) return T::kCount;
+  else return 1;
+}
 
 // IEEE 754 minNum / maxNum (a NaN operand yields the other one, as std::fmin / std::fmax), as
 // a compare and select: GCC calls libm's fminf / fmaxf out of line on x86, which also keeps the
 // lane loops that use them from vectorizing.
-inline float minNum(float a, float b) { return a < b || b != b ? a : b; }
-inline float maxNum(float a, float b) { return a > b || b != b ? a : b; }
+template <class T>
+T minNum(T a, T b) { return a < b || b != b ? a : b; }
+template <class T>
+T maxNum(T a, T b) { return a > b || b != b ? a : b; }
 
 // A lane mask: bit i set means lane i is active.
 using LaneMask = uint32_t;
 
-template <int N>
-LaneMask lessThan(const F32<N>& a, const F32<N>& b) {
+template <class T, int N, class M>
+LaneMask lessThan(const Lanes<T, N, M>& a, const Lanes<T, N, M>& b) {
   LaneMask m = 0;
   for (int i = 0; i < N; ++i) m |= LaneMask(a.v[i] < b.v[i]) << i;
   return m;
 }
-template <int N>
-LaneMask greaterThan(const F32<N>& a, const F32<N>& b) { return lessThan(b, a); }
+template <class T, int N, class M>
+LaneMask greaterThan(const Lanes<T, N, M>& a, const Lanes<T, N, M>& b) { return lessThan(b, a); }
 
 // select(f, t, cond) per lane with WGSL's argument order.
-template <int N>
-F32<N> select(const F32<N>& f, const F32<N>& t, LaneMask cond) {
-  F32<N> r;
+template <class T, int N, class M>
+Lanes<T, N, M> select(const Lanes<T, N, M>& f, const Lanes<T, N, M>& t, LaneMask cond) {
+  Lanes<T, N, M> r;
   for (int i = 0; i < N; ++i) r.v[i] = (cond >> i) & 1u ? t.v[i] : f.v[i];
   return r;
 }
 inline float select(float f, float t, bool cond) { return cond ? t : f; }
+inline double select(double f, double t, bool cond) { return cond ? t : f; }
 
 } // namespace tessera

@@ -16,8 +16,10 @@ constexpr float kMinAlpha = 1.0e-3f;
 constexpr float kPi = std::numbers::pi_v<float>;
 
 inline float heaviside(float x) { return x > 0.0f ? 1.0f : 0.0f; }
-template <int N>
-F32<N> heaviside(const F32<N>& x) { return F32<N>::map(x, [](float v) { return v > 0.0f ? 1.0f : 0.0f; }); }
+template <class T, int N, class M>
+Lanes<T, N, M> heaviside(const Lanes<T, N, M>& x) {
+  return Lanes<T, N, M>::map(x, [](T v) { return v > T(0) ? T(1) : T(0); });
+}
 
 // glTF Appendix B: D = alpha^2 * H(N.H) / (pi * ((N.H)^2 (alpha^2 - 1) + 1)^2)
 // The denominator's (N.H)^2 (a2 - 1) + 1 is evaluated as (1 - N.H)(1 + N.H) + (N.H)^2 a2, the

@@ -2,6 +2,7 @@
 // vertex stage, F32<N> for fragment lanes. Names follow WGSL (vec3f, dot, mix, inverseSqrt, ...).
 #pragma once
 #include "core/lanes.hpp"
+#include "shading/fast_math.hpp"
 
 #include <cmath>
 
@@ -32,45 +33,79 @@ inline float smoothstep(float lo, float hi, float x) {
 }
 inline float sign(float x) { return x > 0 ? 1.0f : (x < 0 ? -1.0f : 0.0f); }
 
-template <int N>
-F32<N> sqrt(const F32<N>& x) { return F32<N>::map(x, [](float v) { return std::sqrt(v); }); }
-template <int N>
-F32<N> abs(const F32<N>& x) { return F32<N>::map(x, [](float v) { return std::fabs(v); }); }
-template <int N>
-F32<N> floor(const F32<N>& x) { return F32<N>::map(x, [](float v) { return std::floor(v); }); }
-template <int N>
-F32<N> fract(const F32<N>& x) { return F32<N>::map(x, [](float v) { return v - std::floor(v); }); }
-template <int N>
-F32<N> exp(const F32<N>& x) { return F32<N>::map(x, [](float v) { return std::exp(v); }); }
-template <int N>
-F32<N> exp2(const F32<N>& x) { return F32<N>::map(x, [](float v) { return std::exp2(v); }); }
-template <int N>
-F32<N> log2(const F32<N>& x) { return F32<N>::map(x, [](float v) { return std::log2(v); }); }
-template <int N>
-F32<N> sin(const F32<N>& x) { return F32<N>::map(x, [](float v) { return std::sin(v); }); }
-template <int N>
-F32<N> cos(const F32<N>& x) { return F32<N>::map(x, [](float v) { return std::cos(v); }); }
-template <int N>
-F32<N> pow(const F32<N>& x, const F32<N>& y) { return F32<N>::zip(x, y, [](float a, float b) { return std::pow(a, b); }); }
-template <int N>
-F32<N> inverseSqrt(const F32<N>& x) { return F32<N>::map(x, [](float v) { return 1.0f / std::sqrt(v); }); }
-template <int N>
-F32<N> min(const F32<N>& a, const F32<N>& b) { return F32<N>::zip(a, b, [](float x, float y) { return minNum(x, y); }); }
-template <int N>
-F32<N> max(const F32<N>& a, const F32<N>& b) { return F32<N>::zip(a, b, [](float x, float y) { return maxNum(x, y); }); }
-template <int N>
-F32<N> clamp(const F32<N>& x, const F32<N>& lo, const F32<N>& hi) { return min(max(x, lo), hi); }
-template <int N>
-F32<N> saturate(const F32<N>& x) { return clamp(x, F32<N>(0.0f), F32<N>(1.0f)); }
-template <int N>
-F32<N> mix(const F32<N>& a, const F32<N>& b, const F32<N>& t) { return a * (F32<N>(1.0f) - t) + b * t; }
-template <int N>
-F32<N> smoothstep(const F32<N>& lo, const F32<N>& hi, const F32<N>& x) {
-  F32<N> t = clamp((x - lo) / (hi - lo), F32<N>(0.0f), F32<N>(1.0f));
-  return t * t * (F32<N>(3.0f) - F32<N>(2.0f) * t);
+// The transcendental functions per arithmetic policy (see ExactMath / FastMath in core/lanes.hpp).
+template <class M>
+struct MathOf;
+template <>
+struct MathOf<ExactMath> {
+  template <class T> static T sqrt(T v) { return std::sqrt(v); }
+  template <class T> static T inverseSqrt(T v) { return T(1) / std::sqrt(v); }
+  template <class T> static T exp(T v) { return std::exp(v); }
+  template <class T> static T exp2(T v) { return std::exp2(v); }
+  template <class T> static T log2(T v) { return std::log2(v); }
+  template <class T> static T pow(T a, T b) { return std::pow(a, b); }
+};
+template <>
+struct MathOf<FastMath> {
+  static float sqrt(float v) { return fastSqrt(v); }
+  static float inverseSqrt(float v) { return fastInverseSqrt(v); }
+  static float exp(float v) { return fastExp(v); }
+  static float exp2(float v) { return fastExp2(v); }
+  static float log2(float v) { return fastLog2(v); }
+  static float pow(float a, float b) { return fastPow(a, b); }
+};
+
+// Lane functions, for every scalar type and policy (L is Lanes<T, N, M>).
+template <class T, int N, class M>
+Lanes<T, N, M> sqrt(const Lanes<T, N, M>& x) { return Lanes<T, N, M>::map(x, [](T v) { return MathOf<M>::sqrt(v); }); }
+template <class T, int N, class M>
+Lanes<T, N, M> inverseSqrt(const Lanes<T, N, M>& x) { return Lanes<T, N, M>::map(x, [](T v) { return MathOf<M>::inverseSqrt(v); }); }
+template <class T, int N, class M>
+Lanes<T, N, M> exp(const Lanes<T, N, M>& x) { return Lanes<T, N, M>::map(x, [](T v) { return MathOf<M>::exp(v); }); }
+template <class T, int N, class M>
+Lanes<T, N, M> exp2(const Lanes<T, N, M>& x) { return Lanes<T, N, M>::map(x, [](T v) { return MathOf<M>::exp2(v); }); }
+template <class T, int N, class M>
+Lanes<T, N, M> log2(const Lanes<T, N, M>& x) { return Lanes<T, N, M>::map(x, [](T v) { return MathOf<M>::log2(v); }); }
+template <class T, int N, class M>
+Lanes<T, N, M> pow(const Lanes<T, N, M>& x, const Lanes<T, N, M>& y) {
+  return Lanes<T, N, M>::zip(x, y, [](T a, T b) { return MathOf<M>::pow(a, b); });
 }
-template <int N>
-F32<N> step(const F32<N>& e, const F32<N>& x) { return F32<N>::zip(e, x, [](float a, float b) { return b < a ? 0.0f : 1.0f; }); }
+template <class T, int N, class M>
+Lanes<T, N, M> abs(const Lanes<T, N, M>& x) { return Lanes<T, N, M>::map(x, [](T v) { return std::fabs(v); }); }
+template <class T, int N, class M>
+Lanes<T, N, M> floor(const Lanes<T, N, M>& x) { return Lanes<T, N, M>::map(x, [](T v) { return std::floor(v); }); }
+template <class T, int N, class M>
+Lanes<T, N, M> fract(const Lanes<T, N, M>& x) { return Lanes<T, N, M>::map(x, [](T v) { return v - std::floor(v); }); }
+template <class T, int N, class M>
+Lanes<T, N, M> sin(const Lanes<T, N, M>& x) { return Lanes<T, N, M>::map(x, [](T v) { return std::sin(v); }); }
+template <class T, int N, class M>
+Lanes<T, N, M> cos(const Lanes<T, N, M>& x) { return Lanes<T, N, M>::map(x, [](T v) { return std::cos(v); }); }
+template <class T, int N, class M>
+Lanes<T, N, M> min(const Lanes<T, N, M>& a, const Lanes<T, N, M>& b) {
+  return Lanes<T, N, M>::zip(a, b, [](T x, T y) { return minNum(x, y); });
+}
+template <class T, int N, class M>
+Lanes<T, N, M> max(const Lanes<T, N, M>& a, const Lanes<T, N, M>& b) {
+  return Lanes<T, N, M>::zip(a, b, [](T x, T y) { return maxNum(x, y); });
+}
+template <class T, int N, class M>
+Lanes<T, N, M> clamp(const Lanes<T, N, M>& x, const Lanes<T, N, M>& lo, const Lanes<T, N, M>& hi) { return min(max(x, lo), hi); }
+template <class T, int N, class M>
+Lanes<T, N, M> saturate(const Lanes<T, N, M>& x) { return clamp(x, Lanes<T, N, M>(T(0)), Lanes<T, N, M>(T(1))); }
+template <class T, int N, class M>
+Lanes<T, N, M> mix(const Lanes<T, N, M>& a, const Lanes<T, N, M>& b, const Lanes<T, N, M>& t) {
+  return a * (Lanes<T, N, M>(T(1)) - t) + b * t;
+}
+template <class T, int N, class M>
+Lanes<T, N, M> smoothstep(const Lanes<T, N, M>& lo, const Lanes<T, N, M>& hi, const Lanes<T, N, M>& x) {
+  using L = Lanes<T, N, M>;
+  L t = clamp((x - lo) / (hi - lo), L(T(0)), L(T(1)));
+  return t * t * (L(T(3)) - L(T(2)) * t);
+}
+template <class T, int N, class M>
+Lanes<T, N, M> step(const Lanes<T, N, M>& e, const Lanes<T, N, M>& x) {
+  return Lanes<T, N, M>::zip(e, x, [](T a, T b) { return b < a ? T(0) : T(1); });
+}
 
 // --- vectors ----------------------------------------------------------------------------------
 template <class T>

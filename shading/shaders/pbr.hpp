@@ -4,6 +4,8 @@
 // R occlusion, G roughness, B metallic), 5 a filtering sampler; group 1 binding 0 the object's
 // model matrices. Vertex buffer 0: position f32x3, normal f32x3, uv f32x2, tangent f32x4.
 #pragma once
+#include <optional>
+#include <string_view>
 #include "core/shader.hpp"
 #include "shading/wgsl_math.hpp"
 
@@ -56,6 +58,14 @@ struct DeferredUniforms {
 
 // Entry points: vs_main, fs_main (forward), fs_gbuffer (4 targets: view normal rgba16float,
 // albedo rgba8unorm-srgb, material rgba8unorm, emissive rgba16float), vs_fullscreen + fs_deferred.
-ShaderModuleDescriptor pbrShaderModule();
+// The arithmetic the PBR fragment entry points (fs_main, fs_gbuffer, fs_deferred) run in, the
+// shading-arithmetic accuracy knob: Exact is IEEE float with libm (the WGSL's meaning), Fast the
+// approximations of shading/fast_math.hpp, Reference double precision throughout the shading
+// (texture filtering and the attachments stay as the formats define them).
+enum class ShadingArithmetic : uint8_t { Exact, Fast, Reference };
+std::string_view toString(ShadingArithmetic a);
+std::optional<ShadingArithmetic> parseShadingArithmetic(std::string_view s);
+
+ShaderModuleDescriptor pbrShaderModule(ShadingArithmetic arithmetic = ShadingArithmetic::Exact);
 
 } // namespace tessera::shaders
