@@ -12,8 +12,8 @@ struct FrameRenderer::Impl {
   Device& device;
   std::shared_ptr<BindGroupLayout> materialLayout, objectLayout;
   std::shared_ptr<PipelineLayout> pbrLayout;
-  std::shared_ptr<ShaderModule> pbrModule;
-  std::map<std::tuple<TextureFormat, uint32_t>, std::shared_ptr<RenderPipeline>> pbrPipelines;
+  std::shared_ptr<ShaderModule> pbrModules[3]; // per ShadingArithmetic, created on first use
+  std::map<std::tuple<TextureFormat, uint32_t, shaders::ShadingArithmetic>, std::shared_ptr<RenderPipeline>> pbrPipelines;
   PostPasses post;
   ScreenSpacePasses screenSpace;
   TexturePool pool; // transient targets reused from frame to frame
@@ -38,23 +38,29 @@ struct FrameRenderer::Impl {
           buffer(1, ShaderStage::Fragment, sizeof(shaders::MaterialUniforms)), texture(2), texture(3), texture(4), samp}});
     objectLayout = d.createBindGroupLayout({"pbr object", {buffer(0, ShaderStage::Vertex, sizeof(shaders::ObjectUniforms))}});
     pbrLayout = d.createPipelineLayout({"pbr", {materialLayout, objectLayout}});
-    pbrModule = d.createShaderModule(shaders::pbrShaderModule());
   }
 
-  std::shared_ptr<RenderPipeline> pbrPipeline(TextureFormat color, uint32_t samples) {
-    auto key = std::make_tuple(color, samples);
+  std::shared_ptr<ShaderModule> pbrModule(shaders::ShadingArithmetic a) {
+    auto& m = pbrModules[size_t(a)];
+    if (!m) m = device.createShaderModule(shaders::pbrShaderModule(a));
+    return m;
+  }
+
+  std::shared_ptr<RenderPipeline> pbrPipeline(TextureFormat color, uint32_t samples, shaders::ShadingArithmetic a) {
+    auto key = std::make_tuple(color, samples, a);
     auto it = pbrPipelines.find(key);
     if (it != pbrPipelines.end()) return it->second;
     RenderPipelineDescriptor pd;
-    pd.label = fmt::format("pbr forward {} x{}", toString(color), samples);
+    pd.label = fmt::format("pbr forward {} x{}{}", toString(color), samples,
+                           a == shaders::ShadingArithmetic::Exact ? "" : fmt::format(" ({})", shaders::toString(a)));
     pd.layout = pbrLayout;
-    pd.vertex.module = pbrModule;
+    pd.vertex.module = pbrModule(a);
     pd.vertex.entryPoint = "vs_main";
     pd.vertex.buffers = {sceneVertexLayout()};
     pd.primitive.cullMode = CullMode::Back;
     pd.depthStencil = DepthStencilState{TextureFormat::Depth32Float, true, CompareFunction::Less};
     pd.multisample.count = samples;
-    pd.fragment = FragmentState{pbrModule, "fs_main", {{color}}};
+    pd.fragment = FragmentState{pd.vertex.module, "fs_main", {{color}}};
     return pbrPipelines[key] = device.createRenderPipeline(pd);
   }
 };
@@ -93,8 +99,8 @@ void FrameRenderer::build(FrameGraph& g, const GpuScene& scene, const FrameSetti
           b.write(depth);
           if (s.msaa > 1) b.write(msColor);
         },
-        [&m, &scene, lit, depth, msColor, samples = s.msaa, litFormat](const PassResources& r) {
-          auto pipeline = m.pbrPipeline(litFormat, samples);
+        [&m, &scene, lit, depth, msColor, samples = s.msaa, litFormat, arithmetic = s.arithmetic](const PassResources& r) {
+          auto pipeline = m.pbrPipeline(litFormat, samples, arithmetic);
           auto enc = r.device().createCommandEncoder({"forward pbr"});
           RenderPassDescriptor rp{"forward pbr", {}, {}};
           RenderPassColorAttachment ca;

@@ -1,6 +1,7 @@
 // What one frame asks for: size, sample count, the effect list and each effect's parameters.
 // The effect list alone decides which passes and targets the frame graph contains.
 #pragma once
+#include "shading/shaders/pbr.hpp"
 #include "shading/shaders/post.hpp"
 
 #include <cstdint>
@@ -49,6 +50,9 @@ struct FrameSettings {
   SsrParams ssr;
   BloomParams bloom;
   GradeParams grade;
+  // Arithmetic of the PBR shading (accuracy knob): exact IEEE float, fast approximations or the
+  // double-precision reference.
+  shaders::ShadingArithmetic arithmetic = shaders::ShadingArithmetic::Exact;
   // Output colour format: rgba16float for EXR (linear), rgba8unorm-srgb for PNG.
   TextureFormat outputFormat = TextureFormat::RGBA16Float;
 };

@@ -8,19 +8,24 @@
 namespace tessera {
 
 ScreenSpacePasses::ScreenSpacePasses(Device& d) : device_(d), pipelines_(d) {
-  pbr_ = d.createShaderModule(shaders::pbrShaderModule());
   ssao_ = d.createShaderModule(shaders::ssaoShaderModule());
   ssr_ = d.createShaderModule(shaders::ssrShaderModule());
 }
 
-std::shared_ptr<RenderPipeline> ScreenSpacePasses::deferredPipeline(TextureFormat format) {
-  auto& p = deferred_[format];
+std::shared_ptr<ShaderModule> ScreenSpacePasses::pbrModule(shaders::ShadingArithmetic a) {
+  auto& m = pbr_[size_t(a)];
+  if (!m) m = device_.createShaderModule(shaders::pbrShaderModule(a));
+  return m;
+}
+
+std::shared_ptr<RenderPipeline> ScreenSpacePasses::deferredPipeline(TextureFormat format, shaders::ShadingArithmetic a) {
+  auto& p = deferred_[{format, a}];
   if (p) return p;
   RenderPipelineDescriptor dd;
   dd.label = std::string("deferred lighting ") + std::string(toString(format));
-  dd.vertex.module = pbr_;
+  dd.vertex.module = pbrModule(a);
   dd.vertex.entryPoint = "vs_fullscreen";
-  dd.fragment = FragmentState{pbr_, "fs_deferred", {{format}}};
+  dd.fragment = FragmentState{dd.vertex.module, "fs_deferred", {{format}}};
   p = device_.createRenderPipeline(dd);
   // @group(1) is empty in fs_deferred's auto layout but must still be bound.
   if (!empty_) empty_ = device_.createBindGroup({"empty group", p->getBindGroupLayout(1), {}});
@@ -44,21 +49,22 @@ void ScreenSpacePasses::addDeferred(FrameGraph& g, const GpuScene& scene, const 
   if (aovs.albedo) g.markOutput(albedo), out.albedoId = albedo;
   if (aovs.depth) g.markOutput(depth), out.depthId = depth;
 
-  if (!gbuffer_) {
+  auto& gbuffer = gbuffer_[size_t(s.arithmetic)];
+  if (!gbuffer) {
     // Same layouts as the forward material pipeline, so the scene's bind groups serve both.
     RenderPipelineDescriptor pd;
     pd.label = "gbuffer";
-    pd.vertex.module = pbr_;
+    pd.vertex.module = pbrModule(s.arithmetic);
     pd.vertex.entryPoint = "vs_main";
     pd.vertex.buffers = {sceneVertexLayout()};
     pd.primitive.cullMode = CullMode::Back;
     pd.depthStencil = DepthStencilState{TextureFormat::Depth32Float, true, CompareFunction::Less};
-    pd.fragment = FragmentState{pbr_, "fs_gbuffer", {{kGBufferNormal}, {kGBufferAlbedo}, {kGBufferMaterial}, {kGBufferEmissive}}};
+    pd.fragment = FragmentState{pd.vertex.module, "fs_gbuffer", {{kGBufferNormal}, {kGBufferAlbedo}, {kGBufferMaterial}, {kGBufferEmissive}}};
     if (!scene.draws.empty()) {
       pd.layout = device_.createPipelineLayout(
           {"gbuffer", {scene.draws[0].material->layoutRef(), scene.draws[0].object->layoutRef()}});
     }
-    gbuffer_ = device_.createRenderPipeline(pd);
+    gbuffer = device_.createRenderPipeline(pd);
   }
 
   g.addPass(
@@ -66,7 +72,7 @@ void ScreenSpacePasses::addDeferred(FrameGraph& g, const GpuScene& scene, const 
       [&](PassBuilder& b) {
         b.write(normal), b.write(albedo), b.write(material), b.write(emissive), b.write(depth);
       },
-      [this, &scene, normal, albedo, material, emissive, depth](const PassResources& r) {
+      [pipeline = gbuffer, &scene, normal, albedo, material, emissive, depth](const PassResources& r) {
         auto enc = r.device().createCommandEncoder({"gbuffer"});
         RenderPassDescriptor rp{"gbuffer", {}, {}};
         for (ResourceId id : {normal, albedo, material, emissive}) {
@@ -77,7 +83,7 @@ void ScreenSpacePasses::addDeferred(FrameGraph& g, const GpuScene& scene, const 
         }
         rp.depthStencilAttachment = clearedDepth(r.view(depth));
         auto pass = enc->beginRenderPass(rp);
-        pass->setPipeline(gbuffer_);
+        pass->setPipeline(pipeline);
         drawScene(*pass, scene);
         pass->end();
         r.device().queue().submit({enc->finish()});
@@ -102,7 +108,7 @@ void ScreenSpacePasses::addDeferred(FrameGraph& g, const GpuScene& scene, const 
   }
 
   ResourceId litTarget = fx.ssr ? g.createTexture("lit (before ssr)", {w, h, TextureFormat::RGBA16Float}) : lit;
-  auto deferred = deferredPipeline(litTarget == out.colorId ? s.outputFormat : TextureFormat::RGBA16Float);
+  auto deferred = deferredPipeline(litTarget == out.colorId ? s.outputFormat : TextureFormat::RGBA16Float, s.arithmetic);
   shaders::DeferredUniforms du{};
   {
     // inverse(viewProj) and inverse(view) from the frame's matrices (computed by the scene).

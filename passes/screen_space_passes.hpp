@@ -15,10 +15,12 @@ public:
 private:
   Device& device_;
   FullscreenPipelines pipelines_;
-  std::shared_ptr<ShaderModule> pbr_, ssao_, ssr_;
-  std::shared_ptr<RenderPipeline> gbuffer_;
-  std::map<TextureFormat, std::shared_ptr<RenderPipeline>> deferred_; // by lit target format
-  std::shared_ptr<RenderPipeline> deferredPipeline(TextureFormat format);
+  std::shared_ptr<ShaderModule> pbr_[3], ssao_, ssr_; // pbr_ per ShadingArithmetic, on first use
+  std::shared_ptr<RenderPipeline> gbuffer_[3];
+  // By lit target format and arithmetic.
+  std::map<std::pair<TextureFormat, shaders::ShadingArithmetic>, std::shared_ptr<RenderPipeline>> deferred_;
+  std::shared_ptr<ShaderModule> pbrModule(shaders::ShadingArithmetic a);
+  std::shared_ptr<RenderPipeline> deferredPipeline(TextureFormat format, shaders::ShadingArithmetic a);
   std::shared_ptr<BindGroup> empty_;
   std::shared_ptr<PipelineLayout> gbufferLayout_;
 };

@@ -43,6 +43,8 @@ std::function<int()> addRenderCommand(CLI::App& app) {
   r->add_option("--ssao-radius", o->ssaoRadius, "Accuracy: SSAO radius (world units)");
   r->add_option("--ssr-steps", o->ssrSteps, "Accuracy: SSR ray-march steps");
   r->add_option("--ssr-thickness", o->ssrThickness, "Accuracy: SSR hit thickness (world units)");
+  r->add_option("--arithmetic", o->arithmetic,
+                "Accuracy: PBR shading arithmetic: exact (IEEE float, libm), fast (approximations), reference (double)");
   r->add_option("--subpixel-bits", o->subpixelBits, "Accuracy: vertex snapping precision, 4 or 8 bits (default 8)");
   r->add_option("--pixel", o->pixel, "Pixel history: every event of the frame at X,Y[,SAMPLE], as a table on stdout");
   r->add_option("--pixel-json", o->pixelJson, "With --pixel: also write the history as JSON to FILE");

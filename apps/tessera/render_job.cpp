@@ -88,6 +88,11 @@ int runRender(const RenderOptions& o, RenderSummary* summary) {
   if (o.ssaoRadius > 0) s.ssao.radius = o.ssaoRadius;
   if (o.ssrSteps) s.ssr.steps = o.ssrSteps;
   if (o.ssrThickness > 0) s.ssr.thickness = o.ssrThickness;
+  if (!o.arithmetic.empty()) {
+    auto a = shaders::parseShadingArithmetic(o.arithmetic);
+    if (!a) throw UsageError("--arithmetic must be exact, fast or reference, got '" + o.arithmetic + "'");
+    s.arithmetic = *a;
+  }
   if (!o.filter.empty()) {
     SamplerDescriptor d;
     d.addressModeU = d.addressModeV = AddressMode::Repeat;
