@@ -32,6 +32,7 @@ RenderOptions base(const std::string& scene, const std::string& size, const fs::
   o.scene = scene;
   o.size = size;
   o.quiet = true;
+  o.exrFloat = true; // 32-bit float output, so half rounding does not hide small errors
   o.output = (out / (name + ".exr")).string();
   return o;
 }
@@ -50,7 +51,7 @@ double timedRender(const RenderOptions& o, int repeats) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Accuracy versus time for each knob", "tessera-accuracy"};
-  std::string out = "build/accuracy", report, size = "640x360";
+  std::string out = "build/accuracy", report, size = "1920x1080";
   int repeats = 2;
   app.add_option("--out", out)->capture_default_str();
   app.add_option("--report", report, "Markdown report (docs/accuracy.md)");
@@ -70,12 +71,14 @@ int main(int argc, char** argv) {
     return st;
   };
   {
-    Knob k{"anti-aliasing", "demo", "ground truth: 8x8 supersampling (64 samples per pixel)", {}};
+    // At 1920x1080, 4x4 is the densest supersampling the frame limit allows (8192^2 pixels
+    // rendered: 8x8 would be 15360x8640).
+    Knob k{"anti-aliasing", "demo", "ground truth: 4x4 supersampling (16 samples per pixel, box filter)", {}};
     k.settings.push_back(S(k.name, k.scene, "msaa1", [](RenderOptions& o) { o.msaa = 1; }));
     k.settings.push_back(S(k.name, k.scene, "msaa4", [](RenderOptions& o) { o.msaa = 4; }));
     k.settings.push_back(S(k.name, k.scene, "ss2x2", [](RenderOptions& o) { o.supersample = 2; }));
+    k.settings.push_back(S(k.name, k.scene, "ss3x3", [](RenderOptions& o) { o.supersample = 3; }));
     k.settings.push_back(S(k.name, k.scene, "ss4x4", [](RenderOptions& o) { o.supersample = 4; }));
-    k.settings.push_back(S(k.name, k.scene, "ss8x8", [](RenderOptions& o) { o.supersample = 8; }));
     knobs.push_back(k);
   }
   {
@@ -98,10 +101,16 @@ int main(int argc, char** argv) {
     knobs.push_back(k);
   }
   {
-    Knob k{"subpixel-bits", "demo", "ground truth: 8 bits with 8x8 supersampling", {}};
+    Knob k{"subpixel-bits", "demo", "ground truth: 8 bits with 4x4 supersampling", {}};
     k.settings.push_back(S(k.name, k.scene, "4", [](RenderOptions& o) { o.subpixelBits = 4; }));
     k.settings.push_back(S(k.name, k.scene, "8", [](RenderOptions& o) { o.subpixelBits = 8; }));
-    k.settings.push_back(S(k.name, k.scene, "8-ss8x8", [](RenderOptions& o) { o.subpixelBits = 8, o.supersample = 8; }));
+    k.settings.push_back(S(k.name, k.scene, "8-ss4x4", [](RenderOptions& o) { o.subpixelBits = 8, o.supersample = 4; }));
+    knobs.push_back(k);
+  }
+  for (const char* scene : {"demo", "ssao"}) { // forward and deferred PBR
+    Knob k{"shading-arithmetic", scene, "ground truth: the double-precision reference (PBR shading in double)", {}};
+    for (const char* a : {"fast", "exact", "reference"})
+      k.settings.push_back(S(k.name + "-" + scene, k.scene, a, [a](RenderOptions& o) { o.arithmetic = a; }));
     knobs.push_back(k);
   }
 
@@ -129,7 +138,7 @@ int main(int argc, char** argv) {
     int ox = int(ki % 2) * W, oy = int(ki / 2) * H;
     double tmax = 1, pmax = 10, pmin = 1e9;
     for (auto& r : rows)
-      if (r.knob == knobs[ki].name && !r.truth) tmax = std::max(tmax, r.ms), pmax = std::max(pmax, r.psnr), pmin = std::min(pmin, r.psnr);
+      if (r.knob == knobs[ki].name && r.scene == knobs[ki].scene && !r.truth) tmax = std::max(tmax, r.ms), pmax = std::max(pmax, r.psnr), pmin = std::min(pmin, r.psnr);
     pmin = std::floor(std::min(pmin, pmax) - 2), pmax = std::ceil(pmax + 2);
     auto X = [&](double t) { return ox + l + t / tmax * (W - l - 30); };
     auto Y = [&](double p) { return oy + H - b - (p - pmin) / (pmax - pmin) * (H - b - 30); };
@@ -139,7 +148,7 @@ int main(int argc, char** argv) {
         << "' stroke='black'/>\n<text x='" << ox + W / 2 << "' y='" << oy + H - 8 << "'>frame time (ms)</text>\n<text x='"
         << ox + 4 << "' y='" << oy + 30 << "'>PSNR dB</text>\n";
     for (auto& r : rows)
-      if (r.knob == knobs[ki].name && !r.truth)
+      if (r.knob == knobs[ki].name && r.scene == knobs[ki].scene && !r.truth)
         svg << "<circle cx='" << X(r.ms) << "' cy='" << Y(r.psnr) << "' r='4' fill='#2b7bba'/><text x='" << X(r.ms) + 5 << "' y='"
             << Y(r.psnr) - 4 << "'>" << r.label << fmt::format(" ({:.0f} ms, {:.1f} dB)", r.ms, r.psnr) << "</text>\n";
   }
@@ -155,7 +164,7 @@ int main(int argc, char** argv) {
     for (auto& k : knobs) {
       md << "## " << k.name << " (" << k.scene << ")\n\n" << k.note << ".\n\n| setting | ms | PSNR (dB) | max abs error |\n|---|---|---|---|\n";
       for (auto& r : rows)
-        if (r.knob == k.name)
+        if (r.knob == k.name && r.scene == k.scene)
           md << fmt::format("| {}{} | {:.1f} | {} | {:.4f} |\n", r.label, r.truth ? " (ground truth)" : "", r.ms,
                             r.truth ? std::string("-") : fmt::format("{:.2f}", r.psnr), r.maxAbs);
       md << "\n";
@@ -166,9 +175,14 @@ int main(int argc, char** argv) {
        << "| SSAO | `--ssao-samples 4..64`, `--ssao-radius R` | `FrameSettings::ssao` |\n"
        << "| SSR | `--ssr-steps N`, `--ssr-thickness T` | `FrameSettings::ssr` |\n"
        << "| texture filtering | `--filter nearest|bilinear|trilinear|aniso2..aniso16` | `SamplerDescriptor` per material |\n"
-       << "| subpixel precision | `--subpixel-bits 4|8` | `RasterOptions::subpixelBits` |\n\n"
-       << "Not yet offered: a choice of shading arithmetic (exact / fast approximations / double-precision reference); "
-          "shading is IEEE float with libm's pow/exp/sqrt throughout.\n\n"
+       << "| subpixel precision | `--subpixel-bits 4|8` | `RasterOptions::subpixelBits` |\n"
+       << "| shading arithmetic | `--arithmetic exact|fast|reference` | `FrameSettings::arithmetic` (`shaders::ShadingArithmetic`) |\n\n"
+       << "Shading arithmetic applies to the PBR entry points (fs_main, fs_gbuffer, fs_deferred): **exact** is IEEE float "
+          "with correctly rounded sqrt and libm's exp/log2/pow (what the WGSL means); **fast** replaces sqrt, inverseSqrt, "
+          "exp, exp2, log2 and pow by the approximations of `shading/fast_math.hpp` (bounds stated there and tested in "
+          "tests/shading/fast_math_test.cpp: inverseSqrt 1.8e-3 relative, log2 3e-6 absolute, exp2 3e-7 relative); "
+          "**reference** runs the same shader code in double precision (texture filtering and attachment formats are "
+          "unchanged, so it isolates the shading arithmetic). Post passes always use exact float.\n\n"
        << "## Numerical limits, as implemented\n\n"
        << "- BRDF: alpha = roughness^2 is clamped to >= 1e-3 (`shading/brdf.hpp`), so the GGX peak stays below 3.2e5; the "
           "GGX denominator is evaluated as (1 - N.H)(1 + N.H) + (N.H)^2 alpha^2, which is exact where the spec's form "

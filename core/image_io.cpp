@@ -49,7 +49,7 @@ std::string extensionOf(const std::string& path) {
 }
 } // namespace
 
-void writeImage(const std::string& path, const Image& image, const std::vector<ImageLayer>& layers) {
+void writeImage(const std::string& path, const Image& image, const std::vector<ImageLayer>& layers, ExrPixels exrPixels) {
   namespace fs = std::filesystem;
   std::string ext = extensionOf(path);
   if (ext != ".png" && ext != ".exr")
@@ -73,7 +73,8 @@ void writeImage(const std::string& path, const Image& image, const std::vector<I
     size_t extra = 0;
     for (auto& l : layers) extra += l.channels.size();
     int nch = int(4 + extra);
-    OIIO::ImageSpec spec(int(image.width), int(image.height), nch, OIIO::TypeDesc::HALF);
+    OIIO::ImageSpec spec(int(image.width), int(image.height), nch,
+                         exrPixels == ExrPixels::Float ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::HALF);
     spec.channelnames = {"R", "G", "B", "A"};
     for (auto& l : layers)
       for (auto& c : l.channels) spec.channelnames.push_back(c);

@@ -1,11 +1,13 @@
 // The "fast" shading arithmetic: documented approximations of the transcendental functions, the
 // kind GPU fast-math paths use, written to run across lanes without a libm call. Each states its
 // error bound, which tests/shading/fast_math_test.cpp checks against double precision.
-//   fastLog2:        absolute error <= 3e-6 for normal positive x (degree-6 polynomial on the
-//                    mantissa; coefficients from tools/fit-fast-math.py, Chebyshev nodes)
+//   fastLog2:        absolute error <= 3e-6 plus half an ulp of the result, for normal positive x
+//                    (degree-6 polynomial on the mantissa; coefficients from
+//                    tools/fit-fast-math.py, Chebyshev nodes)
 //   fastExp2:        relative error <= 3e-7 for x in [-126, 128) (degree-5 polynomial on the
 //                    fraction, exponent by bits)
-//   fastPow:         exp2(y log2 x): relative error <= 1e-5 for x in [1e-6, 1e6], |y| <= 8
+//   fastPow:         exp2(y log2 x): relative error <= 3e-5 for x in [1e-6, 1e6], |y| <= 8 and
+//                    results in float's normal range
 //   fastInverseSqrt: relative error <= 1.8e-3 (bit-level initial guess 0x5f375a86, one Newton step)
 //   fastSqrt:        x * fastInverseSqrt(x), the same relative bound
 // Special values (zero, negatives, infinities, NaN, subnormals) go to the exact functions, so

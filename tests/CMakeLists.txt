@@ -24,7 +24,7 @@ add_test(NAME install.downstream_find_package
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install.downstream_find_package PROPERTIES TIMEOUT 600)
 tessera_test(test_shading shading/brdf_test.cpp shading/sampling_test.cpp shading/pbr_test.cpp
-  shading/diagnostics_test.cpp)
+  shading/diagnostics_test.cpp shading/arithmetic_test.cpp)
 tessera_test(test_passes passes/frame_graph_test.cpp passes/effects_graph_test.cpp passes/soak_test.cpp)
 tessera_test(test_scenes scenes/gltf_test.cpp scenes/scene_file_test.cpp scenes/gltf_writer.cpp scenes/fuzz_regression_test.cpp)
 tessera_test(test_apps apps/cli_test.cpp)

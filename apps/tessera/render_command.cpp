@@ -43,6 +43,7 @@ std::function<int()> addRenderCommand(CLI::App& app) {
   r->add_option("--ssao-radius", o->ssaoRadius, "Accuracy: SSAO radius (world units)");
   r->add_option("--ssr-steps", o->ssrSteps, "Accuracy: SSR ray-march steps");
   r->add_option("--ssr-thickness", o->ssrThickness, "Accuracy: SSR hit thickness (world units)");
+  r->add_flag("--exr-float", o->exrFloat, "EXR channels as 32-bit float (rendered in rgba32float) instead of half");
   r->add_option("--arithmetic", o->arithmetic,
                 "Accuracy: PBR shading arithmetic: exact (IEEE float, libm), fast (approximations), reference (double)");
   r->add_option("--subpixel-bits", o->subpixelBits, "Accuracy: vertex snapping precision, 4 or 8 bits (default 8)");

@@ -117,19 +117,14 @@ int runRender(const RenderOptions& o, RenderSummary* summary) {
   const uint32_t ss = std::max(1u, o.supersample);
   if (ss > 8) throw UsageError("--supersample must be 1..8 (N x N samples per pixel)");
   const uint32_t outW = s.width, outH = s.height;
-  const TextureFormat finalFormat = s.outputFormat;
   if (ss > 1) {
     // Render N x N larger in linear float, then box-filter: the ground truth for anti-aliasing.
+    if (aovs.depth || aovs.normal || aovs.albedo || aovs.ao) throw UsageError("--supersample does not combine with --aov");
     s.width *= ss, s.height *= ss;
-    s.outputFormat = TextureFormat::RGBA16Float;
-    if (!aovs.depth && !aovs.normal && !aovs.albedo && !aovs.ao) {
-    } else {
-      throw UsageError("--supersample does not combine with --aov");
-    }
   }
-  s.outputFormat = ext == ".png" ? TextureFormat::RGBA8UnormSrgb : TextureFormat::RGBA16Float;
+  if (o.exrFloat && ext != ".exr") throw UsageError("--exr-float needs an .exr output");
+  s.outputFormat = ext == ".png" ? TextureFormat::RGBA8UnormSrgb : o.exrFloat ? TextureFormat::RGBA32Float : TextureFormat::RGBA16Float;
   checkFrameLimits(s);
-  (void)finalFormat;
 
   RasterOptions ro;
   ro.threads = o.threads;
@@ -221,7 +216,7 @@ int runRender(const RenderOptions& o, RenderSummary* summary) {
     for (size_t i = 0; i < n; ++i) l.values[i] = a.rgba[i * 4];
     layers.push_back(std::move(l));
   }
-  writeImage(o.output, img, layers);
+  writeImage(o.output, img, layers, o.exrFloat ? ExrPixels::Float : ExrPixels::Half);
   if (history) {
     std::fputs(history->table().c_str(), stdout);
     if (!o.pixelJson.empty()) {

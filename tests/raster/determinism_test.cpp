@@ -10,7 +10,8 @@
 using namespace tessera;
 
 namespace {
-std::vector<uint8_t> renderBytes(const std::string& scene, uint32_t threads, bool simd) {
+std::vector<uint8_t> renderBytes(const std::string& scene, uint32_t threads, bool simd,
+                                 shaders::ShadingArithmetic arithmetic = shaders::ShadingArithmetic::Exact) {
   RasterOptions o;
   o.threads = threads;
   o.simd = simd;
@@ -20,6 +21,7 @@ std::vector<uint8_t> renderBytes(const std::string& scene, uint32_t threads, boo
   FrameSettings fs = s.settings;
   fs.width = 96, fs.height = 54;
   fs.outputFormat = TextureFormat::RGBA16Float;
+  fs.arithmetic = arithmetic;
   auto gpu = r.upload(s, fs);
   auto out = r.render(gpu, fs);
   const auto& sub = out.color->subresource(0, 0);
@@ -43,4 +45,12 @@ TEST_CASE("the SIMD path and the scalar reference path agree bit for bit", "[ras
     INFO(scene);
     REQUIRE(renderBytes(scene, 2, true) == renderBytes(scene, 2, false));
   }
+}
+
+TEST_CASE("the fast and reference arithmetics also agree between the SIMD and scalar paths", "[raster][determinism][simd]") {
+  for (auto a : {shaders::ShadingArithmetic::Fast, shaders::ShadingArithmetic::Reference})
+    for (const char* scene : {"demo", "ssao"}) {
+      INFO(scene << " " << shaders::toString(a));
+      REQUIRE(renderBytes(scene, 2, true, a) == renderBytes(scene, 2, false, a));
+    }
 }
