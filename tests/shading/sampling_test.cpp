@@ -117,6 +117,21 @@ TEST_CASE("zero and infinite derivatives give finite, clamped LODs", "[shading][
   for (float u : {nan, inf, -inf, 1e6f, -1e6f, 3.4e38f}) REQUIRE(std::isfinite(sampleLevel(*tex, *s, {u, u, 0}, 0).x));
 }
 
+TEST_CASE("u = 1e6 with repeat wraps to the exact texel", "[shading][sampling][robust]") {
+  Fixture fx;
+  auto tex = fx.ramp(16); // texel i holds i
+  auto s = fx.sampler(AddressMode::Repeat, FilterMode::Nearest);
+  // Float spacing at 1e6 is 1/16, one texel: u = 1e6 + k/16 is exact and lands on texel
+  // (16e6 + k) mod 16 = k; 32-bit texel indices would overflow long before the spacing matters.
+  for (int k = 0; k < 16; ++k) {
+    float u = 1.0e6f + float(k) / 16.0f;
+    INFO(k);
+    REQUIRE(double(u) == 1.0e6 + k / 16.0);
+    REQUIRE(sampleLevel(*tex, *s, {u, 0.5f, 0}, 0).x == float(k));
+    REQUIRE(sampleLevel(*tex, *s, {-u, 0.5f, 0}, 0).x == float((16 - k) % 16)); // -16e6 - k mod 16
+  }
+}
+
 TEST_CASE("anisotropic footprints take up to maxAnisotropy probes along the major axis", "[shading][sampling][aniso]") {
   Fixture fx;
   auto tex = fx.ramp(64, 64, TextureFormat::R32Float, 7);
