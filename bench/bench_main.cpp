@@ -1,6 +1,7 @@
 // tessera-bench: the performance workloads rendered by Tessera and, from the same captured
 // traces, by Dawn on SwiftShader and on llvmpipe (tools/dawn-replay --repeat), alternating
 // between them; prints medians, min/max and ratios and writes docs/performance.md (+ SVG plots).
+#include "cases.hpp"
 #include "core/image_compare.hpp"
 #include "core/trace_recorder.hpp"
 #include "raster/pixel_history.hpp"
@@ -22,6 +23,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 #include <sys/resource.h>
+#include <unistd.h>
+#include <set>
 #include <thread>
 
 namespace fs = std::filesystem;
@@ -63,11 +66,44 @@ Scene ssaoWorkload() {
   return s;
 }
 
+// What a frame must hold at least: its render targets and the scene's data (buffers, textures).
+struct Footprint {
+  uint64_t targetBytes = 0, sceneBytes = 0;
+};
+
+uint64_t textureBytes(Texture& t) {
+  uint64_t n = 0;
+  for (uint32_t l = 0; l < t.mipLevelCount(); ++l)
+    for (uint32_t a = 0; a < t.depthOrArrayLayers(); ++a) n += t.subresource(l, a).size();
+  return n;
+}
+
+// Every distinct buffer and texture the scene's draws bind.
+uint64_t sceneBytes(const GpuScene& g) {
+  std::set<const void*> seen;
+  uint64_t n = 0;
+  auto buffer = [&](const std::shared_ptr<Buffer>& b) {
+    if (b && seen.insert(b.get()).second) n += b->size();
+  };
+  buffer(g.frameUniforms);
+  for (const GpuDraw& d : g.draws) {
+    buffer(d.vertexBuffer), buffer(d.indexBuffer);
+    for (const auto& group : {d.material, d.object})
+      for (const BindGroupEntry& e : group->entries()) {
+        buffer(e.buffer);
+        if (e.textureView && seen.insert(&e.textureView->texture()).second)
+          n += textureBytes(const_cast<Texture&>(e.textureView->texture()));
+      }
+  }
+  return n;
+}
+
 struct Workload {
   std::string name, description;
   std::function<void(Device&)> frame; // one frame (after setup)
   std::function<void(Device&)> setup;
-  std::shared_ptr<Texture> output;
+  std::function<std::shared_ptr<Texture>()> output; // the frame's final image (compared with Dawn's)
+  std::function<Footprint()> footprint;            // after a frame
 };
 
 struct SceneRun {
@@ -75,6 +111,7 @@ struct SceneRun {
   GpuScene gpu;
   FrameSettings settings;
   std::shared_ptr<Texture> last;
+  uint64_t transientBytes = 0;
 };
 
 // Renders a scene workload: setup uploads, frame renders the graph once.
@@ -87,14 +124,19 @@ void sceneWorkload(Workload& w, std::shared_ptr<SceneRun> run, Scene scene, uint
     run->settings.outputFormat = TextureFormat::RGBA8Unorm;
     run->gpu = run->renderer->upload(*sc, run->settings);
   };
-  w.frame = [run](Device&) { run->last = run->renderer->render(run->gpu, run->settings).color; };
+  w.frame = [run](Device&) {
+    FrameOutput out = run->renderer->render(run->gpu, run->settings);
+    run->last = out.color, run->transientBytes = out.peakTransientBytes;
+  };
+  w.output = [run] { return run->last; };
+  w.footprint = [run] { return Footprint{run->transientBytes + textureBytes(*run->last), sceneBytes(run->gpu)}; };
 }
 
 // A full-screen pass sampling a 1080p rgba8unorm-srgb texture into rgba8unorm.
 struct FullscreenRun {
   std::shared_ptr<RenderPipeline> pipeline;
   std::shared_ptr<BindGroup> group;
-  std::shared_ptr<Texture> target;
+  std::shared_ptr<Texture> source, target;
 };
 void fullscreenWorkload(Workload& w, std::shared_ptr<FullscreenRun> run, uint32_t W, uint32_t H) {
   w.setup = [run, W, H](Device& d) {
@@ -105,6 +147,7 @@ void fullscreenWorkload(Workload& w, std::shared_ptr<FullscreenRun> run, uint32_
         p[0] = uint8_t(x * 255 / W), p[1] = uint8_t(y * 255 / H), p[2] = uint8_t((x ^ y) & 255), p[3] = 255;
       }
     auto tex = createTextureWithMips(d, "1080p source", px.data(), W, H, true, false);
+    run->source = tex;
     auto module = d.createShaderModule(shaders::fullscreenShaderModule());
     RenderPipelineDescriptor pd;
     pd.label = "fullscreen sample";
@@ -137,13 +180,30 @@ void fullscreenWorkload(Workload& w, std::shared_ptr<FullscreenRun> run, uint32_
     pass->end();
     d.queue().submit({enc->finish()});
   };
+  w.output = [run] { return run->target; };
+  w.footprint = [run] { return Footprint{textureBytes(*run->target), textureBytes(*run->source)}; };
 }
 
 struct Measured {
   std::string name, description;
   Stats tessera, swiftshader, llvmpipe;
-  std::string agreement; // Tessera vs SwiftShader on the workload's output
+  std::string agreement; // Tessera's output vs each Dawn backend's, under the conformance bound
+  bool agrees = true;
 };
+
+// Tessera's output against the readback the replay wrote for a backend.
+std::string agreementWith(const Texture& ours, const fs::path& readback, bool& agrees) {
+  if (!fs::exists(readback)) {
+    agrees = false;
+    return "no output";
+  }
+  Image dawn = conformance::decodeRaw(slurp(readback), ours.format(), ours.width(), ours.height());
+  Image mine = conformance::decodeRaw(conformance::rawBytes(ours), ours.format(), ours.width(), ours.height());
+  ImageDiff d = compareImages(mine, dawn);
+  bool ok = conformance::wholeFrameTolerance().accepts(d);
+  agrees &= ok;
+  return fmt::format("{:.1f} dB, {:.3f}% > 0.05{}", d.psnr, 100.0 * d.fractionOver0p05(), ok ? "" : " **outside**");
+}
 
 Stats dawnTimes(const std::string& replay, const std::string& backend, const fs::path& trace, const fs::path& out, int frames,
                 const std::string& wgsl) {
@@ -225,6 +285,73 @@ long peakRssKiB() {
   return u.ru_maxrss;
 }
 
+const std::vector<std::string> kWorkloads = {"fullscreen-1080p", "pbr-spheres", "ssao-frame"};
+
+Workload makeWorkload(const std::string& name, uint32_t W, uint32_t H) {
+  if (name == "fullscreen-1080p") {
+    Workload w{name, "full-screen pass sampling a 1080p rgba8unorm-srgb texture into rgba8unorm"};
+    fullscreenWorkload(w, std::make_shared<FullscreenRun>(), W, H);
+    return w;
+  }
+  if (name == "pbr-spheres") {
+    Workload w{name, "7x7 UV spheres (64x32) + ground, 3-texture PBR with mipmaps, depth32float, rgba16float, tone map"};
+    sceneWorkload(w, std::make_shared<SceneRun>(), pbrWorkload(), W, H);
+    return w;
+  }
+  if (name == "ssao-frame") {
+    Workload w{name, "G-buffer (normals + depth32float), SSAO 16 samples, 4x4 blur, PBR lighting, tone map"};
+    sceneWorkload(w, std::make_shared<SceneRun>(), ssaoWorkload(), W, H);
+    return w;
+  }
+  throw std::invalid_argument("unknown workload " + name);
+}
+
+// Resident set size now (KiB), from /proc/self/statm.
+long currentRssKiB() {
+  long pages = 0, resident = 0;
+  if (FILE* f = std::fopen("/proc/self/statm", "r")) {
+    if (std::fscanf(f, "%ld %ld", &pages, &resident) != 2) resident = 0;
+    std::fclose(f);
+  }
+  return resident * (sysconf(_SC_PAGESIZE) / 1024);
+}
+
+// Memory of one workload in a fresh process (tessera-bench --memory-of NAME): what the process
+// grew by from before the device existed to its peak over setup and two frames, next to what
+// the frame must hold.
+struct MemoryResult {
+  std::string name;
+  double peakMiB = NAN, targetsMiB = NAN, sceneMiB = NAN;
+};
+int reportMemory(const std::string& name, uint32_t W, uint32_t H) {
+  long base = currentRssKiB();
+  auto device = createDevice();
+  Workload w = makeWorkload(name, W, H);
+  w.setup(*device);
+  w.frame(*device);
+  w.frame(*device);
+  Footprint fp = w.footprint();
+  nlohmann::json j = {{"peakKiB", peakRssKiB() - base}, {"targetBytes", fp.targetBytes}, {"sceneBytes", fp.sceneBytes}};
+  std::printf("%s\n", j.dump().c_str());
+  return 0;
+}
+MemoryResult measureMemory(const std::string& self, const std::string& name) {
+  MemoryResult r{name};
+  std::string cmd = fmt::format("'{}' --memory-of {}", self, name);
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::string text;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) text += buf;
+  if (pclose(p) != 0) return r;
+  auto j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded()) return r;
+  r.peakMiB = j["peakKiB"].get<double>() / 1024.0;
+  r.targetsMiB = j["targetBytes"].get<double>() / (1024.0 * 1024.0);
+  r.sceneMiB = j["sceneBytes"].get<double>() / (1024.0 * 1024.0);
+  return r;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -242,7 +369,10 @@ int main(int argc, char** argv) {
   app.add_flag("--no-dawn", skipDawn, "Time Tessera only");
   app.add_flag("!--no-scaling", scaling, "Skip the scaling curves");
   app.add_option("--only", only, "Time only this workload (fullscreen-1080p, pbr-spheres, ssao-frame); no report");
+  std::string memoryOf;
+  app.add_option("--memory-of", memoryOf, "Internal: run one workload in this process and print its memory as JSON");
   CLI11_PARSE(app, argc, argv);
+  if (!memoryOf.empty()) return reportMemory(memoryOf, W, H);
   fs::create_directories(out);
 
   std::vector<Measured> results;
@@ -254,6 +384,7 @@ int main(int argc, char** argv) {
     device->setRecorder(&rec);
     w.setup(*device);
     w.frame(*device);
+    rec.readback(*w.output(), "output");
     device->setRecorder(nullptr);
     std::vector<double> t;
     for (int i = 0; i < frames; ++i) {
@@ -268,6 +399,10 @@ int main(int argc, char** argv) {
       rec.write(trace.string());
       m.swiftshader = dawnTimes(replay, "swiftshader", trace.string() + ".json", fs::path(out) / "swiftshader", frames + 1, wgsl);
       m.llvmpipe = dawnTimes(replay, "llvmpipe", trace.string() + ".json", fs::path(out) / "llvmpipe", frames + 1, wgsl);
+      // The same frame, so the same image within the conformance bound: nobody wins by skipping work.
+      m.agreement = "SwiftShader " + agreementWith(*w.output(), fs::path(out) / "swiftshader" / w.name / "output.bin", m.agrees);
+      if (!std::isnan(m.llvmpipe.median))
+        m.agreement += "; llvmpipe " + agreementWith(*w.output(), fs::path(out) / "llvmpipe" / w.name / "output.bin", m.agrees);
       // Alternate: Tessera again after the peers, so a noisy neighbour affects both.
       for (int i = 0; i < frames; ++i) {
         auto a = Clock::now();
@@ -276,26 +411,12 @@ int main(int argc, char** argv) {
       }
       m.tessera = stats(t);
     }
-    std::fprintf(stderr, "%-22s tessera %s ms | swiftshader %s | llvmpipe %s\n", w.name.c_str(), fmtMs(m.tessera).c_str(),
-                 fmtMs(m.swiftshader).c_str(), fmtMs(m.llvmpipe).c_str());
+    std::fprintf(stderr, "%-22s tessera %s ms | swiftshader %s | llvmpipe %s | %s\n", w.name.c_str(), fmtMs(m.tessera).c_str(),
+                 fmtMs(m.swiftshader).c_str(), fmtMs(m.llvmpipe).c_str(), m.agreement.c_str());
     results.push_back(m);
   };
 
-  {
-    Workload w{"fullscreen-1080p", "full-screen pass sampling a 1080p rgba8unorm-srgb texture into rgba8unorm"};
-    fullscreenWorkload(w, std::make_shared<FullscreenRun>(), W, H);
-    bench(w);
-  }
-  {
-    Workload w{"pbr-spheres", "7x7 UV spheres (64x32) + ground, 3-texture PBR with mipmaps, depth32float, rgba16float, tone map"};
-    sceneWorkload(w, std::make_shared<SceneRun>(), pbrWorkload(), W, H);
-    bench(w);
-  }
-  {
-    Workload w{"ssao-frame", "G-buffer (normals + depth32float), SSAO 16 samples, 4x4 blur, PBR lighting, tone map"};
-    sceneWorkload(w, std::make_shared<SceneRun>(), ssaoWorkload(), W, H);
-    bench(w);
-  }
+  for (const std::string& name : kWorkloads) bench(makeWorkload(name, W, H));
   if (!only.empty()) return 0;
   // First frame of the PBR workload, pipeline creation included: a fresh device each time.
   std::vector<double> first;
@@ -411,13 +532,46 @@ int main(int argc, char** argv) {
                  "million triangles");
   }
   writeSvg(fs::path(out) / "workloads.svg", results);
+  std::vector<MemoryResult> memory;
+  const std::string self = fs::read_symlink("/proc/self/exe").string();
+  for (const std::string& name : kWorkloads) memory.push_back(measureMemory(self, name));
 
-  std::string table = "| workload | Tessera ms | Dawn + SwiftShader ms | Dawn + llvmpipe ms | SwiftShader / Tessera | llvmpipe / Tessera |\n"
-                      "|---|---|---|---|---|---|\n";
+  std::string table = "| workload | Tessera ms | Dawn + SwiftShader ms | Dawn + llvmpipe ms | SwiftShader / Tessera | llvmpipe / Tessera "
+                      "| output vs Dawn (PSNR, pixels > 0.05) |\n|---|---|---|---|---|---|---|\n";
   for (auto& m : results)
-    table += fmt::format("| {} | {} | {} | {} | {} | {} |\n", m.name, fmtMs(m.tessera), fmtMs(m.swiftshader), fmtMs(m.llvmpipe),
-                         ratio(m.swiftshader, m.tessera), ratio(m.llvmpipe, m.tessera));
+    table += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", m.name, fmtMs(m.tessera), fmtMs(m.swiftshader), fmtMs(m.llvmpipe),
+                         ratio(m.swiftshader, m.tessera), ratio(m.llvmpipe, m.tessera), m.agreement.empty() ? "-" : m.agreement);
+  std::string memTable = "| workload | peak memory (MiB) | render targets (MiB) | scene data (MiB) | peak / (targets + scene) |\n"
+                         "|---|---|---|---|---|\n";
+  for (auto& m : memory)
+    memTable += fmt::format("| {} | {:.1f} | {:.1f} | {:.1f} | {:.2f} |\n", m.name, m.peakMiB, m.targetsMiB, m.sceneMiB,
+                            m.peakMiB / (m.targetsMiB + m.sceneMiB));
+  // Against the targets, stated plainly.
+  auto verdict = [](bool met) { return met ? "met" : "**not met**"; };
+  std::string targets = "| target | measured | |\n|---|---|---|\n";
+  for (auto& m : results) {
+    double rs = m.swiftshader.median / m.tessera.median, rl = m.llvmpipe.median / m.tessera.median;
+    if (!std::isnan(rs)) targets += fmt::format("| {}: >= 10x faster than Dawn + SwiftShader | {:.2f}x | {} |\n", m.name, rs, verdict(rs >= 10));
+    if (!std::isnan(rl)) targets += fmt::format("| {}: >= 3x faster than Dawn + llvmpipe | {:.2f}x | {} |\n", m.name, rl, verdict(rl >= 3));
+    if (!m.agreement.empty()) targets += fmt::format("| {}: output within the conformance bound | {} | {} |\n", m.name, m.agreement, verdict(m.agrees));
+  }
   Stats f = stats(first), ti = stats(tiny);
+  targets += fmt::format("| tiny render under 1 ms in-process | {} ms | {} |\n", fmtMs(ti), verdict(ti.median < 1.0));
+  if (byThreads.size() == 2) {
+    double sp = byThreads[0].second / byThreads[1].second;
+    targets += fmt::format("| 2 threads >= 1.8x faster than 1 (PBR) | {:.2f}x | {} |\n", sp, verdict(sp >= 1.8));
+  }
+  for (auto& m : memory) {
+    double r = m.peakMiB / (m.targetsMiB + m.sceneMiB);
+    targets += fmt::format("| {}: peak memory <= 2 x (render targets + scene data) | {:.2f}x | {} |\n", m.name, r, verdict(r <= 2.0));
+  }
+  // Linearity: the marginal cost per unit between successive points of each curve.
+  auto marginal = [](const std::vector<std::pair<double, double>>& c) {
+    std::string r;
+    for (size_t i = 1; i < c.size(); ++i)
+      r += fmt::format("{}{:.1f}", i > 1 ? ", " : "", (c[i].second - c[i - 1].second) / (c[i].first - c[i - 1].first));
+    return r;
+  };
   std::printf("%s\nfirst frame (pipelines included): %s ms\ntiny 64x64 render in-process: %s ms\npeak RSS %ld MiB\n", table.c_str(),
               fmtMs(f).c_str(), fmtMs(ti).c_str(), peakRssKiB() / 1024);
   if (!report.empty()) {
@@ -427,6 +581,9 @@ int main(int argc, char** argv) {
        << " frames after a warm-up (min–max in brackets), each frame submitted and awaited; Dawn replays the traces Tessera "
           "captured, with the same WGSL, so both render the same frame.\n\n"
        << table << "\n![workloads](performance/workloads.svg)\n\n"
+       << "The output column compares Tessera's final image with each Dawn backend's readback of the same frame under the "
+          "conformance suite's whole-frame bound (PSNR >= 46.7 dB, <= 0.028% of pixels off by more than 0.05), so no "
+          "backend is timed on less work than the others.\n\n"
        << fmt::format("- First frame of the PBR workload with device and pipeline creation: {} ms\n", fmtMs(f))
        << fmt::format("- Tiny render (64x64, new device + pipeline, one draw, readback, in-process): {} ms\n", fmtMs(ti));
     if (scaling) {
@@ -443,7 +600,13 @@ int main(int argc, char** argv) {
       for (auto& p : byThreads) md << fmt::format("| {} | {:.1f} |\n", p.first, p.second);
       if (byThreads.size() == 2) md << fmt::format("\n2 threads vs 1: {:.2f}x faster.\n", byThreads[0].second / byThreads[1].second);
       md << "\n![pixels](performance/scaling-pixels.svg) ![triangles](performance/scaling-triangles.svg)\n";
+      md << "\nMarginal cost between successive points (linear growth keeps it flat): " << marginal(byPixels)
+         << " ms per megapixel; " << marginal(byTriangles) << " ms per million triangles.\n";
     }
+    md << "\n## Memory\n\nEach workload in a fresh process: growth of the resident set from before the device exists to "
+          "its peak over setup and two frames, against what the frame must hold (the graph's peak transient targets "
+          "plus its output, and every buffer and texture the scene binds).\n\n"
+       << memTable << "\n## Against the targets\n\n" << targets;
   }
   return 0;
 }

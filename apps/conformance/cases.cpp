@@ -177,6 +177,14 @@ uint32_t gWorkloadW = 1920, gWorkloadH = 1080;
 
 void setWorkloadSize(uint32_t w, uint32_t h) { gWorkloadW = w, gWorkloadH = h; }
 
+Tolerance wholeFrameTolerance() {
+  Tolerance t;
+  t.maxAbs = 1.0;
+  t.minPsnr = 46.7;               // Dawn on llvmpipe vs Dawn on SwiftShader, measured here
+  t.maxFractionOver0p05 = 0.00028; // ditto: 0.028% of pixels over 0.05
+  return t;
+}
+
 Tolerance smallFrameTolerance() {
   Tolerance t;
   t.maxAbs = 1.0;
@@ -545,10 +553,7 @@ const std::vector<Case>& allCases() {
     });
 
     // The guide's workloads, through the sample scenes and the pass graph.
-    Tolerance frame;
-    frame.maxAbs = 1.0;
-    frame.minPsnr = 46.7;               // Dawn on llvmpipe vs Dawn on SwiftShader, measured here
-    frame.maxFractionOver0p05 = 0.00028; // ditto: 0.028% of pixels over 0.05
+    const Tolerance frame = wholeFrameTolerance();
     auto workload = [&](std::string name, std::string scene, std::string effects, std::string freedom) {
       c.push_back({std::move(name), "workload", frame, std::move(freedom), [scene, effects](Device& d) {
                      return sceneCase(d, scene, gWorkloadW, gWorkloadH, effects);

@@ -33,6 +33,8 @@ void setWorkloadSize(uint32_t width, uint32_t height);
 // subpixel precision is the implementation's choice and moves silhouette edges by a fraction of
 // a pixel (see docs/conformance.md).
 Tolerance smallFrameTolerance();
+// Bounds for whole frames at 1920x1080 (the workloads; the benchmark checks its outputs with them).
+Tolerance wholeFrameTolerance();
 
 // Decodes the raw rows of a readback (the replay's .bin) into linear RGBA.
 Image decodeRaw(const std::string& bytes, TextureFormat format, uint32_t width, uint32_t height);
