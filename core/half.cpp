@@ -46,10 +46,6 @@ float decodeSmallFloat(uint32_t v, int m) {
 }
 } // namespace
 
-uint16_t floatToHalf(float f) {
-  uint32_t sign = (std::bit_cast<uint32_t>(f) >> 16) & 0x8000u;
-  return uint16_t(sign | encodeSmallFloat(std::fabs(f), 10));
-}
 
 uint32_t floatToUfloat(float f, int mantissaBits) {
   if (std::isnan(f)) return encodeSmallFloat(f, mantissaBits);

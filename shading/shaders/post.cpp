@@ -45,30 +45,42 @@ struct FsBlit {
   }
 };
 
-// Non-finite HDR input (Inf, NaN) maps to the operator's white / black so output stays finite.
-float sanitize(float x) {
-  if (std::isnan(x)) return 0.0f;
-  return std::min(std::max(x, 0.0f), 65504.0f); // the largest rgba16float value
+// Non-finite HDR input (Inf, NaN) maps to the operator's white / black so output stays finite:
+// NaN to 0 (maxNum returns the other operand), +Inf to 65504, the largest rgba16float value.
+template <class T>
+T sanitize(T x) {
+  return min(max(x, T(0.0f)), T(65504.0f));
 }
 
-// @fragment fn fs_tonemap
+// Krzysztof Narkowicz's ACES filmic fit (2015): x(2.51x + 0.03) / (x(2.43x + 0.59) + 0.14).
+template <class T>
+T acesFit(T x) {
+  T v = (x * (T(2.51f) * x + T(0.03f))) / (x * (T(2.43f) * x + T(0.59f)) + T(0.14f));
+  return min(max(v, T(0.0f)), T(1.0f));
+}
+
+// @fragment fn fs_tonemap: across lanes; the Khronos PBR Neutral curve, whose branches depend on
+// each pixel's channels, runs lane by lane.
 struct FsToneMap {
   template <int N>
   static void run(FragmentInvocation<N>& f) {
+    using L = F32<N>;
     const auto& u = f.bindings->template uniform<ToneMapUniforms>(0, 2);
-    Vec2<F32<N>> uv(f.inputs[0][0], f.inputs[0][1]);
-    Vec4<F32<N>> c = textureSample(f.bindings->texture(0, 0), f.bindings->sampler(0, 1), uv);
-    for (int i = 0; i < N; ++i) {
-      float rgb[3] = {sanitize(c.x[i]) * u.exposure, sanitize(c.y[i]) * u.exposure, sanitize(c.z[i]) * u.exposure};
-      switch (ToneMapOperator(u.op)) {
-      case ToneMapOperator::AcesFit:
-        for (float& v : rgb) v = acesFit(v);
-        break;
-      case ToneMapOperator::KhronosPbrNeutral: pbrNeutral(rgb); break;
-      case ToneMapOperator::None: break;
+    Vec2<L> uv(f.inputs[0][0], f.inputs[0][1]);
+    Vec4<L> c = textureSample(f.bindings->texture(0, 0), f.bindings->sampler(0, 1), uv);
+    L r = sanitize(c.x) * L(u.exposure), g = sanitize(c.y) * L(u.exposure), b = sanitize(c.z) * L(u.exposure);
+    switch (ToneMapOperator(u.op)) {
+    case ToneMapOperator::AcesFit: r = acesFit(r), g = acesFit(g), b = acesFit(b); break;
+    case ToneMapOperator::KhronosPbrNeutral:
+      for (int i = 0; i < N; ++i) {
+        float rgb[3] = {r[i], g[i], b[i]};
+        pbrNeutral(rgb);
+        r[i] = rgb[0], g[i] = rgb[1], b[i] = rgb[2];
       }
-      f.color[0][0][i] = rgb[0], f.color[0][1][i] = rgb[1], f.color[0][2][i] = rgb[2], f.color[0][3][i] = 1.0f;
+      break;
+    case ToneMapOperator::None: break;
     }
+    f.color[0][0] = r, f.color[0][1] = g, f.color[0][2] = b, f.color[0][3] = L(1.0f);
   }
 };
 
@@ -88,11 +100,7 @@ EntryPoint postFragmentEntry(EntryPoint e, uint64_t uniformSize, std::vector<uin
   return e;
 }
 
-// Krzysztof Narkowicz's ACES filmic fit (2015): x(2.51x + 0.03) / (x(2.43x + 0.59) + 0.14).
-float acesFit(float x) {
-  float v = (x * (2.51f * x + 0.03f)) / (x * (2.43f * x + 0.59f) + 0.14f);
-  return std::min(std::max(v, 0.0f), 1.0f);
-}
+float acesFit(float x) { return acesFit<float>(x); }
 
 // Khronos PBR Neutral tone mapper (Khronos 3D Commerce, 2024 reference implementation).
 void pbrNeutral(float c[3]) {
