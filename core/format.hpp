@@ -3,6 +3,7 @@
 #pragma once
 #include "core/enums.hpp"
 
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -50,14 +51,17 @@ const float* srgb8DecodeTable();
 const float* unorm8DecodeTable();
 // [k]: the smallest float l that encodes to at least k (256 entries).
 const float* srgb8EncodeThresholds();
+// [b]: the code of the smallest float whose top 16 bits are b, for 0 < l < 1 (b < 0x3f80).
+// Every such bucket spans less than one code step, so one or two threshold compares finish
+// the encode.
+const uint8_t* srgb8EncodeBuckets();
 inline uint8_t linearToSrgb8(float l) {
   if (!(l > 0.0f)) return 0;
   if (l >= 1.0f) return 255;
   static const float* const t = srgb8EncodeThresholds();
-  // Largest k with t[k] <= l (binary search over the 256 thresholds).
-  int k = 0;
-  for (int step = 128; step > 0; step >>= 1)
-    if (t[k + step] <= l) k += step;
+  static const uint8_t* const buckets = srgb8EncodeBuckets();
+  int k = buckets[std::bit_cast<uint32_t>(l) >> 16];
+  while (k < 255 && t[k + 1] <= l) ++k; // the largest k with t[k] <= l
   return uint8_t(k);
 }
 

@@ -2,6 +2,7 @@
 // double precision.
 #include "core/format.hpp"
 
+#include <bit>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
@@ -74,6 +75,20 @@ TEST_CASE("sRGB encode picks the nearest code in sRGB space", "[format][srgb]") 
     encodeTexel(TextureFormat::RGBA8UnormSrgb, rgba, B(t));
     INFO("linear " << l);
     REQUIRE(std::abs(int(t[0]) - expected) <= (std::fabs(s * 255 - std::floor(s * 255) - 0.5) < 1e-4 ? 1 : 0));
+  }
+}
+
+TEST_CASE("the table-driven sRGB encode equals the transfer function's rounding", "[format][srgb]") {
+  // The definition: floatToUnorm(linearToSrgb(l), 8). Every 64th float in (0, 1) (about 16M),
+  // plus each code's threshold and its neighbours, where a wrong table would first show.
+  auto defined = [](float l) { return uint8_t(floatToUnorm(linearToSrgb(l), 8)); };
+  for (uint32_t bits = 1; bits < 0x3f800000u; bits += 64) {
+    float l = std::bit_cast<float>(bits);
+    if (linearToSrgb8(l) != defined(l)) FAIL("linear " << l);
+  }
+  for (int k = 1; k < 256; ++k) {
+    float t = srgb8EncodeThresholds()[k];
+    for (float l : {std::nextafter(t, 0.0f), t, std::nextafter(t, 2.0f)}) REQUIRE(linearToSrgb8(l) == defined(l));
   }
 }
 
