@@ -21,9 +21,11 @@ namespace tessera::wgsl {
 
 inline float fastLog2(float x) {
   uint32_t bits = std::bit_cast<uint32_t>(x);
-  if (!(x >= 1.17549435e-38f) || !(x < 3.4028235e38f)) return std::log2(x); // 0, subnormal, negative, inf, NaN
+  if (!(x >= 1.17549435e-38f) || !(x < 3.4028235e38f))
+    return std::log2(x); // 0, subnormal, negative, inf, NaN
   float e = float(int32_t(bits >> 23) - 127);
-  float t = std::bit_cast<float>((bits & 0x007fffffu) | 0x3f800000u) - 1.0f; // mantissa - 1, in [0, 1)
+  float t =
+      std::bit_cast<float>((bits & 0x007fffffu) | 0x3f800000u) - 1.0f; // mantissa - 1, in [0, 1)
   float p = -0.0245685354f;
   p = p * t + 0.117613085f;
   p = p * t + -0.272697568f;
@@ -63,6 +65,8 @@ inline float fastSqrt(float x) {
   return x * fastInverseSqrt(x);
 }
 
-inline float fastExp(float x) { return fastExp2(x * 1.44269504f); }
+inline float fastExp(float x) {
+  return fastExp2(x * 1.44269504f);
+}
 
 } // namespace tessera::wgsl

@@ -14,11 +14,14 @@ inline vec4f decodeTexelInline(TextureFormat format, const std::byte* p) {
   static const float* const unorm8 = unorm8DecodeTable();
   static const float* const srgb8 = srgb8DecodeTable();
   switch (format) {
-  case TextureFormat::R8Unorm: return {unorm8[uint8_t(p[0])], 0.0f, 0.0f, 1.0f};
+  case TextureFormat::R8Unorm:
+    return {unorm8[uint8_t(p[0])], 0.0f, 0.0f, 1.0f};
   case TextureFormat::RGBA8Unorm:
-    return {unorm8[uint8_t(p[0])], unorm8[uint8_t(p[1])], unorm8[uint8_t(p[2])], unorm8[uint8_t(p[3])]};
+    return {unorm8[uint8_t(p[0])], unorm8[uint8_t(p[1])], unorm8[uint8_t(p[2])],
+            unorm8[uint8_t(p[3])]};
   case TextureFormat::RGBA8UnormSrgb:
-    return {srgb8[uint8_t(p[0])], srgb8[uint8_t(p[1])], srgb8[uint8_t(p[2])], unorm8[uint8_t(p[3])]};
+    return {srgb8[uint8_t(p[0])], srgb8[uint8_t(p[1])], srgb8[uint8_t(p[2])],
+            unorm8[uint8_t(p[3])]};
   case TextureFormat::RGBA16Float: {
     uint16_t h[4];
     std::memcpy(h, p, 8);

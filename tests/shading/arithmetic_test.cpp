@@ -43,12 +43,14 @@ TEST_CASE("fast log2 and exp2 stay within their stated bounds", "[shading][arith
   CHECK(worstExp <= 3e-7); // fast_math.hpp: 3e-7 relative
 }
 
-TEST_CASE("fast pow, inverseSqrt and sqrt stay within their stated bounds", "[shading][arithmetic]") {
+TEST_CASE("fast pow, inverseSqrt and sqrt stay within their stated bounds",
+          "[shading][arithmetic]") {
   double worstPow = 0, worstRsq = 0, worstSqrt = 0;
   for (float y : {-8.0f, -2.4f, -0.5f, 0.4166667f, 1.0f, 2.2f, 5.0f, 8.0f})
     sweep(1e-6, 1e6, 20000, [&](float x) {
       double e = std::pow(double(x), double(y));
-      if (e > 1e38 || e < 1e-37) return; // outside float's normal range the float result itself is inf or subnormal
+      if (e > 1e38 || e < 1e-37)
+        return; // outside float's normal range the float result itself is inf or subnormal
       worstPow = std::max(worstPow, std::fabs(double(fastPow(x, y)) - e) / e);
     });
   sweep(1.2e-38, 3.0e38, 200000, [&](float x) {
@@ -63,8 +65,10 @@ TEST_CASE("fast pow, inverseSqrt and sqrt stay within their stated bounds", "[sh
   CHECK(worstSqrt <= 1.8e-3);
 }
 
-TEST_CASE("fast math gives the exact functions' results for special values", "[shading][arithmetic][robust]") {
-  const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+TEST_CASE("fast math gives the exact functions' results for special values",
+          "[shading][arithmetic][robust]") {
+  const float inf = std::numeric_limits<float>::infinity(),
+              nan = std::numeric_limits<float>::quiet_NaN();
   auto same = [](float a, float b) { return (std::isnan(a) && std::isnan(b)) || a == b; };
   for (float x : {0.0f, -0.0f, -1.0f, inf, -inf, nan, 1e-40f, 1e-45f}) {
     INFO(x);
@@ -109,12 +113,14 @@ TEST_CASE("exact float shading agrees with the double-precision reference to wit
     REQUIRE(allFinite(exact));
     ImageDiff d = compareImages(exact, ref, false);
     INFO(d.summary());
-    CHECK(d.maxAbs <= 1.0 / 255.0); // float arithmetic must not change an 8-bit output by more than one step
-    CHECK(d.maxAbs > 0.0);          // the reference really is a different computation
+    CHECK(d.maxAbs <=
+          1.0 / 255.0);    // float arithmetic must not change an 8-bit output by more than one step
+    CHECK(d.maxAbs > 0.0); // the reference really is a different computation
   }
 }
 
-TEST_CASE("fast shading stays finite and close to the reference on average", "[shading][arithmetic]") {
+TEST_CASE("fast shading stays finite and close to the reference on average",
+          "[shading][arithmetic]") {
   for (const char* scene : {"demo", "ssao"}) {
     INFO(scene);
     Image ref = renderWith(scene, shaders::ShadingArithmetic::Reference);
