@@ -198,8 +198,7 @@ std::string agreementWith(const Texture& ours, const fs::path& readback, bool& a
     return "no output";
   }
   Image dawn = conformance::decodeRaw(slurp(readback), ours.format(), ours.width(), ours.height());
-  Image mine = conformance::decodeRaw(conformance::rawBytes(ours), ours.format(), ours.width(), ours.height());
-  ImageDiff d = compareImages(mine, dawn);
+  ImageDiff d = compareImages(readTexture(ours), dawn);
   bool ok = conformance::wholeFrameTolerance().accepts(d);
   agrees &= ok;
   return fmt::format("{:.1f} dB, {:.3f}% > 0.05{}", d.psnr, 100.0 * d.fractionOver0p05(), ok ? "" : " **outside**");
@@ -283,6 +282,18 @@ long peakRssKiB() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   return u.ru_maxrss;
+}
+
+// One warm-up frame, then the median of three (the effect-cost and scaling tables).
+double medianFrameMs(SceneRenderer& r, const GpuScene& gpu, const FrameSettings& fs) {
+  r.render(gpu, fs);
+  std::vector<double> v;
+  for (int i = 0; i < 3; ++i) {
+    auto a = Clock::now();
+    r.render(gpu, fs);
+    v.push_back(ms(a, Clock::now()));
+  }
+  return stats(v).median;
 }
 
 const std::vector<std::string> kWorkloads = {"fullscreen-1080p", "pbr-spheres", "ssao-frame"};
@@ -482,14 +493,7 @@ int main(int argc, char** argv) {
     auto gpu = r.upload(s, fs);
     PixelHistoryRecorder hist(int(W / 2), int(H / 2));
     if (history) rasterizerOf(*device)->setPixelHistory(&hist);
-    r.render(gpu, fs);
-    std::vector<double> v;
-    for (int i = 0; i < 3; ++i) {
-      auto a = Clock::now();
-      r.render(gpu, fs);
-      v.push_back(ms(a, Clock::now()));
-    }
-    return stats(v).median;
+    return medianFrameMs(r, gpu, fs);
   };
   if (scaling) {
     for (const char* e : {"none", "tonemap", "bloom,tonemap", "tonemap,grade,fxaa", "ssao,tonemap", "ssr,tonemap", "ssao,ssr,bloom,tonemap,grade,fxaa"})
@@ -507,15 +511,7 @@ int main(int argc, char** argv) {
     SceneRenderer r(*device);
     FrameSettings fs = s.settings;
     fs.width = w, fs.height = h;
-    auto gpu = r.upload(s, fs);
-    r.render(gpu, fs);
-    std::vector<double> v;
-    for (int i = 0; i < 3; ++i) {
-      auto a = Clock::now();
-      r.render(gpu, fs);
-      v.push_back(ms(a, Clock::now()));
-    }
-    return stats(v).median;
+    return medianFrameMs(r, r.upload(s, fs), fs);
   };
   if (scaling) {
     for (auto [w, h] : {std::pair<uint32_t, uint32_t>{1280, 720}, {1920, 1080}, {3840, 2160}})

@@ -12,7 +12,6 @@ struct FrameRenderer::Impl {
   Device& device;
   std::shared_ptr<BindGroupLayout> materialLayout, objectLayout;
   std::shared_ptr<PipelineLayout> pbrLayout;
-  std::shared_ptr<ShaderModule> pbrModules[3]; // per ShadingArithmetic, created on first use
   std::map<std::tuple<TextureFormat, uint32_t, shaders::ShadingArithmetic>, std::shared_ptr<RenderPipeline>> pbrPipelines;
   PostPasses post;
   ScreenSpacePasses screenSpace;
@@ -40,11 +39,7 @@ struct FrameRenderer::Impl {
     pbrLayout = d.createPipelineLayout({"pbr", {materialLayout, objectLayout}});
   }
 
-  std::shared_ptr<ShaderModule> pbrModule(shaders::ShadingArithmetic a) {
-    auto& m = pbrModules[size_t(a)];
-    if (!m) m = device.createShaderModule(shaders::pbrShaderModule(a));
-    return m;
-  }
+  std::shared_ptr<ShaderModule> pbrModule(shaders::ShadingArithmetic a) { return screenSpace.pbrModule(a); }
 
   std::shared_ptr<RenderPipeline> pbrPipeline(TextureFormat color, uint32_t samples, shaders::ShadingArithmetic a) {
     auto key = std::make_tuple(color, samples, a);

@@ -112,6 +112,19 @@ EdgeSetup edgesOf(const Triangle& t) {
   return e;
 }
 
+// Barycentric weight i at the fixed-point point (X, Y), from the edge functions.
+[[gnu::always_inline]] inline float barycentric(const EdgeSetup& es, int i, int64_t X, int64_t Y) {
+  return float(double(es.A[i] * X + es.B[i] * Y + es.C[i]) * es.invArea);
+}
+// Interpolated depth at (X, Y) (the z of @builtin(position) at a pixel centre).
+[[gnu::always_inline]] inline float depthAt(const EdgeSetup& es, const Triangle& t, int64_t X, int64_t Y) {
+  return barycentric(es, 0, X, Y) * t.z[0] + barycentric(es, 1, X, Y) * t.z[1] + barycentric(es, 2, X, Y) * t.z[2];
+}
+// The depth the depth test sees: biased, then clamped to the viewport's range.
+[[gnu::always_inline]] inline float testedDepth(float z, const Triangle& t, const Viewport& vp) {
+  return minNum(maxNum(z + t.depthBias, vp.minDepth), vp.maxDepth);
+}
+
 struct QuadWork {
   int x, y;               // top-left pixel of the 2x2 quad
   uint16_t coverage[4];   // per pixel: covered-sample bits
@@ -154,7 +167,7 @@ template <int N>
   for (int i = 0; i < 3; ++i)
     for (int lane = 0; lane < N; ++lane) {
       int64_t X = lx[lane] * S + S / 2, Y = ly[lane] * S + S / 2;
-      lam[i][lane] = float(double(es.A[i] * X + es.B[i] * Y + es.C[i]) * es.invArea);
+      lam[i][lane] = barycentric(es, i, X, Y);
     }
   for (int lane = 0; lane < N; ++lane) {
     inv.position[0][lane] = float(lx[lane]) + 0.5f;
@@ -245,15 +258,8 @@ template <int N>
         float z;
         if (fs && fs->writesFragDepth) z = inv.fragDepth[lane];
         else if (pc.samples == 1) z = inv.position[2][lane];
-        else {
-          int64_t X = px * (int64_t(1) << pc.subpixelBits) + pc.sampleX[s];
-          int64_t Y = py * (int64_t(1) << pc.subpixelBits) + pc.sampleY[s];
-          float l[3];
-          for (int i = 0; i < 3; ++i) l[i] = float(double(es.A[i] * X + es.B[i] * Y + es.C[i]) * es.invArea);
-          z = l[0] * t.z[0] + l[1] * t.z[1] + l[2] * t.z[2];
-        }
-        z += t.depthBias;
-        z = minNum(maxNum(z, cmd.viewport.minDepth), cmd.viewport.maxDepth);
+        else z = depthAt(es, t, px * S + pc.sampleX[s], py * S + pc.sampleY[s]);
+        z = testedDepth(z, t, cmd.viewport);
         std::byte* dsTexel = pc.depth.tex ? pc.depth.at(px, py, s) : nullptr;
         float stored[4] = {0, 0, 0, 1};
         if (hasDepth) loadTexel(pc.depth.format, dsTexel, stored);
@@ -398,12 +404,7 @@ template <int N>
             if (earlyZ)
               for (uint32_t s = 0; s < pc.samples; ++s) {
                 if (!((cov >> s) & 1u)) continue;
-                int64_t X = px * S + pc.sampleX[s], Y = py * S + pc.sampleY[s];
-                float l[3];
-                for (int i = 0; i < 3; ++i) l[i] = float(double(es.A[i] * X + es.B[i] * Y + es.C[i]) * es.invArea);
-                float z = l[0] * t.z[0] + l[1] * t.z[1] + l[2] * t.z[2];
-                z += t.depthBias;
-                z = minNum(maxNum(z, vpt.minDepth), vpt.maxDepth);
+                float z = testedDepth(depthAt(es, t, px * S + pc.sampleX[s], py * S + pc.sampleY[s]), t, vpt);
                 float stored[4];
                 loadTexel(pc.depth.format, pc.depth.at(px, py, s), stored);
                 if (!compare(dss->depthCompare, z, stored[0])) cov &= uint16_t(~(1u << s));

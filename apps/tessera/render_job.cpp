@@ -196,26 +196,18 @@ int runRender(const RenderOptions& o, RenderSummary* summary) {
             viewDistance(gpu.inverseProjection, (x + 0.5f) / s.width, (y + 0.5f) / s.height, d.pixel(x, y)[0]);
     layers.push_back(std::move(l));
   }
-  if (out.normal) {
-    Image nm = readTexture(*out.normal);
-    ImageLayer l{{"N.X", "N.Y", "N.Z"}, std::vector<float>(n * 3)};
+  // The first channels of a target, as a layer with the given channel names.
+  auto channels = [n](const Texture& t, std::vector<std::string> names) {
+    Image img = readTexture(t);
+    const size_t k = names.size();
+    ImageLayer l{std::move(names), std::vector<float>(n * k)};
     for (size_t i = 0; i < n; ++i)
-      for (int c = 0; c < 3; ++c) l.values[i * 3 + c] = nm.rgba[i * 4 + c];
-    layers.push_back(std::move(l));
-  }
-  if (out.albedo) {
-    Image a = readTexture(*out.albedo);
-    ImageLayer l{{"albedo.R", "albedo.G", "albedo.B"}, std::vector<float>(n * 3)};
-    for (size_t i = 0; i < n; ++i)
-      for (int c = 0; c < 3; ++c) l.values[i * 3 + c] = a.rgba[i * 4 + c];
-    layers.push_back(std::move(l));
-  }
-  if (out.ao) {
-    Image a = readTexture(*out.ao);
-    ImageLayer l{{"AO"}, std::vector<float>(n)};
-    for (size_t i = 0; i < n; ++i) l.values[i] = a.rgba[i * 4];
-    layers.push_back(std::move(l));
-  }
+      for (size_t c = 0; c < k; ++c) l.values[i * k + c] = img.rgba[i * 4 + c];
+    return l;
+  };
+  if (out.normal) layers.push_back(channels(*out.normal, {"N.X", "N.Y", "N.Z"}));
+  if (out.albedo) layers.push_back(channels(*out.albedo, {"albedo.R", "albedo.G", "albedo.B"}));
+  if (out.ao) layers.push_back(channels(*out.ao, {"AO"}));
   writeImage(o.output, img, layers, o.exrFloat ? ExrPixels::Float : ExrPixels::Half);
   if (history) {
     std::fputs(history->table().c_str(), stdout);

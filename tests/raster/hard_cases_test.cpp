@@ -27,6 +27,17 @@ int lit(const Image& img) {
 ColorVertex P(float x, float y, float z, float w) { return {x, y, z, w, 1, 1, 1, 1}; }
 } // namespace
 
+namespace {
+// A 4x4 depth32float attachment that can be read back.
+std::shared_ptr<Texture> depth32(Harness& h) {
+  TextureDescriptor d;
+  d.size = {4, 4, 1};
+  d.format = TextureFormat::Depth32Float;
+  d.usage = TextureUsage::RenderAttachment | TextureUsage::CopySrc;
+  return h.device->createTexture(d);
+}
+} // namespace
+
 TEST_CASE("zero-area and sliver triangles cover nothing or only what they contain", "[raster][hard]") {
   Harness h;
   auto t = h.target(32, 32);
@@ -105,11 +116,7 @@ TEST_CASE("a 16384x16384 target: edge functions do not overflow at the far corne
 TEST_CASE("depth near the far plane keeps its ordering in depth32float", "[raster][hard][depth]") {
   Harness h;
   auto color = h.target(4, 4);
-  TextureDescriptor d;
-  d.size = {4, 4, 1};
-  d.format = TextureFormat::Depth32Float;
-  d.usage = TextureUsage::RenderAttachment | TextureUsage::CopySrc;
-  auto depth = h.device->createTexture(d);
+  auto depth = depth32(h);
   auto pd = h.colorPipeline(TextureFormat::RGBA8Unorm);
   pd.depthStencil = DepthStencilState{TextureFormat::Depth32Float, true, CompareFunction::Less};
   // Two quads 2 ulps apart just below 1.0: the nearer (drawn second) must win.
@@ -124,11 +131,7 @@ TEST_CASE("depth near the far plane keeps its ordering in depth32float", "[raste
 TEST_CASE("depth bias extremes are clamped to the viewport depth range", "[raster][hard][depth]") {
   Harness h;
   auto color = h.target(4, 4);
-  TextureDescriptor d;
-  d.size = {4, 4, 1};
-  d.format = TextureFormat::Depth32Float;
-  d.usage = TextureUsage::RenderAttachment | TextureUsage::CopySrc;
-  auto depth = h.device->createTexture(d);
+  auto depth = depth32(h);
   for (int32_t bias : {INT32_MAX, INT32_MIN}) {
     auto pd = h.colorPipeline(TextureFormat::RGBA8Unorm);
     pd.depthStencil = DepthStencilState{TextureFormat::Depth32Float, true, CompareFunction::Always};
