@@ -26,16 +26,16 @@ inline uint16_t floatToHalf(float f) {
   return uint16_t(sign | (r >> 13));
 }
 // Exact (every binary16 value is a float); inline because texture decode calls it per texel.
+// Every case is computed and one selected, so loops of it across lanes vectorize.
 inline float halfToFloat(uint16_t h) {
-  // Rebias the exponent; subnormals scale by 2^-24.
-  uint32_t sign = uint32_t(h & 0x8000u) << 16;
-  uint32_t exp = (h >> 10) & 31u, mant = h & 1023u;
-  if (exp == 31) return std::bit_cast<float>(sign | 0x7f800000u | (mant << 13));
-  if (exp == 0) {
-    float v = float(mant) * (1.0f / 16777216.0f); // mant * 2^-24, exact
-    return sign ? -v : v;
-  }
-  return std::bit_cast<float>(sign | ((exp + 112u) << 23) | (mant << 13));
+  const uint32_t sign = uint32_t(h & 0x8000u) << 16;
+  const uint32_t exp = (h >> 10) & 31u, mant = h & 1023u;
+  // Rebias the exponent (15 -> 127); Inf and NaN keep their mantissa; subnormals are mant * 2^-24.
+  const uint32_t normal = sign | ((exp + 112u) << 23) | (mant << 13);
+  const uint32_t special = sign | 0x7f800000u | (mant << 13);
+  const float sub = float(mant) * (1.0f / 16777216.0f); // exact
+  const float subnormal = sign ? -sub : sub;
+  return exp == 31u ? std::bit_cast<float>(special) : exp == 0u ? subnormal : std::bit_cast<float>(normal);
 }
 // Unsigned floats with 5 exponent bits and `mantissaBits` (6 for R/G, 5 for B) of rg11b10ufloat.
 // Negative values and -Inf encode as 0; NaN stays NaN; values above the maximum finite value

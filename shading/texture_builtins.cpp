@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
+#include <limits>
 #include "core/half.hpp"
 #include <cmath>
 
@@ -112,91 +113,117 @@ public:
   static constexpr int kMaxLanes = 16; // the SIMD path's lane count
   using LaneBlock = float[4][kMaxLanes];
 
+  // The lane loops below run over K lanes, K = 4 (one quad: implicit derivatives differ per
+  // quad, so that is the usual run) or 16 (whole batches with one footprint, as in full-screen
+  // passes); a fixed trip count is what lets them vectorize. Runs shorter than K repeat lane 0.
+  template <int K>
+  static void texelSpaceLanes(int n, const float* u, int64_t size, double offset, double* x) {
+    float p[K];
+    for (int l = 0; l < K; ++l) p[l] = u[0];
+    std::memcpy(p, u, sizeof(float) * size_t(n));
+    // texelSpace without branches: a non-finite coordinate is 0, the product is clamped so it
+    // converts to int64.
+    for (int l = 0; l < K; ++l) {
+      const double d = double(std::fabs(p[l]) <= std::numeric_limits<float>::max() ? p[l] : 0.0f) * double(size);
+      x[l] = (d < -4.0e15 ? -4.0e15 : d > 4.0e15 ? 4.0e15 : d) - offset;
+    }
+  }
+
+  template <int K>
   void filterLanes(uint32_t level, FilterMode filter, int n, const float* u, const float* v, LaneBlock& o) const {
     const int64_t w = width(level), h = height(level);
-    int64_t idx[4][kMaxLanes];
+    double x[K], y[K];
+    int64_t idx[4][K];
     if (filter == FilterMode::Nearest) {
-      int64_t i[kMaxLanes], j[kMaxLanes];
-      for (int l = 0; l < n; ++l) {
-        i[l] = int64_t(std::floor(texelSpace(u[l], uint32_t(w))));
-        j[l] = int64_t(std::floor(texelSpace(v[l], uint32_t(h))));
-      }
-      wrapLanes(n, i, w, d_->addressModeU), wrapLanes(n, j, h, d_->addressModeV);
-      for (int l = 0; l < n; ++l) idx[0][l] = j[l] * w + i[l];
-      decodeLanes(level, n, idx[0], o);
+      texelSpaceLanes<K>(n, u, w, 0.0, x), texelSpaceLanes<K>(n, v, h, 0.0, y);
+      int64_t i[K], j[K];
+      for (int l = 0; l < K; ++l) i[l] = int64_t(std::floor(x[l])), j[l] = int64_t(std::floor(y[l]));
+      wrapLanes<K>(i, w, d_->addressModeU), wrapLanes<K>(j, h, d_->addressModeV);
+      for (int l = 0; l < K; ++l) idx[0][l] = j[l] * w + i[l];
+      decodeLanes<K>(level, idx[0], o);
       return;
     }
-    float ax[kMaxLanes], ay[kMaxLanes];
-    int64_t x0[kMaxLanes], x1[kMaxLanes], y0[kMaxLanes], y1[kMaxLanes];
-    for (int l = 0; l < n; ++l) {
-      double x = texelSpace(u[l], uint32_t(w)) - 0.5, y = texelSpace(v[l], uint32_t(h)) - 0.5;
-      double fx = std::floor(x), fy = std::floor(y);
-      ax[l] = float(x - fx), ay[l] = float(y - fy);
+    texelSpaceLanes<K>(n, u, w, 0.5, x), texelSpaceLanes<K>(n, v, h, 0.5, y);
+    float ax[K], ay[K];
+    int64_t x0[K], x1[K], y0[K], y1[K];
+    for (int l = 0; l < K; ++l) {
+      const double fx = std::floor(x[l]), fy = std::floor(y[l]);
+      ax[l] = float(x[l] - fx), ay[l] = float(y[l] - fy);
       x0[l] = int64_t(fx), y0[l] = int64_t(fy);
       x1[l] = x0[l] + 1, y1[l] = y0[l] + 1;
     }
-    wrapLanes(n, x0, w, d_->addressModeU), wrapLanes(n, x1, w, d_->addressModeU);
-    wrapLanes(n, y0, h, d_->addressModeV), wrapLanes(n, y1, h, d_->addressModeV);
-    for (int l = 0; l < n; ++l) {
+    wrapLanes<K>(x0, w, d_->addressModeU), wrapLanes<K>(x1, w, d_->addressModeU);
+    wrapLanes<K>(y0, h, d_->addressModeV), wrapLanes<K>(y1, h, d_->addressModeV);
+    for (int l = 0; l < K; ++l) {
       idx[0][l] = y0[l] * w + x0[l], idx[1][l] = y0[l] * w + x1[l];
       idx[2][l] = y1[l] * w + x0[l], idx[3][l] = y1[l] * w + x1[l];
     }
     LaneBlock t[4];
-    for (int k = 0; k < 4; ++k) decodeLanes(level, n, idx[k], t[k]);
+    for (int k = 0; k < 4; ++k) decodeLanes<K>(level, idx[k], t[k]);
     for (int c = 0; c < 4; ++c)
-      for (int l = 0; l < n; ++l) {
-        float top = t[0][c][l] + (t[1][c][l] - t[0][c][l]) * ax[l];
-        float bottom = t[2][c][l] + (t[3][c][l] - t[2][c][l]) * ax[l];
+      for (int l = 0; l < K; ++l) {
+        const float top = t[0][c][l] + (t[1][c][l] - t[0][c][l]) * ax[l];
+        const float bottom = t[2][c][l] + (t[3][c][l] - t[2][c][l]) * ax[l];
         o[c][l] = top + (bottom - top) * ay[l];
       }
   }
 
   // n lanes that share one LOD (already biased and clamped).
   void sampleAtLodLanes(int n, const float* u, const float* v, float lod, LaneBlock& o) const {
+    if (n <= 4) sampleAtLodLanes<4>(n, u, v, lod, o);
+    else sampleAtLodLanes<kMaxLanes>(n, u, v, lod, o);
+  }
+  template <int K>
+  void sampleAtLodLanes(int n, const float* u, const float* v, float lod, LaneBlock& o) const {
     FilterMode filter = lod <= 0.0f ? d_->magFilter : d_->minFilter;
     float lodc = std::clamp(lod, 0.0f, float(levelCount_ - 1));
     if (d_->mipmapFilter == MipmapFilterMode::Nearest || levelCount_ == 1) {
       uint32_t level = lodc <= 0.5f ? 0u : uint32_t(std::ceil(lodc + 0.5f)) - 1u;
-      filterLanes(std::min(level, levelCount_ - 1), filter, n, u, v, o);
+      filterLanes<K>(std::min(level, levelCount_ - 1), filter, n, u, v, o);
       return;
     }
     uint32_t l0 = uint32_t(std::floor(lodc));
     uint32_t l1 = std::min(l0 + 1, levelCount_ - 1);
     float f = lodc - float(l0);
-    filterLanes(l0, filter, n, u, v, o);
+    filterLanes<K>(l0, filter, n, u, v, o);
     if (f == 0.0f || l1 == l0) return;
     LaneBlock b;
-    filterLanes(l1, filter, n, u, v, b);
+    filterLanes<K>(l1, filter, n, u, v, b);
     for (int c = 0; c < 4; ++c)
-      for (int l = 0; l < n; ++l) o[c][l] = o[c][l] + (b[c][l] - o[c][l]) * f;
+      for (int l = 0; l < K; ++l) o[c][l] = o[c][l] + (b[c][l] - o[c][l]) * f;
   }
 
-  // Texels at linear indices of one level, decoded into o.
-  void decodeLanes(uint32_t level, int n, const int64_t* idx, LaneBlock& o) const {
+  // Texels at linear indices of one level (K lanes), decoded into o: the same values as
+  // decodeTexelInline. Unorm channels convert across lanes as float(v) / 255 (how the decode table
+  // is defined, so the same bits); sRGB channels go through their table lane by lane (the
+  // vectorizer's emulated gathers were slower than plain loads here).
+  template <int K>
+  void decodeLanes(uint32_t level, const int64_t* idx, LaneBlock& o) const {
     const std::byte* base = levels_[level].base;
     switch (format_) {
     case TextureFormat::RGBA8Unorm:
-      for (int l = 0; l < n; ++l) {
-        const std::byte* p = base + size_t(idx[l]) * 4;
-        for (int c = 0; c < 4; ++c) o[c][l] = unorm8_[uint8_t(p[c])];
-      }
+    case TextureFormat::RGBA8UnormSrgb: {
+      uint32_t word[K];
+      for (int l = 0; l < K; ++l) std::memcpy(&word[l], base + size_t(idx[l]) * 4, 4);
+      const bool srgb = format_ == TextureFormat::RGBA8UnormSrgb;
+      for (int c = srgb ? 3 : 0; c < 4; ++c)
+        for (int l = 0; l < K; ++l) o[c][l] = float((word[l] >> (8 * c)) & 0xffu) / 255.0f;
+      if (srgb)
+        for (int l = 0; l < K; ++l) {
+          const std::byte* p = base + size_t(idx[l]) * 4;
+          for (int c = 0; c < 3; ++c) o[c][l] = srgb8_[uint8_t(p[c])];
+        }
       return;
-    case TextureFormat::RGBA8UnormSrgb:
-      for (int l = 0; l < n; ++l) {
-        const std::byte* p = base + size_t(idx[l]) * 4;
-        for (int c = 0; c < 3; ++c) o[c][l] = srgb8_[uint8_t(p[c])];
-        o[3][l] = unorm8_[uint8_t(p[3])];
-      }
+    }
+    case TextureFormat::RGBA16Float: {
+      uint64_t word[K];
+      for (int l = 0; l < K; ++l) std::memcpy(&word[l], base + size_t(idx[l]) * 8, 8);
+      for (int c = 0; c < 4; ++c)
+        for (int l = 0; l < K; ++l) o[c][l] = halfToFloat(uint16_t(word[l] >> (16 * c)));
       return;
-    case TextureFormat::RGBA16Float:
-      for (int l = 0; l < n; ++l) {
-        uint16_t h[4];
-        std::memcpy(h, base + size_t(idx[l]) * 8, 8);
-        for (int c = 0; c < 4; ++c) o[c][l] = halfToFloat(h[c]);
-      }
-      return;
+    }
     default:
-      for (int l = 0; l < n; ++l) {
+      for (int l = 0; l < K; ++l) {
         float v[4];
         decodeTexel(format_, base + size_t(idx[l]) * texelBytes_, v);
         for (int c = 0; c < 4; ++c) o[c][l] = v[c];
@@ -206,11 +233,12 @@ public:
 
 private:
   // Wraps n indices in place: a range check across the lanes, the modulo only for lanes outside.
-  static void wrapLanes(int n, int64_t* i, int64_t size, AddressMode mode) {
+  template <int K>
+  static void wrapLanes(int64_t* i, int64_t size, AddressMode mode) {
     bool inside = true;
-    for (int l = 0; l < n; ++l) inside &= uint64_t(i[l]) < uint64_t(size);
+    for (int l = 0; l < K; ++l) inside &= uint64_t(i[l]) < uint64_t(size);
     if (inside) return;
-    for (int l = 0; l < n; ++l) i[l] = wrap(i[l], size, mode);
+    for (int l = 0; l < K; ++l) i[l] = wrap(i[l], size, mode);
   }
   struct LevelRef {
     const std::byte* base;
