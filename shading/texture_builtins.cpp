@@ -90,22 +90,36 @@ public:
     return lerp4(lerp4(t00, t10, ax), lerp4(t01, t11, ax), ay);
   }
 
-  // Mip selection and filtering at a given LOD (already biased and clamped).
-  vec4f sampleAtLod(SampleCoord c, float lod) const {
+  // What a LOD (already biased and clamped) selects: the filter, the level or two levels and
+  // the blend between them. Lanes whose LODs select the same are filtered together.
+  struct LevelChoice {
+    FilterMode filter;
+    uint32_t l0, l1; // l1 == l0: one level
+    float f;         // weight of l1
+    bool operator==(const LevelChoice&) const = default;
+  };
+  LevelChoice chooseLevels(float lod) const {
     // LOD <= 0 magnifies (magFilter), otherwise minifies (minFilter).
-    FilterMode filter = lod <= 0.0f ? d_->magFilter : d_->minFilter;
-    float lodc = std::clamp(lod, 0.0f, float(levelCount_ - 1));
+    const FilterMode filter = lod <= 0.0f ? d_->magFilter : d_->minFilter;
+    const float lodc = std::clamp(lod, 0.0f, float(levelCount_ - 1));
     if (d_->mipmapFilter == MipmapFilterMode::Nearest || levelCount_ == 1) {
       // Vulkan's nearest mip rule: level = ceil(lod + 0.5) - 1 for lod > 0.5, else 0.
-      uint32_t level = lodc <= 0.5f ? 0u : uint32_t(std::ceil(lodc + 0.5f)) - 1u;
-      return sampleOneLevel(c, std::min(level, levelCount_ - 1), filter);
+      const uint32_t level = std::min(lodc <= 0.5f ? 0u : uint32_t(std::ceil(lodc + 0.5f)) - 1u, levelCount_ - 1);
+      return {filter, level, level, 0.0f};
     }
-    uint32_t l0 = uint32_t(std::floor(lodc));
-    uint32_t l1 = std::min(l0 + 1, levelCount_ - 1);
-    float f = lodc - float(l0);
-    vec4f a = sampleOneLevel(c, l0, filter);
-    if (f == 0.0f || l1 == l0) return a;
-    return lerp4(a, sampleOneLevel(c, l1, filter), f);
+    const uint32_t l0 = uint32_t(std::floor(lodc));
+    const uint32_t l1 = std::min(l0 + 1, levelCount_ - 1);
+    const float f = lodc - float(l0);
+    if (f == 0.0f || l1 == l0) return {filter, l0, l0, 0.0f};
+    return {filter, l0, l1, f};
+  }
+
+  // Mip selection and filtering at a given LOD (already biased and clamped).
+  vec4f sampleAtLod(SampleCoord c, float lod) const {
+    const LevelChoice ch = chooseLevels(lod);
+    const vec4f a = sampleOneLevel(c, ch.l0, ch.filter);
+    if (ch.l1 == ch.l0) return a;
+    return lerp4(a, sampleOneLevel(c, ch.l1, ch.filter), ch.f);
   }
 
   // The lane forms of sampleOneLevel / sampleAtLod: the same arithmetic, as loops across lanes
@@ -168,29 +182,19 @@ public:
       }
   }
 
-  // n lanes that share one LOD (already biased and clamped).
-  void sampleAtLodLanes(int n, const float* u, const float* v, float lod, LaneBlock& o) const {
-    if (n <= 4) sampleAtLodLanes<4>(n, u, v, lod, o);
-    else sampleAtLodLanes<kMaxLanes>(n, u, v, lod, o);
+  // n lanes that share one level choice.
+  void sampleLanes(int n, const float* u, const float* v, const LevelChoice& ch, LaneBlock& o) const {
+    if (n <= 4) sampleLanes<4>(n, u, v, ch, o);
+    else sampleLanes<kMaxLanes>(n, u, v, ch, o);
   }
   template <int K>
-  void sampleAtLodLanes(int n, const float* u, const float* v, float lod, LaneBlock& o) const {
-    FilterMode filter = lod <= 0.0f ? d_->magFilter : d_->minFilter;
-    float lodc = std::clamp(lod, 0.0f, float(levelCount_ - 1));
-    if (d_->mipmapFilter == MipmapFilterMode::Nearest || levelCount_ == 1) {
-      uint32_t level = lodc <= 0.5f ? 0u : uint32_t(std::ceil(lodc + 0.5f)) - 1u;
-      filterLanes<K>(std::min(level, levelCount_ - 1), filter, n, u, v, o);
-      return;
-    }
-    uint32_t l0 = uint32_t(std::floor(lodc));
-    uint32_t l1 = std::min(l0 + 1, levelCount_ - 1);
-    float f = lodc - float(l0);
-    filterLanes<K>(l0, filter, n, u, v, o);
-    if (f == 0.0f || l1 == l0) return;
+  void sampleLanes(int n, const float* u, const float* v, const LevelChoice& ch, LaneBlock& o) const {
+    filterLanes<K>(ch.l0, ch.filter, n, u, v, o);
+    if (ch.l1 == ch.l0) return;
     LaneBlock b;
-    filterLanes<K>(l1, filter, n, u, v, b);
+    filterLanes<K>(ch.l1, ch.filter, n, u, v, b);
     for (int c = 0; c < 4; ++c)
-      for (int l = 0; l < K; ++l) o[c][l] = o[c][l] + (b[c][l] - o[c][l]) * f;
+      for (int l = 0; l < K; ++l) o[c][l] = o[c][l] + (b[c][l] - o[c][l]) * ch.f;
   }
 
   // Texels at linear indices of one level (K lanes), decoded into o: the same values as
@@ -335,22 +339,34 @@ void scatter(const Lookup::LaneBlock& b, int first, int n, LaneOut out) {
 void sampleGradLanes(const TextureView& t, const Sampler& s, uint32_t layer, int n, const float* u, const float* v,
                      const float* dudx, const float* dvdx, const float* dudy, const float* dvdy, float bias, LaneOut out) {
   const Lookup lk(t, &s.descriptor(), layer);
-  // Implicit derivatives are one per quad: the plan (sqrt, log2) is computed once per footprint,
-  // and each run of lanes with one plan is filtered together.
-  for (int first = 0; first < n;) {
-    Footprint fp{dudx[first], dvdx[first], dudy[first], dvdy[first]};
-    const LodPlan plan = planLod(lk, s.descriptor(), fp, bias);
-    int end = first + 1;
-    while (end < n && end - first < Lookup::kMaxLanes && sameFootprint(fp, {dudx[end], dvdx[end], dudy[end], dvdy[end]})) ++end;
+  // Implicit derivatives are one per quad: the plan (sqrt, log2) is computed once per footprint.
+  // Consecutive footprints whose plans choose the same levels (one probe: a magnified view, a
+  // single-level texture, a clamped LOD, as in full-screen passes) are filtered as one run, since
+  // each lane's result depends only on its coordinates and that choice.
+  int first = 0;
+  LodPlan plan{};
+  Lookup::LevelChoice choice{};
+  auto flush = [&](int end) {
+    if (end == first) return;
     if (plan.probes == 1) {
       Lookup::LaneBlock b;
-      lk.sampleAtLodLanes(end - first, u + first, v + first, plan.lod, b);
+      lk.sampleLanes(end - first, u + first, v + first, choice, b);
       scatter(b, first, end - first, out);
     } else {
       for (int i = first; i < end; ++i) out.store(i, sampleWithPlan(lk, {u[i], v[i], layer}, plan));
     }
     first = end;
+  };
+  for (int i = 0; i < n;) {
+    const Footprint fp{dudx[i], dvdx[i], dudy[i], dvdy[i]};
+    const LodPlan p = planLod(lk, s.descriptor(), fp, bias);
+    const Lookup::LevelChoice c = lk.chooseLevels(p.lod);
+    int end = i + 1; // a run never exceeds kMaxLanes lanes from its first
+    while (end < n && end - first < Lookup::kMaxLanes && sameFootprint(fp, {dudx[end], dvdx[end], dudy[end], dvdy[end]})) ++end;
+    if (!(i > first && plan.probes == 1 && p.probes == 1 && c == choice)) flush(i), plan = p, choice = c;
+    i = end;
   }
+  flush(n);
 }
 
 #if !defined(__clang__)
@@ -360,11 +376,13 @@ void sampleLevelLanes(const TextureView& t, const Sampler& s, uint32_t layer, in
                       const float* lod, LaneOut out) {
   const Lookup lk(t, &s.descriptor(), layer);
   const auto& d = s.descriptor();
+  auto choose = [&](int i) { return lk.chooseLevels(std::clamp(finiteOr0(lod[i]), d.lodMinClamp, d.lodMaxClamp)); };
   for (int first = 0; first < n;) {
+    const Lookup::LevelChoice c = choose(first);
     int end = first + 1;
-    while (end < n && end - first < Lookup::kMaxLanes && std::memcmp(&lod[end], &lod[first], sizeof(float)) == 0) ++end;
+    while (end < n && end - first < Lookup::kMaxLanes && choose(end) == c) ++end;
     Lookup::LaneBlock b;
-    lk.sampleAtLodLanes(end - first, u + first, v + first, std::clamp(finiteOr0(lod[first]), d.lodMinClamp, d.lodMaxClamp), b);
+    lk.sampleLanes(end - first, u + first, v + first, c, b);
     scatter(b, first, end - first, out);
     first = end;
   }
