@@ -66,10 +66,11 @@ inline uint8_t linearToSrgb8(float l) {
 }
 
 // Unorm conversion of the spec (round to nearest after clamping to [0,1]; NaN converts to 0).
+// Without branches, so loops of it across lanes vectorize: the clamped value times 2^bits - 1 is
+// exact in double for bits <= 24, and truncating the non-negative sum with 0.5 rounds it.
 inline uint32_t floatToUnorm(float v, int bits) {
-  if (!(v > 0.0f)) return 0; // NaN and negatives
-  if (v >= 1.0f) return (1u << bits) - 1u;
-  return uint32_t(std::floor(double(v) * double((1u << bits) - 1u) + 0.5)); // exact product, then round
+  const float c = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f; // NaN and negatives to 0
+  return uint32_t(double(c) * double((1u << bits) - 1u) + 0.5);
 }
 inline float unormToFloat(uint32_t v, int bits) { return float(v) / float((1u << bits) - 1u); }
 

@@ -8,22 +8,21 @@ namespace tessera {
 
 // Round to nearest even, inline (render-target writes call it per channel): normal results by
 // integer arithmetic on the bits, subnormal results by letting the FPU round the value scaled
-// into the float mantissa's low bits.
+// into the float mantissa's low bits. Every case is computed and one selected, so loops of it
+// across lanes vectorize.
 inline uint16_t floatToHalf(float f) {
   const uint32_t bits = std::bit_cast<uint32_t>(f);
   const uint32_t sign = (bits >> 16) & 0x8000u;
   const uint32_t x = bits & 0x7fffffffu;
-  if (x >= 0x47800000u) // |f| >= 65536 (always Inf), Inf, NaN (quiet, as the spec's encode)
-    return uint16_t(sign | (x > 0x7f800000u ? 0x7e00u : 0x7c00u));
-  if (x < 0x38800000u) { // |f| < 2^-14: a subnormal half or zero
-    // Adding 0.5 (2^-1) puts |f| / 2^-24 into the low mantissa bits, rounded to nearest even.
-    float v = std::bit_cast<float>(x) + 0.5f;
-    return uint16_t(sign | (std::bit_cast<uint32_t>(v) - 0x3f000000u));
-  }
-  // Rebias the exponent (127 -> 15) and round the 13 dropped mantissa bits to nearest even; a
-  // carry out of the mantissa correctly bumps the exponent, up to Inf for [65520, 65536).
-  uint32_t r = x - ((127u - 15u) << 23) + 0x0fffu + ((x >> 13) & 1u);
-  return uint16_t(sign | (r >> 13));
+  // |f| >= 65536 (always Inf), Inf, NaN (quiet, as the spec's encode).
+  const uint32_t special = x > 0x7f800000u ? 0x7e00u : 0x7c00u;
+  // |f| < 2^-14, a subnormal half or zero: adding 0.5 (2^-1) puts |f| / 2^-24 into the low
+  // mantissa bits, rounded to nearest even.
+  const uint32_t subnormal = std::bit_cast<uint32_t>(std::bit_cast<float>(x) + 0.5f) - 0x3f000000u;
+  // Otherwise rebias the exponent (127 -> 15) and round the 13 dropped mantissa bits to nearest
+  // even; a carry out of the mantissa correctly bumps the exponent, up to Inf for [65520, 65536).
+  const uint32_t normal = (x - ((127u - 15u) << 23) + 0x0fffu + ((x >> 13) & 1u)) >> 13;
+  return uint16_t(sign | (x >= 0x47800000u ? special : x < 0x38800000u ? subnormal : normal));
 }
 // Exact (every binary16 value is a float); inline because texture decode calls it per texel.
 // Every case is computed and one selected, so loops of it across lanes vectorize.

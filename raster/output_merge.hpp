@@ -117,6 +117,46 @@ inline void storeTexel(TextureFormat f, const float* v, std::byte* dst) {
   default: encodeTexel(f, v, dst);
   }
 }
+// N lanes of one fragment output encoded into N consecutive texels (the bytes storeTexel writes
+// per lane). The formats the standard passes write are loops across lanes: each channel is
+// encoded for every lane, then the channels are packed into each lane's texel.
+template <int N>
+inline void encodeLanes(TextureFormat f, const F32<N>* color, std::byte* out) {
+  switch (f) {
+  case TextureFormat::RGBA8Unorm:
+  case TextureFormat::RGBA8UnormSrgb: {
+    uint32_t ch[4][N];
+    const bool srgb = f == TextureFormat::RGBA8UnormSrgb;
+    for (int c = srgb ? 3 : 0; c < 4; ++c)
+      for (int l = 0; l < N; ++l) ch[c][l] = floatToUnorm(color[c][l], 8);
+    if (srgb)
+      for (int c = 0; c < 3; ++c)
+        for (int l = 0; l < N; ++l) ch[c][l] = linearToSrgb8(color[c][l]);
+    uint32_t word[N];
+    for (int l = 0; l < N; ++l) word[l] = ch[0][l] | ch[1][l] << 8 | ch[2][l] << 16 | ch[3][l] << 24;
+    std::memcpy(out, word, sizeof word); // little-endian: byte c is channel c
+    return;
+  }
+  case TextureFormat::RGBA16Float: {
+    uint64_t h[4][N];
+    for (int c = 0; c < 4; ++c)
+      for (int l = 0; l < N; ++l) h[c][l] = floatToHalf(color[c][l]);
+    uint64_t word[N];
+    for (int l = 0; l < N; ++l) word[l] = h[0][l] | h[1][l] << 16 | h[2][l] << 32 | h[3][l] << 48;
+    std::memcpy(out, word, sizeof word);
+    return;
+  }
+  case TextureFormat::R32Float: std::memcpy(out, color[0].v, sizeof color[0].v); return;
+  default: {
+    const size_t texelBytes = formatInfo(f).bytesPerTexel;
+    for (int l = 0; l < N; ++l) {
+      const float v[4] = {color[0][l], color[1][l], color[2][l], color[3][l]};
+      storeTexel(f, v, out + size_t(l) * texelBytes);
+    }
+  }
+  }
+}
+
 inline void loadTexel(TextureFormat f, const std::byte* src, float* v) {
   switch (f) {
   case TextureFormat::RGBA16Float: {

@@ -230,16 +230,50 @@ template <int N>
   const uint32_t sampleMask = desc.multisample.mask;
   const size_t nTargets = desc.fragment ? desc.fragment->targets.size() : 0;
 
-  // rgba8unorm targets written without blending or masks take the shader's output as is: their
-  // bytes are encoded for all lanes at once (a loop the compiler vectorizes), then copied.
-  uint8_t packed[kMaxColorAttachments][N][4];
+  // Targets written without blending or masks (and no pixel history, which needs each value)
+  // take the shader's output as is: their texels are encoded for all lanes at once (loops across
+  // lanes), then copied.
+  constexpr size_t kMaxTexelBytes = 16; // rgba32float, the widest colour format
+  alignas(64) std::byte packed[kMaxColorAttachments][N * kMaxTexelBytes];
   bool prePacked[kMaxColorAttachments] = {};
+  size_t packedBytes[kMaxColorAttachments] = {};
+  bool allPacked = true;
   for (size_t i = 0; i < nTargets && i < pc.colorCount; ++i) {
     const ColorTargetState& ts = desc.fragment->targets[i];
-    if (!pc.colors[i].tex || pc.colors[i].format != TextureFormat::RGBA8Unorm || ts.blend || ts.writeMask != ColorWrite::All) continue;
+    if (!pc.colors[i].tex || ts.writeMask == 0) continue;
+    if (ts.blend || ts.writeMask != ColorWrite::All || pc.history) {
+      allPacked = false;
+      continue;
+    }
     prePacked[i] = true;
-    for (int c = 0; c < 4; ++c)
-      for (int lane = 0; lane < N; ++lane) packed[i][lane][c] = uint8_t(floatToUnorm(inv.color[i][c][lane], 8));
+    packedBytes[i] = pc.colors[i].texelBytes;
+    encodeLanes<N>(pc.colors[i].format, inv.color[i], packed[i]);
+  }
+
+  // The common case: one sample per pixel, no stencil, no pixel history, every written target
+  // pre-encoded. The same tests as the general loop below, without its per-sample branches.
+  if (allPacked && pc.samples == 1 && !hasStencil && !pc.history) {
+    const bool writesDepth = fs && fs->writesFragDepth;
+    for (int q = 0; q < nQuads; ++q)
+      for (int p = 0; p < 4; ++p) {
+        const int lane = q * 4 + p;
+        if (!(quads[q].coverage[p] & sampleMask & 1u) || ((inv.discardMask >> lane) & 1u)) continue;
+        const int px = quads[q].x + (p & 1), py = quads[q].y + (p >> 1);
+        if (hasDepth) {
+          const float z = testedDepth(writesDepth ? inv.fragDepth[lane] : inv.position[2][lane], t, cmd.viewport);
+          std::byte* dsTexel = pc.depth.at(px, py, 0);
+          float stored[4];
+          loadTexel(pc.depth.format, dsTexel, stored);
+          if (!compare(ds->depthCompare, z, stored[0])) continue;
+          if (depthWrite) {
+            const float nz[4] = {z, 0, 0, 0};
+            storeTexel(pc.depth.format, nz, dsTexel);
+          }
+        }
+        for (size_t i = 0; i < nTargets && i < pc.colorCount; ++i)
+          if (prePacked[i]) std::memcpy(pc.colors[i].at(px, py, 0), packed[i] + size_t(lane) * packedBytes[i], packedBytes[i]);
+      }
+    return;
   }
 
   for (int q = 0; q < nQuads; ++q)
@@ -294,8 +328,8 @@ template <int N>
           if (!att.tex || ts.writeMask == 0) continue;
           anyWrite = true;
           std::byte* texel = att.at(px, py, s);
-          if (prePacked[i] && !hist) {
-            std::memcpy(texel, packed[i][lane], 4);
+          if (prePacked[i]) {
+            std::memcpy(texel, packed[i] + size_t(lane) * packedBytes[i], packedBytes[i]);
             continue;
           }
           float src[4] = {inv.color[i][0][lane], inv.color[i][1][lane], inv.color[i][2][lane], inv.color[i][3][lane]};
