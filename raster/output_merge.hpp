@@ -121,7 +121,7 @@ inline void storeTexel(TextureFormat f, const float* v, std::byte* dst) {
 // per lane). The formats the standard passes write are loops across lanes: each channel is
 // encoded for every lane, then the channels are packed into each lane's texel.
 template <int N>
-inline void encodeLanes(TextureFormat f, const F32<N>* color, std::byte* out) {
+[[gnu::always_inline]] inline void encodeLanes(TextureFormat f, const F32<N>* color, std::byte* out) {
   switch (f) {
   case TextureFormat::RGBA8Unorm:
   case TextureFormat::RGBA8UnormSrgb: {

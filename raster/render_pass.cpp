@@ -125,6 +125,18 @@ EdgeSetup edgesOf(const Triangle& t) {
   return minNum(maxNum(z + t.depthBias, vp.minDepth), vp.maxDepth);
 }
 
+// A texel copy of a known-small size as a fixed-size move (a variable-size memcpy is a call).
+[[gnu::always_inline]] inline void copyTexel(std::byte* dst, const std::byte* src, size_t bytes) {
+  switch (bytes) {
+  case 1: std::memcpy(dst, src, 1); return;
+  case 2: std::memcpy(dst, src, 2); return;
+  case 4: std::memcpy(dst, src, 4); return;
+  case 8: std::memcpy(dst, src, 8); return;
+  case 16: std::memcpy(dst, src, 16); return;
+  default: std::memcpy(dst, src, bytes);
+  }
+}
+
 struct QuadWork {
   int x, y;               // top-left pixel of the 2x2 quad
   uint16_t coverage[4];   // per pixel: covered-sample bits
@@ -271,7 +283,7 @@ template <int N>
           }
         }
         for (size_t i = 0; i < nTargets && i < pc.colorCount; ++i)
-          if (prePacked[i]) std::memcpy(pc.colors[i].at(px, py, 0), packed[i] + size_t(lane) * packedBytes[i], packedBytes[i]);
+          if (prePacked[i]) copyTexel(pc.colors[i].at(px, py, 0), packed[i] + size_t(lane) * packedBytes[i], packedBytes[i]);
       }
     return;
   }
@@ -329,7 +341,7 @@ template <int N>
           anyWrite = true;
           std::byte* texel = att.at(px, py, s);
           if (prePacked[i]) {
-            std::memcpy(texel, packed[i] + size_t(lane) * packedBytes[i], packedBytes[i]);
+            copyTexel(texel, packed[i] + size_t(lane) * packedBytes[i], packedBytes[i]);
             continue;
           }
           float src[4] = {inv.color[i][0][lane], inv.color[i][1][lane], inv.color[i][2][lane], inv.color[i][3][lane]};
@@ -422,10 +434,13 @@ template <int N>
       if (reject) continue;
       for (int qy = bys & ~1; qy <= bye; qy += 2)
         for (int qx = bxs & ~1; qx <= bxe; qx += 2) {
-          QuadWork qw{qx, qy, {0, 0, 0, 0}};
+          // Built in place: assembling a local quad and copying it stalled on store forwarding.
+          QuadWork& qw = batch[n];
+          qw.x = qx, qw.y = qy;
           bool any = false;
           for (int p = 0; p < 4; ++p) {
             int px = qx + (p & 1), py = qy + (p >> 1);
+            qw.coverage[p] = 0;
             if (px < x0 || px > x1 || py < y0 || py > y1) continue; // outside bbox/scissor/tile
             uint16_t cov = full ? allSamples : 0;
             if (!full)
@@ -447,8 +462,7 @@ template <int N>
             any |= cov != 0;
           }
           if (!any) continue;
-          batch[n++] = qw;
-          if (n == N / 4) {
+          if (++n == N / 4) {
             shadeQuads<N>(pc, t, es, batch, n);
             n = 0;
           }
