@@ -146,7 +146,7 @@ void FrameGraph::execute(Device& device, TexturePool* external) {
       }
       TexturePool::Entry* e = nullptr;
       for (auto& pe : pool)
-        if (!pe.inUse && pe.desc == r.desc) e = &pe;
+        if (pe.available() && pe.desc == r.desc) e = &pe;
       if (!e) {
         TextureDescriptor td;
         td.label = r.name;
@@ -159,13 +159,8 @@ void FrameGraph::execute(Device& device, TexturePool* external) {
         pool.push_back({r.desc, device.createTexture(td), false});
         e = &pool.back();
       }
-      if (r.output) {
-        // The caller keeps outputs: take the texture out of the pool.
-        r.texture = e->texture;
-        pool.erase(pool.begin() + (e - pool.data()));
-        continue;
-      }
       e->inUse = true;
+      e->output = r.output; // the caller keeps outputs: reusable once it lets go
       r.texture = e->texture;
     }
     auto t0 = std::chrono::steady_clock::now();

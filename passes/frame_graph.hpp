@@ -62,6 +62,11 @@ struct TexturePool {
     GraphTextureDesc desc;
     std::shared_ptr<Texture> texture;
     bool inUse = false;
+    // An output handed to the caller: free again once the caller has dropped it (the pool then
+    // holds the only reference), so a renderer drawing frame after frame allocates and zeroes
+    // its outputs only while earlier ones are still held.
+    bool output = false;
+    bool available() const { return !inUse && (!output || texture.use_count() == 1); }
   };
   std::vector<Entry> entries;
 };
