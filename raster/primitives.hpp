@@ -19,6 +19,7 @@ struct DrawData {
   uint32_t stride = 4;
   std::vector<float> vertices;
   InterpolationType interpolation[kMaxInterStageLocations]{};
+  uint8_t components[kMaxInterStageLocations]{}; // of each location the fragment stage reads (0: not read)
   // Triangles wholly inside the x/y frustum with -w <= z < 0: visible under WebGL's [-1, 1] clip depth,
   // clipped by WebGPU's [0, 1]; counted for the "WebGL projection" diagnostic.
   uint32_t webglDepthTriangles = 0;

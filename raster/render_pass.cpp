@@ -191,26 +191,28 @@ template <int N>
   const float* v1 = d.vertex(t.v[1]);
   const float* v2 = d.vertex(t.v[2]);
   const float* vp = d.vertex(t.provoking);
-  // Perspective-correct weights once per lane: q_i = l_i / w_i and their sum (the same
-  // operations, in the same order, as evaluating them per component).
-  float pw[4][N];
+  // Perspective-correct weights once per lane: q_i = l_i / w_i, then one reciprocal of their
+  // sum, as GPUs interpolate (a reciprocal per lane, a multiply per component).
+  float pw[3][N], rsum[N];
   for (int lane = 0; lane < N; ++lane) {
     pw[0][lane] = lam[0][lane] * t.invW[0], pw[1][lane] = lam[1][lane] * t.invW[1], pw[2][lane] = lam[2][lane] * t.invW[2];
-    pw[3][lane] = pw[0][lane] + pw[1][lane] + pw[2][lane];
+    rsum[lane] = 1.0f / (pw[0][lane] + pw[1][lane] + pw[2][lane]);
   }
   for (uint32_t loc = 0; loc < d.locations; ++loc) {
     const InterpolationType it = d.interpolation[loc];
+    // Only the components the fragment stage declares; the rest read as 0.
     for (int c = 0; c < 4; ++c) {
       const int k = 4 + 4 * int(loc) + c;
       const float a0 = v0[k], a1 = v1[k], a2 = v2[k];
       float* out = inv.inputs[loc][c].v;
-      if (it == InterpolationType::Flat)
+      if (c >= d.components[loc])
+        for (int lane = 0; lane < N; ++lane) out[lane] = 0.0f;
+      else if (it == InterpolationType::Flat)
         for (int lane = 0; lane < N; ++lane) out[lane] = vp[k];
       else if (it == InterpolationType::Linear)
         for (int lane = 0; lane < N; ++lane) out[lane] = lam[0][lane] * a0 + lam[1][lane] * a1 + lam[2][lane] * a2;
       else
-        for (int lane = 0; lane < N; ++lane)
-          out[lane] = (pw[0][lane] * a0 + pw[1][lane] * a1 + pw[2][lane] * a2) / pw[3][lane];
+        for (int lane = 0; lane < N; ++lane) out[lane] = (pw[0][lane] * a0 + pw[1][lane] * a1 + pw[2][lane] * a2) * rsum[lane];
     }
   }
   if (fs) {

@@ -70,6 +70,7 @@ std::vector<AssembledPrimitive> runVertexStage(DrawData& d, uint32_t threads) {
     for (auto& in : fs->inputs) {
       d.locations = std::max(d.locations, in.location + 1);
       d.interpolation[in.location] = in.interpolation;
+      d.components[in.location] = in.components;
     }
   d.stride = 4 + 4 * d.locations;
 
