@@ -7,9 +7,9 @@
 #include "raster/stages.hpp"
 
 #include <algorithm>
-#include <fmt/format.h>
 #include <chrono>
 #include <cstring>
+#include <fmt/format.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -49,7 +49,9 @@ std::unique_ptr<Device> createDevice(const RasterOptions& options, const DeviceD
   return std::make_unique<Device>(std::make_unique<TileRasterizer>(options), desc);
 }
 
-TileRasterizer* rasterizerOf(Device& device) { return dynamic_cast<TileRasterizer*>(&device.backend()); }
+TileRasterizer* rasterizerOf(Device& device) {
+  return dynamic_cast<TileRasterizer*>(&device.backend());
+}
 
 namespace {
 
@@ -58,7 +60,8 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 }
 
 // WebGPU's standard 4x sample positions (spec "Multisampling"), in pixel units.
-constexpr float kSamplePos4[4][2] = {{0.375f, 0.125f}, {0.875f, 0.375f}, {0.125f, 0.625f}, {0.625f, 0.875f}};
+constexpr float kSamplePos4[4][2] = {
+    {0.375f, 0.125f}, {0.875f, 0.375f}, {0.125f, 0.625f}, {0.625f, 0.875f}};
 
 struct Attachment {
   Texture* tex = nullptr;
@@ -68,7 +71,9 @@ struct Attachment {
   // Addressing of the one subresource a pass writes, resolved at the pass start.
   std::byte* base = nullptr;
   size_t width = 0, samples = 1, texelBytes = 0;
-  std::byte* at(int x, int y, uint32_t s) const { return base + ((size_t(y) * width + size_t(x)) * samples + s) * texelBytes; }
+  std::byte* at(int x, int y, uint32_t s) const {
+    return base + ((size_t(y) * width + size_t(x)) * samples + s) * texelBytes;
+  }
 };
 
 struct PassContext {
@@ -87,10 +92,16 @@ struct PassContext {
 
 bool isUnorm(TextureFormat f) {
   switch (f) {
-  case TextureFormat::R8Unorm: case TextureFormat::RG8Unorm: case TextureFormat::RGBA8Unorm:
-  case TextureFormat::RGBA8UnormSrgb: case TextureFormat::BGRA8Unorm: case TextureFormat::BGRA8UnormSrgb:
-  case TextureFormat::RGB10A2Unorm: return true;
-  default: return false;
+  case TextureFormat::R8Unorm:
+  case TextureFormat::RG8Unorm:
+  case TextureFormat::RGBA8Unorm:
+  case TextureFormat::RGBA8UnormSrgb:
+  case TextureFormat::BGRA8Unorm:
+  case TextureFormat::BGRA8UnormSrgb:
+  case TextureFormat::RGB10A2Unorm:
+    return true;
+  default:
+    return false;
   }
 }
 
@@ -117,8 +128,10 @@ EdgeSetup edgesOf(const Triangle& t) {
   return float(double(es.A[i] * X + es.B[i] * Y + es.C[i]) * es.invArea);
 }
 // Interpolated depth at (X, Y) (the z of @builtin(position) at a pixel centre).
-[[gnu::always_inline]] inline float depthAt(const EdgeSetup& es, const Triangle& t, int64_t X, int64_t Y) {
-  return barycentric(es, 0, X, Y) * t.z[0] + barycentric(es, 1, X, Y) * t.z[1] + barycentric(es, 2, X, Y) * t.z[2];
+[[gnu::always_inline]] inline float depthAt(const EdgeSetup& es, const Triangle& t, int64_t X,
+                                            int64_t Y) {
+  return barycentric(es, 0, X, Y) * t.z[0] + barycentric(es, 1, X, Y) * t.z[1] +
+         barycentric(es, 2, X, Y) * t.z[2];
 }
 // The depth the depth test sees: biased, then clamped to the viewport's range.
 [[gnu::always_inline]] inline float testedDepth(float z, const Triangle& t, const Viewport& vp) {
@@ -128,23 +141,67 @@ EdgeSetup edgesOf(const Triangle& t) {
 // A texel copy of a known-small size as a fixed-size move (a variable-size memcpy is a call).
 [[gnu::always_inline]] inline void copyTexel(std::byte* dst, const std::byte* src, size_t bytes) {
   switch (bytes) {
-  case 1: std::memcpy(dst, src, 1); return;
-  case 2: std::memcpy(dst, src, 2); return;
-  case 4: std::memcpy(dst, src, 4); return;
-  case 8: std::memcpy(dst, src, 8); return;
-  case 16: std::memcpy(dst, src, 16); return;
-  default: std::memcpy(dst, src, bytes);
+  case 1:
+    std::memcpy(dst, src, 1);
+    return;
+  case 2:
+    std::memcpy(dst, src, 2);
+    return;
+  case 4:
+    std::memcpy(dst, src, 4);
+    return;
+  case 8:
+    std::memcpy(dst, src, 8);
+    return;
+  case 16:
+    std::memcpy(dst, src, 16);
+    return;
+  default:
+    std::memcpy(dst, src, bytes);
   }
 }
 
+// The coverage of an 8x8-pixel block at one sample position per pixel (offset sx, sy in fixed
+// point) as a 64-bit mask, bit 8 * row + column: each edge is evaluated for a row of 8 pixels at
+// once (a fixed-length loop across lanes, in int64 like the per-sample test).
+[[gnu::always_inline]] inline uint64_t blockCoverage(const EdgeSetup& es, const Triangle& t, int bx,
+                                                     int by, int64_t S, int64_t sx, int64_t sy) {
+  uint64_t mask = 0;
+  for (int r = 0; r < 8; ++r) {
+    const int64_t Y = (by + r) * S + sy;
+    bool in[8];
+    for (int c = 0; c < 8; ++c) in[c] = true;
+    for (int i = 0; i < 3; ++i) {
+      const int64_t rowC = es.B[i] * Y + es.C[i] + t.edgeBias[i];
+      for (int c = 0; c < 8; ++c) in[c] &= es.A[i] * ((bx + c) * S + sx) + rowC >= 0;
+    }
+    uint64_t bits = 0;
+    for (int c = 0; c < 8; ++c) bits |= uint64_t(in[c]) << c;
+    mask |= bits << (8 * r);
+  }
+  return mask;
+}
+// The pixels of the 8x8 block at (bx, by) inside [x0, x1] x [y0, y1], as a blockCoverage mask.
+inline uint64_t blockClip(int bx, int by, int x0, int y0, int x1, int y1) {
+  const int cs = std::max(x0 - bx, 0), ce = std::min(x1 - bx, 7), rs = std::max(y0 - by, 0),
+            re = std::min(y1 - by, 7);
+  if (cs > ce || rs > re) return 0;
+  const uint64_t row = ((uint64_t(1) << (ce - cs + 1)) - 1) << cs;
+  uint64_t mask = 0;
+  for (int r = rs; r <= re; ++r) mask |= row << (8 * r);
+  return mask;
+}
+
 struct QuadWork {
-  int x, y;               // top-left pixel of the 2x2 quad
-  uint16_t coverage[4];   // per pixel: covered-sample bits
+  int x, y;             // top-left pixel of the 2x2 quad
+  uint16_t coverage[4]; // per pixel: covered-sample bits
 };
 
 // Shades up to N/4 quads of one triangle and merges their covered samples.
 template <int N>
-[[gnu::always_inline]] inline void shadeQuads(PassContext& pc, const Triangle& t, const EdgeSetup& es, const QuadWork* quads, int nQuads) {
+[[gnu::always_inline]] inline void shadeQuads(PassContext& pc, const Triangle& t,
+                                              const EdgeSetup& es, const QuadWork* quads,
+                                              int nQuads) {
   const DrawData& d = pc.draws[t.draw];
   const RenderPipeline& pipe = *d.pipeline;
   const auto& desc = pipe.descriptor();
@@ -185,7 +242,8 @@ template <int N>
     inv.position[0][lane] = float(lx[lane]) + 0.5f;
     inv.position[1][lane] = float(ly[lane]) + 0.5f;
     inv.position[2][lane] = lam[0][lane] * t.z[0] + lam[1][lane] * t.z[1] + lam[2][lane] * t.z[2];
-    inv.position[3][lane] = lam[0][lane] * t.invW[0] + lam[1][lane] * t.invW[1] + lam[2][lane] * t.invW[2];
+    inv.position[3][lane] =
+        lam[0][lane] * t.invW[0] + lam[1][lane] * t.invW[1] + lam[2][lane] * t.invW[2];
   }
   const float* v0 = d.vertex(t.v[0]);
   const float* v1 = d.vertex(t.v[1]);
@@ -195,7 +253,8 @@ template <int N>
   // sum, as GPUs interpolate (a reciprocal per lane, a multiply per component).
   float pw[3][N], rsum[N];
   for (int lane = 0; lane < N; ++lane) {
-    pw[0][lane] = lam[0][lane] * t.invW[0], pw[1][lane] = lam[1][lane] * t.invW[1], pw[2][lane] = lam[2][lane] * t.invW[2];
+    pw[0][lane] = lam[0][lane] * t.invW[0], pw[1][lane] = lam[1][lane] * t.invW[1],
+    pw[2][lane] = lam[2][lane] * t.invW[2];
     rsum[lane] = 1.0f / (pw[0][lane] + pw[1][lane] + pw[2][lane]);
   }
   for (uint32_t loc = 0; loc < d.locations; ++loc) {
@@ -210,19 +269,28 @@ template <int N>
       else if (it == InterpolationType::Flat)
         for (int lane = 0; lane < N; ++lane) out[lane] = vp[k];
       else if (it == InterpolationType::Linear)
-        for (int lane = 0; lane < N; ++lane) out[lane] = lam[0][lane] * a0 + lam[1][lane] * a1 + lam[2][lane] * a2;
+        for (int lane = 0; lane < N; ++lane)
+          out[lane] = lam[0][lane] * a0 + lam[1][lane] * a1 + lam[2][lane] * a2;
       else
-        for (int lane = 0; lane < N; ++lane) out[lane] = (pw[0][lane] * a0 + pw[1][lane] * a1 + pw[2][lane] * a2) * rsum[lane];
+        for (int lane = 0; lane < N; ++lane)
+          out[lane] = (pw[0][lane] * a0 + pw[1][lane] * a1 + pw[2][lane] * a2) * rsum[lane];
     }
   }
   if (fs) {
     if constexpr (N == 16) {
       fs->fragmentSimd(inv);
     } else {
-      if (pc.debugPixel[0] >= 0 && quads[0].x == (pc.debugPixel[0] & ~1) && quads[0].y == (pc.debugPixel[1] & ~1)) {
-        FragmentDebugInfo info{pc.debugPixel[0], pc.debugPixel[1], (pc.debugPixel[0] & 1) | ((pc.debugPixel[1] & 1) << 1), t.draw,
-                               t.primitiveId, pipe.label().c_str(), fs->name.c_str()};
-        tessera_debug_fragment(&info); // gdb: break tessera_debug_fragment, then step into the shader
+      if (pc.debugPixel[0] >= 0 && quads[0].x == (pc.debugPixel[0] & ~1) &&
+          quads[0].y == (pc.debugPixel[1] & ~1)) {
+        FragmentDebugInfo info{pc.debugPixel[0],
+                               pc.debugPixel[1],
+                               (pc.debugPixel[0] & 1) | ((pc.debugPixel[1] & 1) << 1),
+                               t.draw,
+                               t.primitiveId,
+                               pipe.label().c_str(),
+                               fs->name.c_str()};
+        tessera_debug_fragment(
+            &info); // gdb: break tessera_debug_fragment, then step into the shader
       }
       fs->fragmentRef(inv);
     }
@@ -230,16 +298,20 @@ template <int N>
 
   // Output merge, per covered sample of every non-helper lane.
   const auto& cmd = *d.cmd;
-  const float kConst[4] = {float(cmd.blendConstant.r), float(cmd.blendConstant.g), float(cmd.blendConstant.b),
-                           float(cmd.blendConstant.a)};
+  const float kConst[4] = {float(cmd.blendConstant.r), float(cmd.blendConstant.g),
+                           float(cmd.blendConstant.b), float(cmd.blendConstant.a)};
   const DepthStencilState* ds = desc.depthStencil ? &*desc.depthStencil : nullptr;
-  const auto* dsa = pc.pass->descriptor.depthStencilAttachment ? &*pc.pass->descriptor.depthStencilAttachment : nullptr;
+  const auto* dsa = pc.pass->descriptor.depthStencilAttachment
+                        ? &*pc.pass->descriptor.depthStencilAttachment
+                        : nullptr;
   const bool hasDepth = ds && pc.depth.tex && formatInfo(pc.depth.format).isDepth;
   const bool hasStencil = ds && pc.depth.tex && formatInfo(pc.depth.format).hasStencil;
-  const StencilFaceState& sf = ds ? (t.front ? ds->stencilFront : ds->stencilBack) : StencilFaceState{};
+  const StencilFaceState& sf =
+      ds ? (t.front ? ds->stencilFront : ds->stencilBack) : StencilFaceState{};
   const uint8_t sref = uint8_t(cmd.stencilReference);
   const uint8_t readMask = ds ? uint8_t(ds->stencilReadMask) : 0xFF;
-  const uint8_t writeMaskS = ds && !(dsa && dsa->stencilReadOnly) ? uint8_t(ds->stencilWriteMask) : 0;
+  const uint8_t writeMaskS =
+      ds && !(dsa && dsa->stencilReadOnly) ? uint8_t(ds->stencilWriteMask) : 0;
   const bool depthWrite = ds && ds->depthWriteEnabled && !(dsa && dsa->depthReadOnly);
   const uint32_t sampleMask = desc.multisample.mask;
   const size_t nTargets = desc.fragment ? desc.fragment->targets.size() : 0;
@@ -274,7 +346,8 @@ template <int N>
         if (!(quads[q].coverage[p] & sampleMask & 1u) || ((inv.discardMask >> lane) & 1u)) continue;
         const int px = quads[q].x + (p & 1), py = quads[q].y + (p >> 1);
         if (hasDepth) {
-          const float z = testedDepth(writesDepth ? inv.fragDepth[lane] : inv.position[2][lane], t, cmd.viewport);
+          const float z = testedDepth(writesDepth ? inv.fragDepth[lane] : inv.position[2][lane], t,
+                                      cmd.viewport);
           std::byte* dsTexel = pc.depth.at(px, py, 0);
           float stored[4];
           loadTexel(pc.depth.format, dsTexel, stored);
@@ -285,7 +358,9 @@ template <int N>
           }
         }
         for (size_t i = 0; i < nTargets && i < pc.colorCount; ++i)
-          if (prePacked[i]) copyTexel(pc.colors[i].at(px, py, 0), packed[i] + size_t(lane) * packedBytes[i], packedBytes[i]);
+          if (prePacked[i])
+            copyTexel(pc.colors[i].at(px, py, 0), packed[i] + size_t(lane) * packedBytes[i],
+                      packedBytes[i]);
       }
     return;
   }
@@ -304,9 +379,12 @@ template <int N>
       for (uint32_t s = 0; s < pc.samples; ++s) {
         if (!((cov >> s) & 1u)) continue;
         float z;
-        if (fs && fs->writesFragDepth) z = inv.fragDepth[lane];
-        else if (pc.samples == 1) z = inv.position[2][lane];
-        else z = depthAt(es, t, px * S + pc.sampleX[s], py * S + pc.sampleY[s]);
+        if (fs && fs->writesFragDepth)
+          z = inv.fragDepth[lane];
+        else if (pc.samples == 1)
+          z = inv.position[2][lane];
+        else
+          z = depthAt(es, t, px * S + pc.sampleX[s], py * S + pc.sampleY[s]);
         z = testedDepth(z, t, cmd.viewport);
         std::byte* dsTexel = pc.depth.tex ? pc.depth.at(px, py, s) : nullptr;
         float stored[4] = {0, 0, 0, 1};
@@ -320,15 +398,19 @@ template <int N>
           uint8_t nv = stencilOp(op, cur, sref);
           encodeStencil(pc.depth.format, uint8_t((cur & ~writeMaskS) | (nv & writeMaskS)), dsTexel);
           if (!spass) {
-            if (hist) hist->fragment(t, cmd, inv, lane, FragmentFate::StencilFailed, s, z, stored[0], hasDepth);
+            if (hist)
+              hist->fragment(t, cmd, inv, lane, FragmentFate::StencilFailed, s, z, stored[0],
+                             hasDepth);
             continue;
           }
           if (!dpass) {
-            if (hist) hist->fragment(t, cmd, inv, lane, FragmentFate::DepthFailed, s, z, stored[0], true);
+            if (hist)
+              hist->fragment(t, cmd, inv, lane, FragmentFate::DepthFailed, s, z, stored[0], true);
             continue;
           }
         } else if (hasDepth && !compare(ds->depthCompare, z, stored[0])) {
-          if (hist) hist->fragment(t, cmd, inv, lane, FragmentFate::DepthFailed, s, z, stored[0], true);
+          if (hist)
+            hist->fragment(t, cmd, inv, lane, FragmentFate::DepthFailed, s, z, stored[0], true);
           continue;
         }
         if (hasDepth && depthWrite) {
@@ -346,7 +428,8 @@ template <int N>
             copyTexel(texel, packed[i] + size_t(lane) * packedBytes[i], packedBytes[i]);
             continue;
           }
-          float src[4] = {inv.color[i][0][lane], inv.color[i][1][lane], inv.color[i][2][lane], inv.color[i][3][lane]};
+          float src[4] = {inv.color[i][0][lane], inv.color[i][1][lane], inv.color[i][2][lane],
+                          inv.color[i][3][lane]};
           float dst[4];
           bool needDst = ts.blend || ts.writeMask != ColorWrite::All;
           if (needDst) loadTexel(att.format, texel, dst);
@@ -366,15 +449,18 @@ template <int N>
             hist->stored(src, needDst ? before : nullptr, stored4, ts.blend.has_value());
           }
         }
-        if (hist) hist->fragment(t, cmd, inv, lane, anyWrite || nTargets == 0 ? FragmentFate::Written : FragmentFate::WriteMasked, s, z,
-                                 stored[0], hasDepth);
+        if (hist)
+          hist->fragment(t, cmd, inv, lane,
+                         anyWrite || nTargets == 0 ? FragmentFate::Written
+                                                   : FragmentFate::WriteMasked,
+                         s, z, stored[0], hasDepth);
       }
     }
 }
 
 template <int N>
-[[gnu::always_inline]] inline void rasterTriangleInTileImpl(PassContext& pc, const Triangle& t, int tx0, int ty0, int tx1,
-                                                          int ty1);
+[[gnu::always_inline]] inline void rasterTriangleInTileImpl(PassContext& pc, const Triangle& t,
+                                                            int tx0, int ty0, int tx1, int ty1);
 
 // The tile kernel of the SIMD path, compiled per ISA and chosen at load time (see
 // runFragmentSimd in core/shader.hpp); the reference path stays baseline.
@@ -386,8 +472,8 @@ void rasterTriangleInTileSimd(PassContext& pc, const Triangle& t, int tx0, int t
 }
 
 template <int N>
-[[gnu::always_inline]] inline void rasterTriangleInTileImpl(PassContext& pc, const Triangle& t, int tx0, int ty0, int tx1,
-                                                          int ty1) {
+[[gnu::always_inline]] inline void rasterTriangleInTileImpl(PassContext& pc, const Triangle& t,
+                                                            int tx0, int ty0, int tx1, int ty1) {
   const EdgeSetup es = edgesOf(t);
   const int64_t S = int64_t(1) << pc.subpixelBits;
   int x0 = std::max(t.minX, tx0), y0 = std::max(t.minY, ty0);
@@ -403,10 +489,12 @@ template <int N>
   bool stencilWrites = false;
   if (dss && pc.depth.tex && formatInfo(pc.depth.format).hasStencil)
     for (const StencilFaceState* f : {&dss->stencilFront, &dss->stencilBack})
-      stencilWrites |= f->failOp != StencilOperation::Keep || f->depthFailOp != StencilOperation::Keep ||
+      stencilWrites |= f->failOp != StencilOperation::Keep ||
+                       f->depthFailOp != StencilOperation::Keep ||
                        f->passOp != StencilOperation::Keep || f->compare != CompareFunction::Always;
   const bool earlyZ = !pc.history && dss && pc.depth.tex && formatInfo(pc.depth.format).isDepth &&
-                      dss->depthCompare != CompareFunction::Always && !stencilWrites && !(fsEntry && fsEntry->writesFragDepth);
+                      dss->depthCompare != CompareFunction::Always && !stencilWrites &&
+                      !(fsEntry && fsEntry->writesFragDepth);
   const Viewport& vpt = dd.cmd->viewport;
   // Sample offsets' extent, for the block tests below.
   int64_t sxMin = pc.sampleX[0], sxMax = sxMin, syMin = pc.sampleY[0], syMax = syMin;
@@ -425,44 +513,76 @@ template <int N>
     for (int bx = x0 & ~(kBlock - 1); bx <= x1; bx += kBlock) {
       const int bxs = std::max(bx, x0), bys = std::max(by, y0);
       const int bxe = std::min(bx + kBlock - 1, x1), bye = std::min(by + kBlock - 1, y1);
-      const int64_t Xlo = bxs * S + sxMin, Xhi = bxe * S + sxMax, Ylo = bys * S + syMin, Yhi = bye * S + syMax;
+      const int64_t Xlo = bxs * S + sxMin, Xhi = bxe * S + sxMax, Ylo = bys * S + syMin,
+                    Yhi = bye * S + syMax;
       bool full = true, reject = false;
       for (int i = 0; i < 3; ++i) {
-        int64_t lo = es.A[i] * (es.A[i] > 0 ? Xlo : Xhi) + es.B[i] * (es.B[i] > 0 ? Ylo : Yhi) + es.C[i] + t.edgeBias[i];
-        int64_t hi = es.A[i] * (es.A[i] > 0 ? Xhi : Xlo) + es.B[i] * (es.B[i] > 0 ? Yhi : Ylo) + es.C[i] + t.edgeBias[i];
+        int64_t lo = es.A[i] * (es.A[i] > 0 ? Xlo : Xhi) + es.B[i] * (es.B[i] > 0 ? Ylo : Yhi) +
+                     es.C[i] + t.edgeBias[i];
+        int64_t hi = es.A[i] * (es.A[i] > 0 ? Xhi : Xlo) + es.B[i] * (es.B[i] > 0 ? Yhi : Ylo) +
+                     es.C[i] + t.edgeBias[i];
         reject |= hi < 0;
         full &= lo >= 0;
       }
       if (reject) continue;
+      // One sample per pixel: the block's coverage as one mask (clipped to the bounding box,
+      // scissor and tile), so empty quads cost a shift and a test.
+      uint64_t cover = 0;
+      if (pc.samples == 1) {
+        cover = blockClip(bx, by, x0, y0, x1, y1);
+        if (!full) cover &= blockCoverage(es, t, bx, by, S, pc.sampleX[0], pc.sampleY[0]);
+        if (!cover) continue;
+      }
       for (int qy = bys & ~1; qy <= bye; qy += 2)
         for (int qx = bxs & ~1; qx <= bxe; qx += 2) {
           // Built in place: assembling a local quad and copying it stalled on store forwarding.
           QuadWork& qw = batch[n];
           qw.x = qx, qw.y = qy;
           bool any = false;
-          for (int p = 0; p < 4; ++p) {
-            int px = qx + (p & 1), py = qy + (p >> 1);
-            qw.coverage[p] = 0;
-            if (px < x0 || px > x1 || py < y0 || py > y1) continue; // outside bbox/scissor/tile
-            uint16_t cov = full ? allSamples : 0;
-            if (!full)
-              for (uint32_t s = 0; s < pc.samples; ++s) {
-                int64_t X = px * S + pc.sampleX[s], Y = py * S + pc.sampleY[s];
-                bool in = true;
-                for (int i = 0; i < 3 && in; ++i) in = es.A[i] * X + es.B[i] * Y + es.C[i] + t.edgeBias[i] >= 0;
-                cov |= uint16_t(in) << s;
-              }
-            if (earlyZ)
-              for (uint32_t s = 0; s < pc.samples; ++s) {
-                if (!((cov >> s) & 1u)) continue;
-                float z = testedDepth(depthAt(es, t, px * S + pc.sampleX[s], py * S + pc.sampleY[s]), t, vpt);
+          if (pc.samples == 1) {
+            const int sh = (qy - by) * 8 + (qx - bx);
+            const uint32_t bits = (uint32_t(cover >> sh) & 3u) | (uint32_t(cover >> (sh + 8)) & 3u)
+                                                                     << 2;
+            if (!bits) continue;
+            for (int p = 0; p < 4; ++p) {
+              uint16_t cov = uint16_t((bits >> p) & 1u);
+              if (earlyZ && cov) {
+                const int px = qx + (p & 1), py = qy + (p >> 1);
+                const float z = testedDepth(
+                    depthAt(es, t, px * S + pc.sampleX[0], py * S + pc.sampleY[0]), t, vpt);
                 float stored[4];
-                loadTexel(pc.depth.format, pc.depth.at(px, py, s), stored);
-                if (!compare(dss->depthCompare, z, stored[0])) cov &= uint16_t(~(1u << s));
+                loadTexel(pc.depth.format, pc.depth.at(px, py, 0), stored);
+                if (!compare(dss->depthCompare, z, stored[0])) cov = 0;
               }
-            qw.coverage[p] = cov;
-            any |= cov != 0;
-          }
+              qw.coverage[p] = cov;
+              any |= cov != 0;
+            }
+          } else
+            for (int p = 0; p < 4; ++p) {
+              int px = qx + (p & 1), py = qy + (p >> 1);
+              qw.coverage[p] = 0;
+              if (px < x0 || px > x1 || py < y0 || py > y1) continue; // outside bbox/scissor/tile
+              uint16_t cov = full ? allSamples : 0;
+              if (!full)
+                for (uint32_t s = 0; s < pc.samples; ++s) {
+                  int64_t X = px * S + pc.sampleX[s], Y = py * S + pc.sampleY[s];
+                  bool in = true;
+                  for (int i = 0; i < 3 && in; ++i)
+                    in = es.A[i] * X + es.B[i] * Y + es.C[i] + t.edgeBias[i] >= 0;
+                  cov |= uint16_t(in) << s;
+                }
+              if (earlyZ)
+                for (uint32_t s = 0; s < pc.samples; ++s) {
+                  if (!((cov >> s) & 1u)) continue;
+                  float z = testedDepth(
+                      depthAt(es, t, px * S + pc.sampleX[s], py * S + pc.sampleY[s]), t, vpt);
+                  float stored[4];
+                  loadTexel(pc.depth.format, pc.depth.at(px, py, s), stored);
+                  if (!compare(dss->depthCompare, z, stored[0])) cov &= uint16_t(~(1u << s));
+                }
+              qw.coverage[p] = cov;
+              any |= cov != 0;
+            }
           if (!any) continue;
           if (++n == N / 4) {
             shadeQuads<N>(pc, t, es, batch, n);
@@ -478,7 +598,8 @@ template <int N>
 void fillWithTexel(std::vector<std::byte>& sub, const std::byte* texel, size_t texelBytes) {
   constexpr size_t kBlockTexels = 1024; // a 4-16 KiB block: large copies, still in L1/L2
   std::vector<std::byte> block(kBlockTexels * texelBytes);
-  for (size_t i = 0; i < kBlockTexels; ++i) std::memcpy(block.data() + i * texelBytes, texel, texelBytes);
+  for (size_t i = 0; i < kBlockTexels; ++i)
+    std::memcpy(block.data() + i * texelBytes, texel, texelBytes);
   for (size_t off = 0; off < sub.size(); off += block.size())
     std::memcpy(sub.data() + off, block.data(), std::min(block.size(), sub.size() - off));
 }
@@ -515,9 +636,12 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
   pc.debugPixel[0] = options_.debugPixelX, pc.debugPixel[1] = options_.debugPixelY;
   if (pc.debugPixel[0] >= 0) pc.simd = false; // the debugged pixel runs the scalar reference path
   const int64_t S = int64_t(1) << pc.subpixelBits;
-  if (pc.samples == 1) pc.sampleX[0] = pc.sampleY[0] = S / 2;
+  if (pc.samples == 1)
+    pc.sampleX[0] = pc.sampleY[0] = S / 2;
   else
-    for (int s = 0; s < 4; ++s) pc.sampleX[s] = int64_t(kSamplePos4[s][0] * S), pc.sampleY[s] = int64_t(kSamplePos4[s][1] * S);
+    for (int s = 0; s < 4; ++s)
+      pc.sampleX[s] = int64_t(kSamplePos4[s][0] * S),
+      pc.sampleY[s] = int64_t(kSamplePos4[s][1] * S);
   ++stats_.passes;
   if (pc.history) pc.history->beginPass(pass.descriptor.label);
 
@@ -552,7 +676,8 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
     } else if (clearDepth || clearStencil) {
       for (size_t off = 0; off < sub.size(); off += t.texelBytes()) {
         if (clearDepth) encodeTexel(pc.depth.format, v, sub.data() + off);
-        if (clearStencil) encodeStencil(pc.depth.format, uint8_t(da.stencilClearValue), sub.data() + off);
+        if (clearStencil)
+          encodeStencil(pc.depth.format, uint8_t(da.stencilClearValue), sub.data() + off);
       }
     }
   }
@@ -572,7 +697,8 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
   // submission order); with a pixel-history recorder, serially.
   std::vector<DrawGeometry>& geo = scratch_->geo;
   geo.resize(pass.draws.size());
-  for (DrawGeometry& g : geo) g.tris.clear(), g.clipped = g.culled = g.vertices = 0, g.vertexMs = g.setupMs = 0;
+  for (DrawGeometry& g : geo)
+    g.tris.clear(), g.clipped = g.culled = g.vertices = 0, g.vertexMs = g.setupMs = 0;
   auto geometry = [&](size_t i) {
     DrawData& d = pc.draws[i];
     d.cmd = &pass.draws[i];
@@ -582,7 +708,8 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
     geo[i].vertexMs = msSince(tv);
     geo[i].vertices = d.vertices.size() / d.stride;
     auto ts = std::chrono::steady_clock::now();
-    for (auto& p : prims) clipAndSetup(d, uint32_t(i), p, sctx, geo[i].tris, geo[i].clipped, geo[i].culled);
+    for (auto& p : prims)
+      clipAndSetup(d, uint32_t(i), p, sctx, geo[i].tris, geo[i].clipped, geo[i].culled);
     geo[i].setupMs = msSince(ts);
   };
   auto tg = std::chrono::steady_clock::now();
@@ -596,17 +723,21 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
   size_t total = 0;
   for (auto& g : geo) {
     total += g.tris.size(), vsum += g.vertexMs, ssum += g.setupMs;
-    stats_.trianglesClipped += g.clipped, stats_.trianglesCulled += g.culled, stats_.vertices += g.vertices;
+    stats_.trianglesClipped += g.clipped, stats_.trianglesCulled += g.culled,
+        stats_.vertices += g.vertices;
     stats_.draws++;
   }
   // Stage times are the wall time of the geometry phase split by the stages' shares.
-  double vertexMs = vsum + ssum > 0 ? geometryWall * vsum / (vsum + ssum) : 0, setupMs = geometryWall - vertexMs;
+  double vertexMs = vsum + ssum > 0 ? geometryWall * vsum / (vsum + ssum) : 0,
+         setupMs = geometryWall - vertexMs;
   for (const DrawData& d : pc.draws)
     if (d.webglDepthTriangles && !d.pipeline->descriptor().primitive.unclippedDepth)
       device.errors().warnOnce(
           "near-plane-minus-one", d.pipeline->label(),
-          fmt::format("draw with pipeline {} has {} triangles wholly at -w <= z < 0, which WebGPU clips (clip-space Z is "
-                      "[0, 1], not WebGL's [-1, 1]); if the projection came from a WebGL library, build it with a "
+          fmt::format("draw with pipeline {} has {} triangles wholly at -w <= z < 0, which WebGPU "
+                      "clips (clip-space Z is "
+                      "[0, 1], not WebGL's [-1, 1]); if the projection came from a WebGL library, "
+                      "build it with a "
                       "[0, 1]-depth helper such as glm::perspectiveRH_ZO (tessera::perspectiveZO)",
                       describe(d.pipeline->label()), d.webglDepthTriangles));
   stats_.vertexMs += vertexMs;
@@ -652,15 +783,16 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
     int x1 = std::min<int>(x0 + kTileSize, int(pass.width)) - 1;
     int y1 = std::min<int>(y0 + kTileSize, int(pass.height)) - 1;
     for (const Triangle* t : bins[ti]) {
-      if (pc.simd) rasterTriangleInTileSimd(pc, *t, x0, y0, x1, y1);
-      else rasterTriangleInTileImpl<4>(pc, *t, x0, y0, x1, y1);
+      if (pc.simd)
+        rasterTriangleInTileSimd(pc, *t, x0, y0, x1, y1);
+      else
+        rasterTriangleInTileImpl<4>(pc, *t, x0, y0, x1, y1);
     }
   };
   // Pixel history needs events in primitive order across the frame: run tiles serially then.
   if (workers_->threads > 1 && !pc.history)
-    workers_->arena.execute([&] {
-      tbb::parallel_for(size_t(0), bins.size(), [&](size_t ti) { doTile(ti); });
-    });
+    workers_->arena.execute(
+        [&] { tbb::parallel_for(size_t(0), bins.size(), [&](size_t ti) { doTile(ti); }); });
   else
     for (size_t ti = 0; ti < bins.size(); ++ti) doTile(ti);
   stats_.rasterMs += msSince(tr);
@@ -705,18 +837,23 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
     }
   }
   stats_.resolveMs += msSince(tz);
-  if (pc.history && uint32_t(pc.history->x()) < pass.width && uint32_t(pc.history->y()) < pass.height) {
+  if (pc.history && uint32_t(pc.history->x()) < pass.width &&
+      uint32_t(pc.history->y()) < pass.height) {
     float color[4], depth[4];
     const float* c = nullptr;
     const float* d = nullptr;
     if (!desc.colorAttachments.empty() && desc.colorAttachments[0]) {
       const auto& ca = *desc.colorAttachments[0];
       Attachment a = attachmentOf(ca.resolveTarget ? *ca.resolveTarget : *ca.view);
-      decodeTexel(a.format, a.tex->texel(a.level, a.layer, pc.history->x(), pc.history->y()), color);
+      decodeTexel(a.format, a.tex->texel(a.level, a.layer, pc.history->x(), pc.history->y()),
+                  color);
       c = color;
     }
     if (pc.depth.tex && formatInfo(pc.depth.format).isDepth) {
-      decodeTexel(pc.depth.format, pc.depth.tex->texel(pc.depth.level, pc.depth.layer, pc.history->x(), pc.history->y()), depth);
+      decodeTexel(
+          pc.depth.format,
+          pc.depth.tex->texel(pc.depth.level, pc.depth.layer, pc.history->x(), pc.history->y()),
+          depth);
       d = depth;
     }
     pc.history->endPass(c, d);
