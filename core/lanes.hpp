@@ -5,6 +5,8 @@
 #pragma once
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <type_traits>
 
 namespace tessera {
 
@@ -29,6 +31,53 @@ struct Lanes {
   T& operator[](int i) { return v[i]; }
   T operator[](int i) const { return v[i]; }
 
+  // Element-wise arithmetic through the compiler's vector type of N lanes (GCC/Clang vector
+  // extensions): each operator is then one vector instruction per register's worth of lanes,
+  // whatever the auto-vectorizer decides about a long shader body (fully unrolled lane loops it
+  // often left scalar). The IEEE operations are the same, so results do not change. Vector
+  // values stay local to these functions (never passed or returned: that ABI depends on the ISA).
+  static constexpr bool kNative = (N & (N - 1)) == 0 && (std::is_same_v<T, float> || std::is_same_v<T, double>);
+  enum class Op { Add, Sub, Mul, Div, Neg, Min, Max, Abs };
+  template <Op op>
+  [[gnu::always_inline]] static Lanes elementwise(const Lanes& a, const Lanes& b) {
+    Lanes r;
+    if constexpr (kNative) {
+      typedef T V __attribute__((vector_size(sizeof(T) * N)));
+      V x, y, z;
+      std::memcpy(&x, a.v, sizeof x), std::memcpy(&y, b.v, sizeof y);
+      if constexpr (op == Op::Add) z = x + y;
+      else if constexpr (op == Op::Sub) z = x - y;
+      else if constexpr (op == Op::Mul) z = x * y;
+      else if constexpr (op == Op::Div) z = x / y;
+      else if constexpr (op == Op::Neg) z = -x;
+      // IEEE minNum / maxNum: a NaN operand yields the other one (as minNum / maxNum below).
+      else if constexpr (op == Op::Min) z = ((x < y) | (y != y)) ? x : y;
+      else if constexpr (op == Op::Max) z = ((x > y) | (y != y)) ? x : y;
+      else if constexpr (op == Op::Abs) { // clear the sign bit, as fabs
+        typedef std::conditional_t<sizeof(T) == 4, uint32_t, uint64_t> U;
+        typedef U VU __attribute__((vector_size(sizeof(T) * N)));
+        VU bits;
+        std::memcpy(&bits, &x, sizeof bits);
+        bits &= ~(U(1) << (8 * sizeof(T) - 1));
+        std::memcpy(&z, &bits, sizeof z);
+      }
+      std::memcpy(r.v, &z, sizeof z);
+    } else {
+      for (int i = 0; i < N; ++i) {
+        const T p = a.v[i], q = b.v[i];
+        if constexpr (op == Op::Add) r.v[i] = p + q;
+        else if constexpr (op == Op::Sub) r.v[i] = p - q;
+        else if constexpr (op == Op::Mul) r.v[i] = p * q;
+        else if constexpr (op == Op::Div) r.v[i] = p / q;
+        else if constexpr (op == Op::Neg) r.v[i] = -p;
+        else if constexpr (op == Op::Min) r.v[i] = p < q || q != q ? p : q;
+        else if constexpr (op == Op::Max) r.v[i] = p > q || q != q ? p : q;
+        else if constexpr (op == Op::Abs) r.v[i] = std::fabs(p);
+      }
+    }
+    return r;
+  }
+
   template <class Op>
   static Lanes map(const Lanes& a, Op op) {
     Lanes r;
@@ -41,11 +90,11 @@ struct Lanes {
     for (int i = 0; i < N; ++i) r.v[i] = op(a.v[i], b.v[i]);
     return r;
   }
-  friend Lanes operator+(const Lanes& a, const Lanes& b) { return zip(a, b, [](T x, T y) { return x + y; }); }
-  friend Lanes operator-(const Lanes& a, const Lanes& b) { return zip(a, b, [](T x, T y) { return x - y; }); }
-  friend Lanes operator*(const Lanes& a, const Lanes& b) { return zip(a, b, [](T x, T y) { return x * y; }); }
-  friend Lanes operator/(const Lanes& a, const Lanes& b) { return zip(a, b, [](T x, T y) { return x / y; }); }
-  friend Lanes operator-(const Lanes& a) { return map(a, [](T x) { return -x; }); }
+  friend Lanes operator+(const Lanes& a, const Lanes& b) { return elementwise<Op::Add>(a, b); }
+  friend Lanes operator-(const Lanes& a, const Lanes& b) { return elementwise<Op::Sub>(a, b); }
+  friend Lanes operator*(const Lanes& a, const Lanes& b) { return elementwise<Op::Mul>(a, b); }
+  friend Lanes operator/(const Lanes& a, const Lanes& b) { return elementwise<Op::Div>(a, b); }
+  friend Lanes operator-(const Lanes& a) { return elementwise<Op::Neg>(a, a); }
   Lanes& operator+=(const Lanes& b) { return *this = *this + b; }
   Lanes& operator-=(const Lanes& b) { return *this = *this - b; }
   Lanes& operator*=(const Lanes& b) { return *this = *this * b; }
@@ -79,6 +128,21 @@ template <class T>
 T minNum(T a, T b) { return a < b || b != b ? a : b; }
 template <class T>
 T maxNum(T a, T b) { return a > b || b != b ? a : b; }
+template <class T, int N, class M>
+Lanes<T, N, M> minNum(const Lanes<T, N, M>& a, const Lanes<T, N, M>& b) {
+  using L = Lanes<T, N, M>;
+  return L::template elementwise<L::Op::Min>(a, b);
+}
+template <class T, int N, class M>
+Lanes<T, N, M> maxNum(const Lanes<T, N, M>& a, const Lanes<T, N, M>& b) {
+  using L = Lanes<T, N, M>;
+  return L::template elementwise<L::Op::Max>(a, b);
+}
+template <class T, int N, class M>
+Lanes<T, N, M> absLanes(const Lanes<T, N, M>& a) {
+  using L = Lanes<T, N, M>;
+  return L::template elementwise<L::Op::Abs>(a, a);
+}
 
 // A lane mask: bit i set means lane i is active.
 using LaneMask = uint32_t;

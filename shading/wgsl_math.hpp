@@ -71,7 +71,7 @@ Lanes<T, N, M> pow(const Lanes<T, N, M>& x, const Lanes<T, N, M>& y) {
   return Lanes<T, N, M>::zip(x, y, [](T a, T b) { return MathOf<M>::pow(a, b); });
 }
 template <class T, int N, class M>
-Lanes<T, N, M> abs(const Lanes<T, N, M>& x) { return Lanes<T, N, M>::map(x, [](T v) { return std::fabs(v); }); }
+Lanes<T, N, M> abs(const Lanes<T, N, M>& x) { return absLanes(x); }
 template <class T, int N, class M>
 Lanes<T, N, M> floor(const Lanes<T, N, M>& x) { return Lanes<T, N, M>::map(x, [](T v) { return std::floor(v); }); }
 template <class T, int N, class M>
@@ -82,11 +82,11 @@ template <class T, int N, class M>
 Lanes<T, N, M> cos(const Lanes<T, N, M>& x) { return Lanes<T, N, M>::map(x, [](T v) { return std::cos(v); }); }
 template <class T, int N, class M>
 Lanes<T, N, M> min(const Lanes<T, N, M>& a, const Lanes<T, N, M>& b) {
-  return Lanes<T, N, M>::zip(a, b, [](T x, T y) { return minNum(x, y); });
+  return minNum(a, b);
 }
 template <class T, int N, class M>
 Lanes<T, N, M> max(const Lanes<T, N, M>& a, const Lanes<T, N, M>& b) {
-  return Lanes<T, N, M>::zip(a, b, [](T x, T y) { return maxNum(x, y); });
+  return maxNum(a, b);
 }
 template <class T, int N, class M>
 Lanes<T, N, M> clamp(const Lanes<T, N, M>& x, const Lanes<T, N, M>& lo, const Lanes<T, N, M>& hi) { return min(max(x, lo), hi); }
