@@ -198,8 +198,8 @@ public:
   }
 
   // Texels at linear indices of one level (K lanes), decoded into o: the same values as
-  // decodeTexelInline. Unorm channels convert across lanes as float(v) / 255 (how the decode table
-  // is defined, so the same bits); sRGB channels go through their table lane by lane (the
+  // decodeTexelInline. Unorm channels convert across lanes (unorm8ToFloat, the decode table's
+  // values without a division or a lookup); sRGB channels go through their table lane by lane (the
   // vectorizer's emulated gathers were slower than plain loads here).
   template <int K>
   void decodeLanes(uint32_t level, const int64_t* idx, LaneBlock& o) const {
@@ -211,7 +211,7 @@ public:
       for (int l = 0; l < K; ++l) std::memcpy(&word[l], base + size_t(idx[l]) * 4, 4);
       const bool srgb = format_ == TextureFormat::RGBA8UnormSrgb;
       for (int c = srgb ? 3 : 0; c < 4; ++c)
-        for (int l = 0; l < K; ++l) o[c][l] = float((word[l] >> (8 * c)) & 0xffu) / 255.0f;
+        for (int l = 0; l < K; ++l) o[c][l] = unorm8ToFloat((word[l] >> (8 * c)) & 0xffu);
       if (srgb)
         for (int l = 0; l < K; ++l) {
           const std::byte* p = base + size_t(idx[l]) * 4;
@@ -236,9 +236,26 @@ public:
   }
 
 private:
-  // Wraps n indices in place: a range check across the lanes, the modulo only for lanes outside.
+  // Wraps K indices in place, as wrapIndex does. Clamping, and repeat or mirror on power-of-two
+  // sizes (a mask: two's complement makes it the non-negative modulo), run across the lanes
+  // without branches; other sizes check the range across the lanes and take the modulo only for
+  // lanes outside (tiled UVs on such textures pay a division per tap).
   template <int K>
   static void wrapLanes(int64_t* i, int64_t size, AddressMode mode) {
+    if (mode == AddressMode::ClampToEdge) {
+      for (int l = 0; l < K; ++l) i[l] = i[l] < 0 ? 0 : (i[l] > size - 1 ? size - 1 : i[l]);
+      return;
+    }
+    if ((size & (size - 1)) == 0) {
+      if (mode == AddressMode::Repeat)
+        for (int l = 0; l < K; ++l) i[l] &= size - 1;
+      else
+        for (int l = 0; l < K; ++l) {
+          const int64_t m = i[l] & (2 * size - 1);
+          i[l] = m < size ? m : 2 * size - 1 - m;
+        }
+      return;
+    }
     bool inside = true;
     for (int l = 0; l < K; ++l) inside &= uint64_t(i[l]) < uint64_t(size);
     if (inside) return;

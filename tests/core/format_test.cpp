@@ -28,6 +28,10 @@ TEST_CASE("8-bit unorm formats round-trip every value", "[format]") {
   }
 }
 
+TEST_CASE("unorm8ToFloat is the correctly rounded v / 255 for every byte", "[format]") {
+  for (uint32_t v = 0; v < 256; ++v) REQUIRE(std::bit_cast<uint32_t>(unorm8ToFloat(v)) == std::bit_cast<uint32_t>(float(v) / 255.0f));
+}
+
 TEST_CASE("unorm encode rounds to nearest and clamps, and NaN encodes to 0", "[format]") {
   REQUIRE(floatToUnorm(0.5f / 255.0f + 1e-6f, 8) == 1);
   REQUIRE(floatToUnorm(0.5f / 255.0f - 1e-6f, 8) == 0);
