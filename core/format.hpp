@@ -67,10 +67,11 @@ inline uint8_t linearToSrgb8(float l) {
 
 // Unorm conversion of the spec (round to nearest after clamping to [0,1]; NaN converts to 0).
 // Without branches, so loops of it across lanes vectorize: the clamped value times 2^bits - 1 is
-// exact in double for bits <= 24, and truncating the non-negative sum with 0.5 rounds it.
+// exact in double for bits <= 24, and truncating the non-negative sum with 0.5 rounds it. The
+// truncation is to int32 (at most 2^24, so it fits), which every x86 vector ISA converts to.
 inline uint32_t floatToUnorm(float v, int bits) {
   const float c = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f; // NaN and negatives to 0
-  return uint32_t(double(c) * double((1u << bits) - 1u) + 0.5);
+  return uint32_t(int32_t(double(c) * double((1u << bits) - 1u) + 0.5));
 }
 inline float unormToFloat(uint32_t v, int bits) { return float(v) / float((1u << bits) - 1u); }
 // unormToFloat(v, 8) for v <= 255 without a division: the double product is within 1e-16 of
