@@ -147,10 +147,36 @@ Lanes<T, N, M> absLanes(const Lanes<T, N, M>& a) {
 // A lane mask: bit i set means lane i is active.
 using LaneMask = uint32_t;
 
+// Lane i's bit of a mask (1 << i) per lane, for the vector forms of the comparisons and select
+// below (the bit loops they replace stayed scalar in shader bodies). Vector values are local to
+// each function, as in Lanes::elementwise.
+template <class T, int N>
+struct MaskBits {
+  using I = std::conditional_t<sizeof(T) == 4, int32_t, int64_t>;
+  static constexpr auto kBits = [] {
+    struct { I v[N]; } b{};
+    for (int i = 0; i < N; ++i) b.v[i] = I(1) << i;
+    return b;
+  }();
+};
+
 template <class T, int N, class M>
 LaneMask lessThan(const Lanes<T, N, M>& a, const Lanes<T, N, M>& b) {
   LaneMask m = 0;
-  for (int i = 0; i < N; ++i) m |= LaneMask(a.v[i] < b.v[i]) << i;
+  if constexpr (Lanes<T, N, M>::kNative) {
+    using I = typename MaskBits<T, N>::I;
+    typedef T V __attribute__((vector_size(sizeof(T) * N)));
+    typedef I VI __attribute__((vector_size(sizeof(T) * N)));
+    V x, y;
+    VI bits;
+    std::memcpy(&x, a.v, sizeof x), std::memcpy(&y, b.v, sizeof y), std::memcpy(&bits, MaskBits<T, N>::kBits.v, sizeof bits);
+    const VI picked = (x < y) & bits;
+    I p[N];
+    std::memcpy(p, &picked, sizeof p);
+    for (int i = 0; i < N; ++i) m |= LaneMask(p[i]);
+  } else {
+    for (int i = 0; i < N; ++i) m |= LaneMask(a.v[i] < b.v[i]) << i;
+  }
   return m;
 }
 template <class T, int N, class M>
@@ -160,7 +186,18 @@ LaneMask greaterThan(const Lanes<T, N, M>& a, const Lanes<T, N, M>& b) { return 
 template <class T, int N, class M>
 Lanes<T, N, M> select(const Lanes<T, N, M>& f, const Lanes<T, N, M>& t, LaneMask cond) {
   Lanes<T, N, M> r;
-  for (int i = 0; i < N; ++i) r.v[i] = (cond >> i) & 1u ? t.v[i] : f.v[i];
+  if constexpr (Lanes<T, N, M>::kNative) {
+    using I = typename MaskBits<T, N>::I;
+    typedef T V __attribute__((vector_size(sizeof(T) * N)));
+    typedef I VI __attribute__((vector_size(sizeof(T) * N)));
+    V x, y;
+    VI bits;
+    std::memcpy(&x, f.v, sizeof x), std::memcpy(&y, t.v, sizeof y), std::memcpy(&bits, MaskBits<T, N>::kBits.v, sizeof bits);
+    const V z = ((VI{} + I(cond)) & bits) != 0 ? y : x;
+    std::memcpy(r.v, &z, sizeof z);
+  } else {
+    for (int i = 0; i < N; ++i) r.v[i] = (cond >> i) & 1u ? t.v[i] : f.v[i];
+  }
   return r;
 }
 inline float select(float f, float t, bool cond) { return cond ? t : f; }
