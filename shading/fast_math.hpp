@@ -1,6 +1,6 @@
 // The "fast" shading arithmetic: documented approximations of the transcendental functions, the
 // kind GPU fast-math paths use, written to run across lanes without a libm call. Each states its
-// error bound, which tests/shading/fast_math_test.cpp checks against double precision.
+// error bound, which tests/shading/arithmetic_test.cpp checks against double precision.
 //   fastLog2:        absolute error <= 3e-6 plus half an ulp of the result, for normal positive x
 //                    (degree-6 polynomial on the mantissa; coefficients from
 //                    tools/fit-fast-math.py, Chebyshev nodes)
