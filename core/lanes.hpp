@@ -147,31 +147,36 @@ Lanes<T, N, M> absLanes(const Lanes<T, N, M>& a) {
 // A lane mask: bit i set means lane i is active.
 using LaneMask = uint32_t;
 
-// Lane i's bit of a mask (1 << i) per lane, for the vector forms of the comparisons and select
-// below (the bit loops they replace stayed scalar in shader bodies). Vector values are local to
-// each function, as in Lanes::elementwise.
+// The vector types of N lanes of T and of same-sized integers, and lane i's bit of a mask
+// (1 << i) per lane, for the vector forms of the comparisons and select below (the bit loops
+// they replace stayed scalar in shader bodies). Vectors are filled through references and stay
+// local to each function, as in Lanes::elementwise.
 template <class T, int N>
-struct MaskBits {
+struct LaneVectors {
   using I = std::conditional_t<sizeof(T) == 4, int32_t, int64_t>;
+  typedef T V __attribute__((vector_size(sizeof(T) * N)));
+  typedef I VI __attribute__((vector_size(sizeof(T) * N)));
   static constexpr auto kBits = [] {
     struct { I v[N]; } b{};
     for (int i = 0; i < N; ++i) b.v[i] = I(1) << i;
     return b;
   }();
+  // x, y = the lanes of a and b; bits = lane i's mask bit.
+  [[gnu::always_inline]] static void load(V& x, V& y, VI& bits, const T* a, const T* b) {
+    std::memcpy(&x, a, sizeof x), std::memcpy(&y, b, sizeof y), std::memcpy(&bits, kBits.v, sizeof bits);
+  }
 };
 
 template <class T, int N, class M>
 LaneMask lessThan(const Lanes<T, N, M>& a, const Lanes<T, N, M>& b) {
   LaneMask m = 0;
   if constexpr (Lanes<T, N, M>::kNative) {
-    using I = typename MaskBits<T, N>::I;
-    typedef T V __attribute__((vector_size(sizeof(T) * N)));
-    typedef I VI __attribute__((vector_size(sizeof(T) * N)));
-    V x, y;
-    VI bits;
-    std::memcpy(&x, a.v, sizeof x), std::memcpy(&y, b.v, sizeof y), std::memcpy(&bits, MaskBits<T, N>::kBits.v, sizeof bits);
-    const VI picked = (x < y) & bits;
-    I p[N];
+    using LV = LaneVectors<T, N>;
+    typename LV::V x, y;
+    typename LV::VI bits;
+    LV::load(x, y, bits, a.v, b.v);
+    const typename LV::VI picked = (x < y) & bits;
+    typename LV::I p[N];
     std::memcpy(p, &picked, sizeof p);
     for (int i = 0; i < N; ++i) m |= LaneMask(p[i]);
   } else {
@@ -187,13 +192,11 @@ template <class T, int N, class M>
 Lanes<T, N, M> select(const Lanes<T, N, M>& f, const Lanes<T, N, M>& t, LaneMask cond) {
   Lanes<T, N, M> r;
   if constexpr (Lanes<T, N, M>::kNative) {
-    using I = typename MaskBits<T, N>::I;
-    typedef T V __attribute__((vector_size(sizeof(T) * N)));
-    typedef I VI __attribute__((vector_size(sizeof(T) * N)));
-    V x, y;
-    VI bits;
-    std::memcpy(&x, f.v, sizeof x), std::memcpy(&y, t.v, sizeof y), std::memcpy(&bits, MaskBits<T, N>::kBits.v, sizeof bits);
-    const V z = ((VI{} + I(cond)) & bits) != 0 ? y : x;
+    using LV = LaneVectors<T, N>;
+    typename LV::V x, y;
+    typename LV::VI bits;
+    LV::load(x, y, bits, f.v, t.v);
+    const typename LV::V z = ((typename LV::VI{} + typename LV::I(cond)) & bits) != 0 ? y : x;
     std::memcpy(r.v, &z, sizeof z);
   } else {
     for (int i = 0; i < N; ++i) r.v[i] = (cond >> i) & 1u ? t.v[i] : f.v[i];
