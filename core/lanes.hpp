@@ -1,7 +1,8 @@
 // The lane type shaders are written against: N floats processed together. N = 4 (one 2x2 quad) is
-// the scalar reference path; N = 16 (four quads) is the SIMD path. The loops are fixed-length so
-// the compiler vectorises them for the ISA the translation unit is built for; with FP contraction
-// off both paths round identically, which tests/shading checks.
+// the scalar reference path; N = 16 (four quads) is the SIMD path. Arithmetic, min/max, abs,
+// comparisons and select use the compiler's vector types (see Lanes::elementwise); the other
+// functions are fixed-length loops the compiler vectorises for the ISA the code is built for. With
+// FP contraction off both paths round identically, which tests/shading checks.
 #pragma once
 #include <cmath>
 #include <cstdint>
