@@ -192,6 +192,13 @@ inline uint64_t blockClip(int bx, int by, int x0, int y0, int x1, int y1) {
   return mask;
 }
 
+// The depth stored at one sample of the depth attachment (what the depth test compares with).
+[[gnu::always_inline]] inline float storedDepth(TextureFormat format, const std::byte* texel) {
+  float stored[4];
+  loadTexel(format, texel, stored);
+  return stored[0];
+}
+
 struct QuadWork {
   int x, y;             // top-left pixel of the 2x2 quad
   uint16_t coverage[4]; // per pixel: covered-sample bits
@@ -349,9 +356,7 @@ template <int N>
           const float z = testedDepth(writesDepth ? inv.fragDepth[lane] : inv.position[2][lane], t,
                                       cmd.viewport);
           std::byte* dsTexel = pc.depth.at(px, py, 0);
-          float stored[4];
-          loadTexel(pc.depth.format, dsTexel, stored);
-          if (!compare(ds->depthCompare, z, stored[0])) continue;
+          if (!compare(ds->depthCompare, z, storedDepth(pc.depth.format, dsTexel))) continue;
           if (depthWrite) {
             const float nz[4] = {z, 0, 0, 0};
             storeTexel(pc.depth.format, nz, dsTexel);
@@ -387,30 +392,29 @@ template <int N>
           z = depthAt(es, t, px * S + pc.sampleX[s], py * S + pc.sampleY[s]);
         z = testedDepth(z, t, cmd.viewport);
         std::byte* dsTexel = pc.depth.tex ? pc.depth.at(px, py, s) : nullptr;
-        float stored[4] = {0, 0, 0, 1};
-        if (hasDepth) loadTexel(pc.depth.format, dsTexel, stored);
+        const float storedZ = hasDepth ? storedDepth(pc.depth.format, dsTexel) : 0.0f;
         // Stencil test, then depth test, then the stencil op for the outcome.
         if (hasStencil) {
           uint8_t cur = decodeStencil(pc.depth.format, dsTexel);
           bool spass = compareU(sf.compare, sref & readMask, cur & readMask);
-          bool dpass = spass && (!hasDepth || compare(ds->depthCompare, z, stored[0]));
+          bool dpass = spass && (!hasDepth || compare(ds->depthCompare, z, storedZ));
           StencilOperation op = !spass ? sf.failOp : (!dpass ? sf.depthFailOp : sf.passOp);
           uint8_t nv = stencilOp(op, cur, sref);
           encodeStencil(pc.depth.format, uint8_t((cur & ~writeMaskS) | (nv & writeMaskS)), dsTexel);
           if (!spass) {
             if (hist)
-              hist->fragment(t, cmd, inv, lane, FragmentFate::StencilFailed, s, z, stored[0],
+              hist->fragment(t, cmd, inv, lane, FragmentFate::StencilFailed, s, z, storedZ,
                              hasDepth);
             continue;
           }
           if (!dpass) {
             if (hist)
-              hist->fragment(t, cmd, inv, lane, FragmentFate::DepthFailed, s, z, stored[0], true);
+              hist->fragment(t, cmd, inv, lane, FragmentFate::DepthFailed, s, z, storedZ, true);
             continue;
           }
-        } else if (hasDepth && !compare(ds->depthCompare, z, stored[0])) {
+        } else if (hasDepth && !compare(ds->depthCompare, z, storedZ)) {
           if (hist)
-            hist->fragment(t, cmd, inv, lane, FragmentFate::DepthFailed, s, z, stored[0], true);
+            hist->fragment(t, cmd, inv, lane, FragmentFate::DepthFailed, s, z, storedZ, true);
           continue;
         }
         if (hasDepth && depthWrite) {
@@ -453,7 +457,7 @@ template <int N>
           hist->fragment(t, cmd, inv, lane,
                          anyWrite || nTargets == 0 ? FragmentFate::Written
                                                    : FragmentFate::WriteMasked,
-                         s, z, stored[0], hasDepth);
+                         s, z, storedZ, hasDepth);
       }
     }
 }
@@ -496,6 +500,13 @@ template <int N>
                       dss->depthCompare != CompareFunction::Always && !stencilWrites &&
                       !(fsEntry && fsEntry->writesFragDepth);
   const Viewport& vpt = dd.cmd->viewport;
+  // Whether sample s of pixel (px, py) passes the early depth test (the merge's depth, computed
+  // the same way).
+  auto passesEarlyZ = [&](int px, int py, uint32_t s) {
+    const float z =
+        testedDepth(depthAt(es, t, px * S + pc.sampleX[s], py * S + pc.sampleY[s]), t, vpt);
+    return compare(dss->depthCompare, z, storedDepth(pc.depth.format, pc.depth.at(px, py, s)));
+  };
   // Sample offsets' extent, for the block tests below.
   int64_t sxMin = pc.sampleX[0], sxMax = sxMin, syMin = pc.sampleY[0], syMax = syMin;
   for (uint32_t s = 1; s < pc.samples; ++s) {
@@ -546,14 +557,7 @@ template <int N>
             if (!bits) continue;
             for (int p = 0; p < 4; ++p) {
               uint16_t cov = uint16_t((bits >> p) & 1u);
-              if (earlyZ && cov) {
-                const int px = qx + (p & 1), py = qy + (p >> 1);
-                const float z = testedDepth(
-                    depthAt(es, t, px * S + pc.sampleX[0], py * S + pc.sampleY[0]), t, vpt);
-                float stored[4];
-                loadTexel(pc.depth.format, pc.depth.at(px, py, 0), stored);
-                if (!compare(dss->depthCompare, z, stored[0])) cov = 0;
-              }
+              if (earlyZ && cov && !passesEarlyZ(qx + (p & 1), qy + (p >> 1), 0)) cov = 0;
               qw.coverage[p] = cov;
               any |= cov != 0;
             }
@@ -572,14 +576,8 @@ template <int N>
                   cov |= uint16_t(in) << s;
                 }
               if (earlyZ)
-                for (uint32_t s = 0; s < pc.samples; ++s) {
-                  if (!((cov >> s) & 1u)) continue;
-                  float z = testedDepth(
-                      depthAt(es, t, px * S + pc.sampleX[s], py * S + pc.sampleY[s]), t, vpt);
-                  float stored[4];
-                  loadTexel(pc.depth.format, pc.depth.at(px, py, s), stored);
-                  if (!compare(dss->depthCompare, z, stored[0])) cov &= uint16_t(~(1u << s));
-                }
+                for (uint32_t s = 0; s < pc.samples; ++s)
+                  if (((cov >> s) & 1u) && !passesEarlyZ(px, py, s)) cov &= uint16_t(~(1u << s));
               qw.coverage[p] = cov;
               any |= cov != 0;
             }

@@ -37,9 +37,11 @@ int64_t wrapIndex(int64_t i, int64_t size, AddressMode mode) {
 }
 
 // Converts a normalized coordinate to a texel-space float without overflowing int64 later.
-double texelSpace(float u, uint32_t size) {
-  double x = double(finiteOr0(u)) * size;
-  return std::clamp(x, -4.0e15, 4.0e15);
+// Written without branches (a non-finite coordinate is 0, the product is clamped so it converts
+// to int64) so the lane loops that call it vectorize.
+inline double texelSpace(float u, int64_t size) {
+  const double x = double(std::fabs(u) <= std::numeric_limits<float>::max() ? u : 0.0f) * double(size);
+  return x < -4.0e15 ? -4.0e15 : (x > 4.0e15 ? 4.0e15 : x);
 }
 
 vec4f lerp4(const vec4f& a, const vec4f& b, float t) {
@@ -75,11 +77,11 @@ public:
   vec4f sampleOneLevel(SampleCoord c, uint32_t level, FilterMode filter) const {
     const int64_t w = width(level), h = height(level);
     if (filter == FilterMode::Nearest) {
-      int64_t i = int64_t(std::floor(texelSpace(c.u, uint32_t(w))));
-      int64_t j = int64_t(std::floor(texelSpace(c.v, uint32_t(h))));
+      int64_t i = int64_t(std::floor(texelSpace(c.u, w)));
+      int64_t j = int64_t(std::floor(texelSpace(c.v, h)));
       return texel(level, wrap(i, w, d_->addressModeU), wrap(j, h, d_->addressModeV));
     }
-    double x = texelSpace(c.u, uint32_t(w)) - 0.5, y = texelSpace(c.v, uint32_t(h)) - 0.5;
+    double x = texelSpace(c.u, w) - 0.5, y = texelSpace(c.v, h) - 0.5;
     double fx = std::floor(x), fy = std::floor(y);
     float ax = float(x - fx), ay = float(y - fy);
     int64_t i0 = int64_t(fx), j0 = int64_t(fy);
@@ -135,12 +137,7 @@ public:
     float p[K];
     for (int l = 0; l < K; ++l) p[l] = u[0];
     std::memcpy(p, u, sizeof(float) * size_t(n));
-    // texelSpace without branches: a non-finite coordinate is 0, the product is clamped so it
-    // converts to int64.
-    for (int l = 0; l < K; ++l) {
-      const double d = double(std::fabs(p[l]) <= std::numeric_limits<float>::max() ? p[l] : 0.0f) * double(size);
-      x[l] = (d < -4.0e15 ? -4.0e15 : d > 4.0e15 ? 4.0e15 : d) - offset;
-    }
+    for (int l = 0; l < K; ++l) x[l] = texelSpace(p[l], size) - offset;
   }
 
   template <int K>
@@ -446,10 +443,10 @@ float sampleCompareLevel(const TextureView& t, const Sampler& s, SampleCoord c, 
   };
   const int64_t w = t.width(level), h = t.height(level);
   if ((lod <= 0.0f ? d.magFilter : d.minFilter) == FilterMode::Nearest) {
-    int64_t i = int64_t(std::floor(texelSpace(c.u, uint32_t(w)))), j = int64_t(std::floor(texelSpace(c.v, uint32_t(h))));
+    int64_t i = int64_t(std::floor(texelSpace(c.u, w))), j = int64_t(std::floor(texelSpace(c.v, h)));
     return cmp(wrapIndex(i, w, d.addressModeU), wrapIndex(j, h, d.addressModeV));
   }
-  double x = texelSpace(c.u, uint32_t(w)) - 0.5, y = texelSpace(c.v, uint32_t(h)) - 0.5;
+  double x = texelSpace(c.u, w) - 0.5, y = texelSpace(c.v, h) - 0.5;
   double fx = std::floor(x), fy = std::floor(y);
   float ax = float(x - fx), ay = float(y - fy);
   int64_t i0 = int64_t(fx), j0 = int64_t(fy);
