@@ -34,7 +34,9 @@ find_package(CLI11 CONFIG REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 
 # Identical arithmetic on every path: FMA contraction would make the SIMD and scalar paths differ.
-set(TESSERA_FP_FLAGS -ffp-contract=off -fno-math-errno)
+# FP exceptions are never observed, so -fno-trapping-math lets GCC evaluate both sides of a select
+# and vectorize branch-free lane loops; it changes no IEEE result.
+set(TESSERA_FP_FLAGS -ffp-contract=off -fno-math-errno -fno-trapping-math)
 
 add_subdirectory(core)
 add_subdirectory(raster)

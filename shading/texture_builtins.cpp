@@ -16,7 +16,7 @@ namespace {
 
 // Coordinates that are NaN or infinite have no texel; the spec leaves the result undefined, and
 // Tessera maps them to 0 so output stays finite and deterministic.
-float finiteOr0(float v) { return std::isfinite(v) ? v : 0.0f; }
+float finiteOr0(float v) { return std::fabs(v) <= std::numeric_limits<float>::max() ? v : 0.0f; }
 
 // Texel indices are int64: u = 1e6 with repeat on a 4096-texel texture is 4e9, past int32.
 int64_t wrapIndex(int64_t i, int64_t size, AddressMode mode) {
@@ -282,12 +282,32 @@ struct LodPlan {
   float du, dv; // major axis in normalized coordinates
 };
 
+// The LOD of a footprint whose larger axis spans pmax texels (before anisotropy's division),
+// biased and clamped. log2(0) = -inf: a zero footprint magnifies; the clamps keep it finite.
+// Written without branches so the lane loop of lodLanes vectorizes; planLod (the scalar path)
+// calls the same function, so both give the same LOD bit for bit.
+inline float lodOfScale(float pmax, float bias, float lodMin, float lodMax) {
+  const float lg = lodLog2(pmax > 0.0f ? pmax : 1.0f); // evaluated for every lane, then selected
+  float lod = pmax > 0.0f ? lg : -1000.0f;
+  lod = lod <= std::numeric_limits<float>::max() ? lod : 1000.0f;
+  lod += bias;
+  return lod < lodMin ? lodMin : (lod > lodMax ? lodMax : lod);
+}
+
+// The larger of a footprint's two axes in texels of a w x h level 0.
+inline float footprintScale(float dudx, float dvdx, float dudy, float dvdy, float w, float h) {
+  const float dxu = finiteOr0(dudx) * w, dxv = finiteOr0(dvdx) * h;
+  const float dyu = finiteOr0(dudy) * w, dyv = finiteOr0(dvdy) * h;
+  const float px = std::sqrt(dxu * dxu + dxv * dxv), py = std::sqrt(dyu * dyu + dyv * dyv);
+  return px < py ? py : px;
+}
+
 LodPlan planLod(const Lookup& lk, const SamplerDescriptor& d, const Footprint& fp, float bias) {
   const float w = float(lk.width(0)), h = float(lk.height(0));
   float dxu = finiteOr0(fp.dudx) * w, dxv = finiteOr0(fp.dvdx) * h;
   float dyu = finiteOr0(fp.dudy) * w, dyv = finiteOr0(fp.dvdy) * h;
   float px = std::sqrt(dxu * dxu + dxv * dxv), py = std::sqrt(dyu * dyu + dyv * dyv);
-  float pmax = std::max(px, py), pmin = std::min(px, py);
+  float pmax = footprintScale(fp.dudx, fp.dvdx, fp.dudy, fp.dvdy, w, h), pmin = std::min(px, py);
   LodPlan plan{0.0f, 1, 0.0f, 0.0f};
   int maxAniso = std::max<int>(1, d.maxAnisotropy);
   if (maxAniso > 1 && pmax > 0.0f) {
@@ -298,12 +318,17 @@ LodPlan planLod(const Lookup& lk, const SamplerDescriptor& d, const Footprint& f
     plan.dv = xMajor ? fp.dvdx : fp.dvdy;
     pmax /= float(plan.probes);
   }
-  // log2(0) = -inf: a zero footprint magnifies; the clamps below keep the LOD finite.
-  float lod = pmax > 0.0f ? std::log2(pmax) : -1000.0f;
-  if (!std::isfinite(lod)) lod = lod > 0 ? 1000.0f : -1000.0f;
-  lod += bias;
-  plan.lod = std::clamp(lod, d.lodMinClamp, d.lodMaxClamp);
+  plan.lod = lodOfScale(pmax, bias, d.lodMinClamp, d.lodMaxClamp);
   return plan;
+}
+
+// planLod's LOD for 16 lanes without anisotropy (maxAnisotropy 1), across lanes.
+void lodLanes(const Lookup& lk, const SamplerDescriptor& d, const float* dudx, const float* dvdx,
+              const float* dudy, const float* dvdy, float bias, float* lod) {
+  const float w = float(lk.width(0)), h = float(lk.height(0));
+  for (int l = 0; l < Lookup::kMaxLanes; ++l)
+    lod[l] = lodOfScale(footprintScale(dudx[l], dvdx[l], dudy[l], dvdy[l], w, h), bias, d.lodMinClamp,
+                        d.lodMaxClamp);
 }
 
 vec4f sampleWithPlan(const Lookup& lk, SampleCoord c, const LodPlan& plan) {
@@ -353,10 +378,47 @@ void scatter(const Lookup::LaneBlock& b, int first, int n, LaneOut out) {
 void sampleGradLanes(const TextureView& t, const Sampler& s, uint32_t layer, int n, const float* u, const float* v,
                      const float* dudx, const float* dvdx, const float* dudy, const float* dvdy, float bias, LaneOut out) {
   const Lookup lk(t, &s.descriptor(), layer);
-  // Implicit derivatives are one per quad: the plan (sqrt, log2) is computed once per footprint.
-  // Consecutive footprints whose plans choose the same levels (one probe: a magnified view, a
-  // single-level texture, a clamped LOD, as in full-screen passes) are filtered as one run, since
-  // each lane's result depends only on its coordinates and that choice.
+  const SamplerDescriptor& d = s.descriptor();
+  if (d.maxAnisotropy <= 1) {
+    // Lanes are filtered in runs that share a level choice, since each lane's result depends only
+    // on its coordinates and that choice. The choice cannot depend on the LOD with one level and
+    // one filter for magnification and minification (full-screen passes); otherwise the LODs of
+    // 16 lanes are computed across lanes, and a lane's choice is recomputed only where its LOD
+    // differs from the previous lane's (implicit derivatives are one per quad).
+    const bool lodFree = lk.levelCount() == 1 && d.magFilter == d.minFilter;
+    for (int base = 0; base < n; base += Lookup::kMaxLanes) {
+      const int m = std::min(n - base, Lookup::kMaxLanes);
+      float lod[Lookup::kMaxLanes] = {};
+      if (!lodFree) {
+        // Short batches repeat their first lane so every lane's arithmetic stays defined.
+        float g[4][Lookup::kMaxLanes];
+        const float* src[4] = {dudx + base, dvdx + base, dudy + base, dvdy + base};
+        for (int k = 0; k < 4; ++k)
+          for (int l = 0; l < Lookup::kMaxLanes; ++l) g[k][l] = src[k][l < m ? l : 0];
+        lodLanes(lk, d, g[0], g[1], g[2], g[3], bias, lod);
+      }
+      Lookup::LevelChoice choice = lk.chooseLevels(lod[0]);
+      int first = 0;
+      auto flush = [&](int end) {
+        Lookup::LaneBlock b;
+        lk.sampleLanes(end - first, u + base + first, v + base + first, choice, b);
+        scatter(b, base + first, end - first, out);
+        first = end;
+      };
+      for (int i = 1; i < m; ++i) {
+        if (lod[i] == lod[i - 1]) continue;
+        const Lookup::LevelChoice c = lk.chooseLevels(lod[i]);
+        if (c == choice) continue;
+        flush(i);
+        choice = c;
+      }
+      flush(m);
+    }
+    return;
+  }
+  // Anisotropic footprints: the plan (probes along the major axis) per footprint, computed once
+  // per run of equal footprints; one-probe plans that choose the same levels are filtered as one
+  // run, as above.
   int first = 0;
   LodPlan plan{};
   Lookup::LevelChoice choice{};
@@ -373,7 +435,7 @@ void sampleGradLanes(const TextureView& t, const Sampler& s, uint32_t layer, int
   };
   for (int i = 0; i < n;) {
     const Footprint fp{dudx[i], dvdx[i], dudy[i], dvdy[i]};
-    const LodPlan p = planLod(lk, s.descriptor(), fp, bias);
+    const LodPlan p = planLod(lk, d, fp, bias);
     const Lookup::LevelChoice c = lk.chooseLevels(p.lod);
     int end = i + 1; // a run never exceeds kMaxLanes lanes from its first
     while (end < n && end - first < Lookup::kMaxLanes && sameFootprint(fp, {dudx[end], dvdx[end], dudy[end], dvdy[end]})) ++end;

@@ -5,6 +5,9 @@
 #pragma once
 #include "core/resources.hpp"
 #include <algorithm>
+#include <bit>
+#include <cstdint>
+#include <limits>
 #include "shading/derivatives.hpp"
 #include "shading/texel_decode.hpp"
 #include "shading/wgsl_math.hpp"
@@ -25,6 +28,27 @@ struct Footprint {
 vec4f sampleLevel(const TextureView& t, const Sampler& s, SampleCoord c, float lod);
 // Implicit-LOD sampling with an explicit footprint (applies bias, clamps and anisotropy).
 vec4f sampleGradScalar(const TextureView& t, const Sampler& s, SampleCoord c, const Footprint& fp, float bias);
+// log2 for the sampler's LOD, x > 0 (+inf gives +inf): within one ulp of the exact log2 (tests/
+// shading/sampling_test.cpp checks it against double precision), exact at powers of two. Its own
+// function, not std::log2, so the LOD runs across lanes without a libm call and the lane and
+// scalar paths share it bit for bit. The exponent comes from the bits; ln of the mantissa, moved
+// into [sqrt(1/2), sqrt(2)), is the atanh series 2 (t + t^3/3 + ... + t^11/11), t = (m-1)/(m+1),
+// in double: |t| <= 0.172, so the first omitted term is below 2e-11.
+inline float lodLog2(float x) {
+  const bool tiny = x < 0x1p-126f; // subnormals: scaled into the normal range first
+  const float xs = tiny ? x * 0x1p24f : x;
+  const uint32_t bits = std::bit_cast<uint32_t>(xs);
+  float m = std::bit_cast<float>((bits & 0x007fffffu) | 0x3f800000u); // mantissa, in [1, 2)
+  int32_t e = int32_t(bits >> 23) - 127 - (tiny ? 24 : 0);
+  const bool high = m > 1.41421356f;
+  m = high ? m * 0.5f : m;
+  e += high ? 1 : 0;
+  const double t = (double(m) - 1.0) / (double(m) + 1.0), t2 = t * t;
+  const double lnM =
+      t * (2.0 + t2 * (2.0 / 3 + t2 * (2.0 / 5 + t2 * (2.0 / 7 + t2 * (2.0 / 9 + t2 * (2.0 / 11))))));
+  const float r = float(double(e) + lnM * 1.4426950408889634); // 1 / ln 2
+  return xs <= std::numeric_limits<float>::max() ? r : xs;
+}
 // The LOD the spec's implicit rule gives for a footprint (before bias and clamps, no anisotropy).
 float computeLod(const TextureView& t, const Footprint& fp);
 inline vec4f loadTexel(const TextureView& t, int x, int y, uint32_t layer, uint32_t level) {

@@ -6,6 +6,7 @@
 #include "shading/texture_builtins.hpp"
 
 #include <catch2/catch.hpp>
+#include <bit>
 #include <cmath>
 #include <cstring>
 
@@ -321,4 +322,30 @@ TEST_CASE("depth array and cube forms: load and compare pick the layer or face",
   Vec3<F32<4>> minusY(F32<4>(0.1f), F32<4>(-1.0f), F32<4>(0.2f)); // face 3 holds 0.4
   REQUIRE(textureSampleCompareLevel(*cube, *s, minusY, F32<4>(0.45f))[0] == 1.0f);
   REQUIRE(textureSampleCompareLevel(*cube, *s, minusY, F32<4>(0.35f))[0] == 0.0f);
+}
+
+TEST_CASE("the LOD's log2 is within one ulp of log2 in double and exact at powers of two", "[shading][sampling][lod]") {
+  // One ulp of the float nearest to the exact value (for |log2 x| < 2^-126 it is the smallest
+  // subnormal step; no float other than 1 has a log2 that small).
+  auto ulpAt = [](double exact) {
+    const float f = float(exact);
+    return double(std::nextafter(std::fabs(f), INFINITY)) - double(std::fabs(f));
+  };
+  double worst = 0; // in ulps
+  auto check = [&](float x) {
+    const double exact = std::log2(double(x));
+    const double err = std::fabs(double(lodLog2(x)) - exact) / ulpAt(exact);
+    worst = std::max(worst, err);
+  };
+  // Every 61st mantissa of the binades around 1 (where the result is smallest and its ulp
+  // finest), of a large and a small binade, and of the subnormals.
+  for (float base : {0.5f, 1.0f, 2.0f, 0x1p40f, 0x1p-100f, 0x1p-140f})
+    for (uint32_t m = 0; m < (1u << 23); m += 61)
+      check(std::bit_cast<float>(std::bit_cast<uint32_t>(base) + m));
+  // Bit patterns spread over every positive finite float.
+  for (uint32_t b = 1; b < 0x7f800000u; b += 9973) check(std::bit_cast<float>(b));
+  INFO("worst error " << worst << " ulp");
+  REQUIRE(worst <= 1.0);
+  for (int e = -149; e <= 127; ++e) REQUIRE(lodLog2(std::ldexp(1.0f, e)) == float(e));
+  REQUIRE(lodLog2(INFINITY) == INFINITY);
 }
