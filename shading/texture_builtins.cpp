@@ -93,12 +93,13 @@ public:
   }
 
   // What a LOD (already biased and clamped) selects: the filter, the level or two levels and
-  // the blend between them. Lanes whose LODs select the same are filtered together.
+  // the blend between them. Lanes whose LODs select the same filter and levels are filtered
+  // together, each with its own blend weight.
   struct LevelChoice {
     FilterMode filter;
     uint32_t l0, l1; // l1 == l0: one level
     float f;         // weight of l1
-    bool operator==(const LevelChoice&) const = default;
+    bool sameLevels(const LevelChoice& o) const { return filter == o.filter && l0 == o.l0 && l1 == o.l1; }
   };
   LevelChoice chooseLevels(float lod) const {
     // LOD <= 0 magnifies (magFilter), otherwise minifies (minFilter).
@@ -179,21 +180,6 @@ public:
       }
   }
 
-  // n lanes that share one level choice.
-  void sampleLanes(int n, const float* u, const float* v, const LevelChoice& ch, LaneBlock& o) const {
-    if (n <= 4) sampleLanes<4>(n, u, v, ch, o);
-    else sampleLanes<kMaxLanes>(n, u, v, ch, o);
-  }
-  template <int K>
-  void sampleLanes(int n, const float* u, const float* v, const LevelChoice& ch, LaneBlock& o) const {
-    filterLanes<K>(ch.l0, ch.filter, n, u, v, o);
-    if (ch.l1 == ch.l0) return;
-    LaneBlock b;
-    filterLanes<K>(ch.l1, ch.filter, n, u, v, b);
-    for (int c = 0; c < 4; ++c)
-      for (int l = 0; l < K; ++l) o[c][l] = o[c][l] + (b[c][l] - o[c][l]) * ch.f;
-  }
-
   // Texels at linear indices of one level (K lanes), decoded into o: the same values as
   // decodeTexelInline. Unorm channels convert across lanes (unorm8ToFloat, the decode table's
   // values without a division or a lookup); sRGB channels go through their table lane by lane (the
@@ -240,7 +226,7 @@ private:
   template <int K>
   static void wrapLanes(int64_t* i, int64_t size, AddressMode mode) {
     if (mode == AddressMode::ClampToEdge) {
-      for (int l = 0; l < K; ++l) i[l] = i[l] < 0 ? 0 : (i[l] > size - 1 ? size - 1 : i[l]);
+      for (int l = 0; l < K; ++l) i[l] = std::max<int64_t>(0, std::min(i[l], size - 1)); // min/max: no branch to convert
       return;
     }
     if ((size & (size - 1)) == 0) {
@@ -273,6 +259,46 @@ private:
   const float* srgb8_;
   LevelRef levels_[kMaxViewLevels];
 };
+
+// One level's filter for a run of lanes, each lane count its own function compiled per ISA. Not
+// inlined into the sampling entry points on purpose: inside those (already large, flattened)
+// functions GCC's vectorization of these loops varied with unrelated edits (full-screen 22 to
+// 28 ms); as functions of their own they compile the same way every time.
+#if !defined(__clang__)
+[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
+#endif
+[[gnu::noinline, gnu::flatten]] void filterRun4(const Lookup& lk, uint32_t level, FilterMode filter, int n,
+                                                const float* u, const float* v, Lookup::LaneBlock& o) {
+  lk.filterLanes<4>(level, filter, n, u, v, o);
+}
+#if !defined(__clang__)
+[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
+#endif
+[[gnu::noinline, gnu::flatten]] void filterRun16(const Lookup& lk, uint32_t level, FilterMode filter, int n,
+                                                 const float* u, const float* v, Lookup::LaneBlock& o) {
+  lk.filterLanes<Lookup::kMaxLanes>(level, filter, n, u, v, o);
+}
+
+// n lanes that share one filter and levels (ch); f holds each lane's weight of ch.l1 (all of them
+// ch.f where f is null).
+template <int K>
+void sampleLanes(const Lookup& lk, int n, const float* u, const float* v, const Lookup::LevelChoice& ch,
+                 const float* f, Lookup::LaneBlock& o) {
+  auto run = K == 4 ? filterRun4 : filterRun16;
+  run(lk, ch.l0, ch.filter, n, u, v, o);
+  if (ch.l1 == ch.l0) return;
+  Lookup::LaneBlock b;
+  run(lk, ch.l1, ch.filter, n, u, v, b);
+  float w[K];
+  for (int l = 0; l < K; ++l) w[l] = f && l < n ? f[l] : ch.f;
+  for (int c = 0; c < 4; ++c)
+    for (int l = 0; l < K; ++l) o[c][l] = o[c][l] + (b[c][l] - o[c][l]) * w[l];
+}
+void sampleLanes(const Lookup& lk, int n, const float* u, const float* v, const Lookup::LevelChoice& ch,
+                 const float* f, Lookup::LaneBlock& o) {
+  if (n <= 4) sampleLanes<4>(lk, n, u, v, ch, f, o);
+  else sampleLanes<Lookup::kMaxLanes>(lk, n, u, v, ch, f, o);
+}
 
 // Anisotropy and LOD from a footprint: probes along the major axis (the spec leaves the
 // anisotropic filter to the implementation; this is the usual EWA-free "N probes" scheme).
@@ -389,7 +415,9 @@ void sampleGradLanes(const TextureView& t, const Sampler& s, uint32_t layer, int
     for (int base = 0; base < n; base += Lookup::kMaxLanes) {
       const int m = std::min(n - base, Lookup::kMaxLanes);
       float lod[Lookup::kMaxLanes] = {};
-      if (!lodFree) {
+      if (!lodFree && m == Lookup::kMaxLanes) {
+        lodLanes(lk, d, dudx + base, dvdx + base, dudy + base, dvdy + base, bias, lod);
+      } else if (!lodFree) {
         // Short batches repeat their first lane so every lane's arithmetic stays defined.
         float g[4][Lookup::kMaxLanes];
         const float* src[4] = {dudx + base, dvdx + base, dudy + base, dvdy + base};
@@ -397,18 +425,20 @@ void sampleGradLanes(const TextureView& t, const Sampler& s, uint32_t layer, int
           for (int l = 0; l < Lookup::kMaxLanes; ++l) g[k][l] = src[k][l < m ? l : 0];
         lodLanes(lk, d, g[0], g[1], g[2], g[3], bias, lod);
       }
-      Lookup::LevelChoice choice = lk.chooseLevels(lod[0]);
+      Lookup::LevelChoice choice = lk.chooseLevels(lod[0]), c = choice;
+      float f[Lookup::kMaxLanes];
+      f[0] = choice.f;
       int first = 0;
       auto flush = [&](int end) {
         Lookup::LaneBlock b;
-        lk.sampleLanes(end - first, u + base + first, v + base + first, choice, b);
+        sampleLanes(lk, end - first, u + base + first, v + base + first, choice, f + first, b);
         scatter(b, base + first, end - first, out);
         first = end;
       };
-      for (int i = 1; i < m; ++i) {
-        if (lod[i] == lod[i - 1]) continue;
-        const Lookup::LevelChoice c = lk.chooseLevels(lod[i]);
-        if (c == choice) continue;
+      for (int i = 1; i < m && !lodFree; ++i) {
+        if (lod[i] != lod[i - 1]) c = lk.chooseLevels(lod[i]);
+        f[i] = c.f;
+        if (c.sameLevels(choice)) continue;
         flush(i);
         choice = c;
       }
@@ -426,7 +456,7 @@ void sampleGradLanes(const TextureView& t, const Sampler& s, uint32_t layer, int
     if (end == first) return;
     if (plan.probes == 1) {
       Lookup::LaneBlock b;
-      lk.sampleLanes(end - first, u + first, v + first, choice, b);
+      sampleLanes(lk, end - first, u + first, v + first, choice, nullptr, b);
       scatter(b, first, end - first, out);
     } else {
       for (int i = first; i < end; ++i) out.store(i, sampleWithPlan(lk, {u[i], v[i], layer}, plan));
@@ -439,7 +469,7 @@ void sampleGradLanes(const TextureView& t, const Sampler& s, uint32_t layer, int
     const Lookup::LevelChoice c = lk.chooseLevels(p.lod);
     int end = i + 1; // a run never exceeds kMaxLanes lanes from its first
     while (end < n && end - first < Lookup::kMaxLanes && sameFootprint(fp, {dudx[end], dvdx[end], dudy[end], dvdy[end]})) ++end;
-    if (!(i > first && plan.probes == 1 && p.probes == 1 && c == choice)) flush(i), plan = p, choice = c;
+    if (!(i > first && plan.probes == 1 && p.probes == 1 && c.sameLevels(choice) && c.f == choice.f)) flush(i), plan = p, choice = c;
     i = end;
   }
   flush(n);
@@ -455,10 +485,16 @@ void sampleLevelLanes(const TextureView& t, const Sampler& s, uint32_t layer, in
   auto choose = [&](int i) { return lk.chooseLevels(std::clamp(finiteOr0(lod[i]), d.lodMinClamp, d.lodMaxClamp)); };
   for (int first = 0; first < n;) {
     const Lookup::LevelChoice c = choose(first);
+    float f[Lookup::kMaxLanes];
+    f[0] = c.f;
     int end = first + 1;
-    while (end < n && end - first < Lookup::kMaxLanes && choose(end) == c) ++end;
+    for (; end < n && end - first < Lookup::kMaxLanes; ++end) {
+      const Lookup::LevelChoice e = choose(end);
+      if (!e.sameLevels(c)) break;
+      f[end - first] = e.f;
+    }
     Lookup::LaneBlock b;
-    lk.sampleLanes(end - first, u + first, v + first, c, b);
+    sampleLanes(lk, end - first, u + first, v + first, c, f, b);
     scatter(b, first, end - first, out);
     first = end;
   }
