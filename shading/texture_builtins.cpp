@@ -209,6 +209,17 @@ public:
         for (int l = 0; l < K; ++l) o[c][l] = halfToFloat(uint16_t(word[l] >> (16 * c)));
       return;
     }
+    case TextureFormat::R8Unorm: {
+      for (int l = 0; l < K; ++l) o[0][l] = unorm8ToFloat(uint8_t(base[size_t(idx[l])]));
+      for (int l = 0; l < K; ++l) o[1][l] = 0.0f, o[2][l] = 0.0f, o[3][l] = 1.0f;
+      return;
+    }
+    case TextureFormat::R32Float:
+    case TextureFormat::Depth32Float: {
+      for (int l = 0; l < K; ++l) std::memcpy(&o[0][l], base + size_t(idx[l]) * 4, 4);
+      for (int l = 0; l < K; ++l) o[1][l] = 0.0f, o[2][l] = 0.0f, o[3][l] = 1.0f;
+      return;
+    }
     default:
       for (int l = 0; l < K; ++l) {
         float v[4];
@@ -509,11 +520,36 @@ void loadLanes(const TextureView& t, uint32_t layer, uint32_t level, int n, cons
     return;
   }
   const Lookup lk(t, nullptr, layer);
-  const int64_t w = lk.width(level), h = lk.height(level);
-  for (int i = 0; i < n; ++i) {
-    // Out-of-bounds loads return 0 (one of the results the spec allows), never a stray read.
-    int xi = int(std::floor(x[i])), yi = int(std::floor(y[i]));
-    out.store(i, xi >= 0 && yi >= 0 && xi < w && yi < h ? lk.texel(level, xi, yi) : vec4f{0, 0, 0, 0});
+  const float w = float(lk.width(level)), h = float(lk.height(level)); // exact: sizes are far below 2^24
+  const int64_t rowTexels = lk.width(level);
+  constexpr int K = Lookup::kMaxLanes;
+  for (int base = 0; base < n; base += K) {
+    const int m = std::min(n - base, K);
+    // Out-of-bounds loads return 0 (one of the results the spec allows), never a stray read; such
+    // lanes (and a short batch's padding) read texel 0 and are then zeroed.
+    float padX[K], padY[K];
+    const float *px = x + base, *py = y + base;
+    if (m < K) {
+      for (int l = 0; l < K; ++l) padX[l] = px[l < m ? l : 0], padY[l] = py[l < m ? l : 0];
+      px = padX, py = padY;
+    }
+    int32_t in[K]; // 0 or 1 (an int per lane, the width of the float compares, so the loop vectorizes)
+    int64_t idx[K];
+    for (int l = 0; l < K; ++l) {
+      const float fx = std::floor(px[l]), fy = std::floor(py[l]);
+      in[l] = fx >= 0.0f && fy >= 0.0f && fx < w && fy < h; // false for NaN
+      const int32_t ix = in[l] ? int32_t(fx) : 0, iy = in[l] ? int32_t(fy) : 0;
+      idx[l] = int64_t(iy) * rowTexels + ix;
+    }
+    Lookup::LaneBlock b;
+    lk.decodeLanes<K>(level, idx, b);
+    float* dst[4] = {out.x + base, out.y + base, out.z + base, out.w + base};
+    for (int c = 0; c < 4; ++c)
+      for (int l = 0; l < K; ++l) b[c][l] = in[l] ? b[c][l] : 0.0f;
+    if (m == K)
+      for (int c = 0; c < 4; ++c) std::memcpy(dst[c], b[c], sizeof(float) * K);
+    else
+      for (int c = 0; c < 4; ++c) std::memcpy(dst[c], b[c], sizeof(float) * size_t(m));
   }
 }
 

@@ -28,10 +28,6 @@ vec3f hash_rotation(uint32_t x, uint32_t y) {
   return {std::cos(angle), std::sin(angle), 0.0f};
 }
 
-float load_depth(const TextureView& t, int x, int y, float w, float h) {
-  return loadTexel(t, std::clamp(x, 0, int(w) - 1), std::clamp(y, 0, int(h) - 1), 0, 0).x;
-}
-
 template <class Body>
 struct PerPixel {
   template <int N>
@@ -78,13 +74,18 @@ struct FsSsao {
       const Vec3<L> s = P + (T * L(kk.x) + B * L(kk.y) + N * L(kk.z)) * L(p.radius);
       const Vec4<L> c = p.projection * Vec4<L>(s, L(1.0f));
       const L su = c.x / c.w * L(0.5f) + L(0.5f), sv = L(0.5f) - c.y / c.w * L(0.5f);
-      L sd;
-      LaneMask valid = 0;
+      // load_depth across lanes: the clamped texel of each on-screen lane, one textureLoad for all
+      // of them (off-screen lanes load texel 0 and take depth 1, as if they had continued).
+      L qx, qy;
+      LaneMask in = 0;
       for (int i = 0; i < Lanes; ++i) {
-        bool in = c.w[i] > 0.0f && !(su[i] < 0.0f || sv[i] < 0.0f || su[i] >= 1.0f || sv[i] >= 1.0f);
-        sd[i] = in ? load_depth(depthTex, int(su[i] * p.width), int(sv[i] * p.height), p.width, p.height) : 1.0f;
-        valid |= LaneMask(in && sd[i] < 1.0f) << i;
+        const bool li = c.w[i] > 0.0f && !(su[i] < 0.0f || sv[i] < 0.0f || su[i] >= 1.0f || sv[i] >= 1.0f);
+        in |= LaneMask(li) << i;
+        qx[i] = li ? float(std::clamp(int(su[i] * p.width), 0, int(p.width) - 1)) : 0.0f;
+        qy[i] = li ? float(std::clamp(int(sv[i] * p.height), 0, int(p.height) - 1)) : 0.0f;
       }
+      const L sd = select(L(1.0f), textureLoad(depthTex, qx, qy).x, in);
+      const LaneMask valid = in & lessThan(sd, L(1.0f));
       const L sceneZ = view_position(p.inverseProjection, su, sv, sd).z;
       const L rangeCheck = smoothstep(L(0.0f), L(1.0f), L(p.radius) / max(abs(P.z - sceneZ), L(1e-6f)));
       const L hit = select(L(0.0f), L(1.0f), ~lessThan(sceneZ, s.z + L(p.bias)));

@@ -349,3 +349,42 @@ TEST_CASE("the LOD's log2 is within one ulp of log2 in double and exact at power
   for (int e = -149; e <= 127; ++e) REQUIRE(lodLog2(std::ldexp(1.0f, e)) == float(e));
   REQUIRE(lodLog2(INFINITY) == INFINITY);
 }
+
+TEST_CASE("textureLoad across lanes equals the scalar load in every lane, 0 out of bounds", "[shading][sampling]") {
+  auto device = createDevice();
+  const float coords[] = {-1.5f, -0.0f, 0.0f, 0.5f, 2.99f, 3.0f, 4.999f, 5.0f, 1e10f, -1e10f, NAN, INFINITY, -INFINITY};
+  constexpr int kCoords = int(sizeof coords / sizeof coords[0]);
+  for (TextureFormat f : {TextureFormat::RGBA8Unorm, TextureFormat::RGBA8UnormSrgb, TextureFormat::R8Unorm,
+                          TextureFormat::RGBA16Float, TextureFormat::R32Float, TextureFormat::Depth32Float,
+                          TextureFormat::RGBA32Float}) {
+    TextureDescriptor td;
+    td.size = {5, 3, 1};
+    td.format = f;
+    td.usage = TextureUsage::TextureBinding | TextureUsage::CopyDst;
+    auto t = device->createTexture(td);
+    // Distinct, finite bytes in every texel (for half, the exponent bits are kept below 0x7c00).
+    for (uint32_t y = 0; y < 3; ++y)
+      for (uint32_t x = 0; x < 5; ++x) {
+        std::byte* p = t->texel(0, 0, x, y);
+        for (uint32_t b = 0; b < t->texelBytes(); ++b) p[b] = std::byte((x * 37 + y * 11 + b * 5 + 1) & 0x3f);
+      }
+    auto view = t->createView();
+    for (int n : {16, 5, 1})
+      for (int shift = 0; shift < kCoords; ++shift) {
+        float xs[16], ys[16], out[4][16];
+        for (int l = 0; l < 16; ++l) xs[l] = coords[(l + shift) % kCoords], ys[l] = coords[(l * 7 + shift) % kCoords];
+        // Lane pairs inside the texture, so every batch also loads real texels.
+        xs[0] = 4.5f, ys[0] = 2.25f, xs[3] = 1.0f, ys[3] = 0.0f;
+        loadLanes(*view, 0, 0, n, xs, ys, {out[0], out[1], out[2], out[3]});
+        for (int l = 0; l < n; ++l) {
+          const bool in = xs[l] >= 0 && xs[l] < 5 && ys[l] >= 0 && ys[l] < 3;
+          const vec4f e = in ? loadTexel(*view, int(xs[l]), int(ys[l]), 0, 0) : vec4f{0, 0, 0, 0};
+          INFO("format " << int(f) << " n " << n << " lane " << l << " at " << xs[l] << ", " << ys[l]);
+          REQUIRE(std::memcmp(&e.x, &out[0][l], 4) == 0);
+          REQUIRE(std::memcmp(&e.y, &out[1][l], 4) == 0);
+          REQUIRE(std::memcmp(&e.z, &out[2][l], 4) == 0);
+          REQUIRE(std::memcmp(&e.w, &out[3][l], 4) == 0);
+        }
+      }
+  }
+}
