@@ -156,6 +156,9 @@ EdgeSetup edgesOf(const Triangle& t) {
   case 16:
     std::memcpy(dst, src, 16);
     return;
+  case 32:
+    std::memcpy(dst, src, 32);
+    return;
   default:
     std::memcpy(dst, src, bytes);
   }
@@ -347,12 +350,13 @@ template <int N>
   // pre-encoded. The same tests as the general loop below, without its per-sample branches.
   if (allPacked && pc.samples == 1 && !hasStencil && !pc.history) {
     const bool writesDepth = fs && fs->writesFragDepth;
-    for (int q = 0; q < nQuads; ++q)
+    for (int q = 0; q < nQuads; ++q) {
+      uint32_t write = 0; // bit p: pixel p of the quad is written
       for (int p = 0; p < 4; ++p) {
         const int lane = q * 4 + p;
         if (!(quads[q].coverage[p] & sampleMask & 1u) || ((inv.discardMask >> lane) & 1u)) continue;
-        const int px = quads[q].x + (p & 1), py = quads[q].y + (p >> 1);
         if (hasDepth) {
+          const int px = quads[q].x + (p & 1), py = quads[q].y + (p >> 1);
           const float z = testedDepth(writesDepth ? inv.fragDepth[lane] : inv.position[2][lane], t,
                                       cmd.viewport);
           std::byte* dsTexel = pc.depth.at(px, py, 0);
@@ -362,11 +366,28 @@ template <int N>
             storeTexel(pc.depth.format, nz, dsTexel);
           }
         }
-        for (size_t i = 0; i < nTargets && i < pc.colorCount; ++i)
-          if (prePacked[i])
-            copyTexel(pc.colors[i].at(px, py, 0), packed[i] + size_t(lane) * packedBytes[i],
-                      packedBytes[i]);
+        write |= 1u << p;
       }
+      if (!write) continue;
+      // Each row of the quad is two adjacent texels in the target and two adjacent lanes in the
+      // packed block: a row written whole is one copy.
+      for (size_t i = 0; i < nTargets && i < pc.colorCount; ++i) {
+        if (!prePacked[i]) continue;
+        const size_t bytes = packedBytes[i];
+        for (int r = 0; r < 2; ++r) {
+          const uint32_t row = (write >> (2 * r)) & 3u;
+          if (!row) continue;
+          std::byte* dst = pc.colors[i].at(quads[q].x, quads[q].y + r, 0);
+          const std::byte* src = packed[i] + size_t(q * 4 + 2 * r) * bytes;
+          if (row == 3u) {
+            copyTexel(dst, src, 2 * bytes);
+            continue;
+          }
+          if (row & 1u) copyTexel(dst, src, bytes);
+          if (row & 2u) copyTexel(dst + bytes, src + bytes, bytes);
+        }
+      }
+    }
     return;
   }
 

@@ -402,8 +402,14 @@ vec4f sampleGradScalar(const TextureView& t, const Sampler& s, SampleCoord c, co
 
 
 namespace {
+// A run's results into the output components: one copy per component (a whole batch is a fixed
+// 64-byte move).
 void scatter(const Lookup::LaneBlock& b, int first, int n, LaneOut out) {
-  for (int l = 0; l < n; ++l) out.store(first + l, {b[0][l], b[1][l], b[2][l], b[3][l]});
+  float* dst[4] = {out.x + first, out.y + first, out.z + first, out.w + first};
+  if (n == Lookup::kMaxLanes)
+    for (int c = 0; c < 4; ++c) std::memcpy(dst[c], b[c], sizeof(float) * Lookup::kMaxLanes);
+  else
+    for (int c = 0; c < 4; ++c) std::memcpy(dst[c], b[c], sizeof(float) * size_t(n));
 }
 } // namespace
 
@@ -543,13 +549,9 @@ void loadLanes(const TextureView& t, uint32_t layer, uint32_t level, int n, cons
     }
     Lookup::LaneBlock b;
     lk.decodeLanes<K>(level, idx, b);
-    float* dst[4] = {out.x + base, out.y + base, out.z + base, out.w + base};
     for (int c = 0; c < 4; ++c)
       for (int l = 0; l < K; ++l) b[c][l] = in[l] ? b[c][l] : 0.0f;
-    if (m == K)
-      for (int c = 0; c < 4; ++c) std::memcpy(dst[c], b[c], sizeof(float) * K);
-    else
-      for (int c = 0; c < 4; ++c) std::memcpy(dst[c], b[c], sizeof(float) * size_t(m));
+    scatter(b, base, m, out);
   }
 }
 
