@@ -48,6 +48,38 @@ vec4f lerp4(const vec4f& a, const vec4f& b, float t) {
   return {a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t, a.z + (b.z - a.z) * t, a.w + (b.w - a.w) * t};
 }
 
+#if defined(__GNUC__) && !defined(__clang__)
+// A 256-entry float table looked up for 16 lanes in registers: 8 two-register permutes (32
+// entries each, chosen by the index's low 5 bits; vpermt2ps on AVX-512), then a tree of selects
+// on bits 5, 6 and 7. Only worth it where the permute is one instruction, so its callers take it
+// only on CPUs with AVX-512 (x86-64-v4), where the v4 clone runs; Clang has no variable
+// __builtin_shuffle and keeps the table loads. Same values as table[idx], bit for bit.
+using Floats16 = float __attribute__((vector_size(64)));
+using Ints16 = int32_t __attribute__((vector_size(64)));
+bool cpuHasV4() {
+  __builtin_cpu_init(); // this runs in a static initializer, possibly before libgcc's own
+  return __builtin_cpu_supports("x86-64-v4");
+}
+const bool kRegisterTables = cpuHasV4();
+[[gnu::always_inline]] inline void lookup256(const float* table, const Ints16& idx, float* out) {
+  Floats16 part[8];
+  const Ints16 low = idx & 31;
+  for (int k = 0; k < 8; ++k) {
+    Floats16 a, b;
+    std::memcpy(&a, table + 32 * k, 64), std::memcpy(&b, table + 32 * k + 16, 64);
+    part[k] = __builtin_shuffle(a, b, low);
+  }
+  const Ints16 b5 = (idx & 32) != 0, b6 = (idx & 64) != 0, b7 = (idx & 128) != 0;
+  const Floats16 s0 = b5 ? part[1] : part[0], s1 = b5 ? part[3] : part[2];
+  const Floats16 s2 = b5 ? part[5] : part[4], s3 = b5 ? part[7] : part[6];
+  const Floats16 u0 = b6 ? s1 : s0, u1 = b6 ? s3 : s2;
+  const Floats16 r = b7 ? u1 : u0;
+  std::memcpy(out, &r, 64);
+}
+#else
+constexpr bool kRegisterTables = false;
+#endif
+
 // Mip levels a view can have: log2(16384) + 1 for the largest 2D size the device allows.
 constexpr uint32_t kMaxViewLevels = 15;
 
@@ -195,11 +227,20 @@ public:
       const bool srgb = format_ == TextureFormat::RGBA8UnormSrgb;
       for (int c = srgb ? 3 : 0; c < 4; ++c)
         for (int l = 0; l < K; ++l) o[c][l] = unorm8ToFloat((word[l] >> (8 * c)) & 0xffu);
-      if (srgb)
-        for (int l = 0; l < K; ++l) {
-          const std::byte* p = base + size_t(idx[l]) * 4;
-          for (int c = 0; c < 3; ++c) o[c][l] = srgb8_[uint8_t(p[c])];
+      if (!srgb) return;
+#if defined(__GNUC__) && !defined(__clang__)
+      if constexpr (K == 16)
+        if (kRegisterTables) {
+          Ints16 words;
+          std::memcpy(&words, word, 64);
+          for (int c = 0; c < 3; ++c) lookup256(srgb8_, (words >> (8 * c)) & 0xff, o[c]);
+          return;
         }
+#endif
+      for (int l = 0; l < K; ++l) {
+        const std::byte* p = base + size_t(idx[l]) * 4;
+        for (int c = 0; c < 3; ++c) o[c][l] = srgb8_[uint8_t(p[c])];
+      }
       return;
     }
     case TextureFormat::RGBA16Float: {

@@ -388,3 +388,36 @@ TEST_CASE("textureLoad across lanes equals the scalar load in every lane, 0 out 
       }
   }
 }
+
+TEST_CASE("sRGB and unorm texels of every byte value decode the same across 16 lanes as one at a time", "[shading][sampling]") {
+  auto device = createDevice();
+  for (TextureFormat f : {TextureFormat::RGBA8UnormSrgb, TextureFormat::RGBA8Unorm}) {
+    TextureDescriptor td;
+    td.size = {16, 16, 1};
+    td.format = f;
+    td.usage = TextureUsage::TextureBinding | TextureUsage::CopyDst;
+    auto t = device->createTexture(td);
+    // Texel k = x + 16 y holds bytes k, 255 - k, 7k mod 256 and 3k + 1 mod 256: every byte value
+    // appears in every channel.
+    for (uint32_t k = 0; k < 256; ++k) {
+      std::byte* p = t->texel(0, 0, k % 16, k / 16);
+      p[0] = std::byte(k), p[1] = std::byte(255 - k), p[2] = std::byte((7 * k) & 255), p[3] = std::byte((3 * k + 1) & 255);
+    }
+    auto view = t->createView();
+    SamplerDescriptor sd; // nearest
+    auto s = device->createSampler(sd);
+    for (uint32_t row = 0; row < 16; ++row) {
+      float u[16], v[16], zero[16] = {}, out[4][16];
+      for (int l = 0; l < 16; ++l) u[l] = (float(l) + 0.5f) / 16.0f, v[l] = (float(row) + 0.5f) / 16.0f;
+      sampleGradLanes(*view, *s, 0, 16, u, v, zero, zero, zero, zero, 0.0f, {out[0], out[1], out[2], out[3]});
+      for (int l = 0; l < 16; ++l) {
+        const vec4f e = decodeTexelInline(f, t->texel(0, 0, uint32_t(l), row));
+        INFO("format " << int(f) << " texel " << l << ", " << row);
+        REQUIRE(std::memcmp(&e.x, &out[0][l], 4) == 0);
+        REQUIRE(std::memcmp(&e.y, &out[1][l], 4) == 0);
+        REQUIRE(std::memcmp(&e.z, &out[2][l], 4) == 0);
+        REQUIRE(std::memcmp(&e.w, &out[3][l], 4) == 0);
+      }
+    }
+  }
+}
