@@ -29,7 +29,18 @@ TEST_CASE("8-bit unorm formats round-trip every value", "[format]") {
 }
 
 TEST_CASE("unorm8ToFloat is the correctly rounded v / 255 for every byte", "[format]") {
-  for (uint32_t v = 0; v < 256; ++v) REQUIRE(std::bit_cast<uint32_t>(unorm8ToFloat(v)) == std::bit_cast<uint32_t>(float(v) / 255.0f));
+  // f is the float nearest to v / 255 when neither neighbour is nearer; f * 255 and the
+  // neighbours' products are exact in double (24-bit by 8-bit significands), so the distances
+  // compare exactly. The decode table (textureLoad's scalar path) must hold the same values.
+  const float* table = unorm8DecodeTable();
+  for (uint32_t v = 0; v < 256; ++v) {
+    const float f = unorm8ToFloat(v);
+    INFO("v " << v);
+    const double err = std::fabs(double(f) * 255.0 - double(v));
+    REQUIRE(std::fabs(double(std::nextafter(f, 2.0f)) * 255.0 - double(v)) >= err);
+    REQUIRE(std::fabs(double(std::nextafter(f, -1.0f)) * 255.0 - double(v)) >= err);
+    REQUIRE(std::bit_cast<uint32_t>(f) == std::bit_cast<uint32_t>(table[v]));
+  }
 }
 
 TEST_CASE("unorm encode rounds to nearest and clamps, and NaN encodes to 0", "[format]") {
