@@ -242,12 +242,19 @@ template <int N>
   }
   // Barycentrics at pixel centres from the fixed-point edge functions (structure of arrays, so
   // every loop below runs across the lanes).
+  // The edge functions at a quad's four centres differ by A * S and B * S: one product per quad
+  // and edge, then additions (the same integers barycentric() computes).
   float lam[3][N];
-  for (int i = 0; i < 3; ++i)
-    for (int lane = 0; lane < N; ++lane) {
-      int64_t X = lx[lane] * S + S / 2, Y = ly[lane] * S + S / 2;
-      lam[i][lane] = barycentric(es, i, X, Y);
+  for (int i = 0; i < 3; ++i) {
+    int64_t e[N];
+    const int64_t dx = es.A[i] * S, dy = es.B[i] * S;
+    for (int q = 0; q < N / 4; ++q) {
+      const QuadWork& qw = quads[q < nQuads ? q : 0];
+      const int64_t e0 = es.A[i] * (qw.x * S + S / 2) + es.B[i] * (qw.y * S + S / 2) + es.C[i];
+      e[4 * q] = e0, e[4 * q + 1] = e0 + dx, e[4 * q + 2] = e0 + dy, e[4 * q + 3] = e0 + dx + dy;
     }
+    for (int lane = 0; lane < N; ++lane) lam[i][lane] = float(double(e[lane]) * es.invArea);
+  }
   for (int lane = 0; lane < N; ++lane) {
     inv.position[0][lane] = float(lx[lane]) + 0.5f;
     inv.position[1][lane] = float(ly[lane]) + 0.5f;
