@@ -134,19 +134,42 @@ public:
     bool sameLevels(const LevelChoice& o) const { return filter == o.filter && l0 == o.l0 && l1 == o.l1; }
   };
   LevelChoice chooseLevels(float lod) const {
-    // LOD <= 0 magnifies (magFilter), otherwise minifies (minFilter).
-    const FilterMode filter = lod <= 0.0f ? d_->magFilter : d_->minFilter;
-    const float lodc = std::clamp(lod, 0.0f, float(levelCount_ - 1));
+    uint32_t key;
+    float f;
+    chooseLevelsLanes<1>(&lod, &key, &f);
+    return choiceOf(key, f);
+  }
+  // chooseLevels for K lanes, across lanes: each lane's filter and levels packed in one key
+  // (lanes with equal keys filter together) and its weight of the second level.
+  template <int K>
+  void chooseLevelsLanes(const float* lod, uint32_t* key, float* f) const {
+    const uint32_t last = levelCount_ - 1;
+    const float lastF = float(last);
+    const uint32_t mag = uint32_t(d_->magFilter), min = uint32_t(d_->minFilter);
     if (d_->mipmapFilter == MipmapFilterMode::Nearest || levelCount_ == 1) {
-      // Vulkan's nearest mip rule: level = ceil(lod + 0.5) - 1 for lod > 0.5, else 0.
-      const uint32_t level = std::min(lodc <= 0.5f ? 0u : uint32_t(std::ceil(lodc + 0.5f)) - 1u, levelCount_ - 1);
-      return {filter, level, level, 0.0f};
+      for (int l = 0; l < K; ++l) {
+        // LOD <= 0 magnifies (magFilter), otherwise minifies (minFilter).
+        const uint32_t filter = lod[l] <= 0.0f ? mag : min;
+        const float lodc = lod[l] < 0.0f ? 0.0f : (lod[l] > lastF ? lastF : lod[l]);
+        // Vulkan's nearest mip rule: level = ceil(lod + 0.5) - 1 for lod > 0.5, else 0.
+        const uint32_t up = uint32_t(int32_t(std::ceil(lodc + 0.5f))) - 1u;
+        const uint32_t level = std::min(lodc <= 0.5f ? 0u : up, last);
+        key[l] = level | level << 8 | filter << 16, f[l] = 0.0f;
+      }
+      return;
     }
-    const uint32_t l0 = uint32_t(std::floor(lodc));
-    const uint32_t l1 = std::min(l0 + 1, levelCount_ - 1);
-    const float f = lodc - float(l0);
-    if (f == 0.0f || l1 == l0) return {filter, l0, l0, 0.0f};
-    return {filter, l0, l1, f};
+    for (int l = 0; l < K; ++l) {
+      const uint32_t filter = lod[l] <= 0.0f ? mag : min;
+      const float lodc = lod[l] < 0.0f ? 0.0f : (lod[l] > lastF ? lastF : lod[l]);
+      const uint32_t l0 = uint32_t(int32_t(std::floor(lodc)));
+      const uint32_t l1 = std::min(l0 + 1, last);
+      const float w = lodc - float(l0);
+      const bool one = w == 0.0f || l1 == l0;
+      key[l] = l0 | (one ? l0 : l1) << 8 | filter << 16, f[l] = one ? 0.0f : w;
+    }
+  }
+  static LevelChoice choiceOf(uint32_t key, float f) {
+    return {FilterMode(key >> 16), key & 255u, (key >> 8) & 255u, f};
   }
 
   // Mip selection and filtering at a given LOD (already biased and clamped).
@@ -483,23 +506,20 @@ void sampleGradLanes(const TextureView& t, const Sampler& s, uint32_t layer, int
           for (int l = 0; l < Lookup::kMaxLanes; ++l) g[k][l] = src[k][l < m ? l : 0];
         lodLanes(lk, d, g[0], g[1], g[2], g[3], bias, lod);
       }
-      Lookup::LevelChoice choice = lk.chooseLevels(lod[0]), c = choice;
+      uint32_t key[Lookup::kMaxLanes];
       float f[Lookup::kMaxLanes];
-      f[0] = choice.f;
+      if (lodFree) lk.chooseLevelsLanes<1>(lod, key, f); // one choice for every lane
+      else lk.chooseLevelsLanes<Lookup::kMaxLanes>(lod, key, f);
       int first = 0;
       auto flush = [&](int end) {
         Lookup::LaneBlock b;
-        sampleLanes(lk, end - first, u + base + first, v + base + first, choice, f + first, b);
+        sampleLanes(lk, end - first, u + base + first, v + base + first, Lookup::choiceOf(key[first], f[first]),
+                    f + first, b);
         scatter(b, base + first, end - first, out);
         first = end;
       };
-      for (int i = 1; i < m && !lodFree; ++i) {
-        if (lod[i] != lod[i - 1]) c = lk.chooseLevels(lod[i]);
-        f[i] = c.f;
-        if (c.sameLevels(choice)) continue;
-        flush(i);
-        choice = c;
-      }
+      for (int i = 1; i < m && !lodFree; ++i)
+        if (key[i] != key[first]) flush(i);
       flush(m);
     }
     return;
