@@ -29,9 +29,10 @@ inline uint16_t floatToHalf(float f) {
 inline float halfToFloat(uint16_t h) {
   const uint32_t sign = uint32_t(h & 0x8000u) << 16;
   const uint32_t exp = (h >> 10) & 31u, mant = h & 1023u;
-  // Rebias the exponent (15 -> 127); Inf and NaN keep their mantissa; subnormals are mant * 2^-24.
+  // Rebias the exponent (15 -> 127); Inf and NaN keep their mantissa, NaNs made quiet (as the
+  // hardware conversion, vcvtph2ps, makes them); subnormals are mant * 2^-24.
   const uint32_t normal = sign | ((exp + 112u) << 23) | (mant << 13);
-  const uint32_t special = sign | 0x7f800000u | (mant << 13);
+  const uint32_t special = sign | 0x7f800000u | (mant << 13) | (mant ? 0x00400000u : 0u);
   const float sub = float(mant) * (1.0f / 16777216.0f); // exact
   const float subnormal = sign ? -sub : sub;
   return exp == 31u ? std::bit_cast<float>(special) : exp == 0u ? subnormal : std::bit_cast<float>(normal);

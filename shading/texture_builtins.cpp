@@ -9,6 +9,9 @@
 #include <limits>
 #include "core/half.hpp"
 #include <cmath>
+#if defined(__GNUC__) && !defined(__clang__)
+#include <immintrin.h>
+#endif
 
 namespace tessera::wgsl {
 
@@ -75,6 +78,11 @@ const bool kRegisterTables = cpuHasV4();
   const Floats16 u0 = b6 ? s1 : s0, u1 = b6 ? s3 : s2;
   const Floats16 r = b7 ? u1 : u0;
   std::memcpy(out, &r, 64);
+}
+// 16 halves to floats with vcvtph2ps (exact, NaNs quieted as halfToFloat quiets them); only
+// called where kRegisterTables holds, inlined into the x86-64-v4 clones.
+[[gnu::target("avx512f")]] inline void halfsToFloats16(const uint16_t* h, float* out) {
+  _mm512_storeu_ps(out, _mm512_cvtph_ps(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(h))));
 }
 #else
 constexpr bool kRegisterTables = false;
@@ -269,6 +277,17 @@ public:
     case TextureFormat::RGBA16Float: {
       uint64_t word[K];
       for (int l = 0; l < K; ++l) std::memcpy(&word[l], base + size_t(idx[l]) * 8, 8);
+#if defined(__GNUC__) && !defined(__clang__)
+      if constexpr (K == 16)
+        if (kRegisterTables) { // x86-64-v4: the hardware conversion, 16 lanes per instruction
+          for (int c = 0; c < 4; ++c) {
+            uint16_t h[K];
+            for (int l = 0; l < K; ++l) h[l] = uint16_t(word[l] >> (16 * c));
+            halfsToFloats16(h, o[c]);
+          }
+          return;
+        }
+#endif
       for (int c = 0; c < 4; ++c)
         for (int l = 0; l < K; ++l) o[c][l] = halfToFloat(uint16_t(word[l] >> (16 * c)));
       return;

@@ -421,3 +421,34 @@ TEST_CASE("sRGB and unorm texels of every byte value decode the same across 16 l
     }
   }
 }
+
+TEST_CASE("every rgba16float bit pattern decodes the same across 16 lanes as one at a time", "[shading][sampling]") {
+  // 128 x 128 texels of 4 halves hold all 65536 patterns (NaNs, infinities, subnormals included).
+  auto device = createDevice();
+  TextureDescriptor td;
+  td.size = {128, 128, 1};
+  td.format = TextureFormat::RGBA16Float;
+  td.usage = TextureUsage::TextureBinding | TextureUsage::CopyDst;
+  auto t = device->createTexture(td);
+  for (uint32_t k = 0; k < 128 * 128; ++k)
+    for (uint32_t c = 0; c < 4; ++c) {
+      const uint16_t h = uint16_t(4 * k + c);
+      std::memcpy(t->texel(0, 0, k % 128, k / 128) + 2 * c, &h, 2);
+    }
+  auto view = t->createView();
+  SamplerDescriptor sd; // nearest
+  auto s = device->createSampler(sd);
+  uint32_t mismatches = 0;
+  for (uint32_t row = 0; row < 128; ++row)
+    for (uint32_t col = 0; col < 128; col += 16) {
+      float u[16], v[16], zero[16] = {}, out[4][16];
+      for (int l = 0; l < 16; ++l) u[l] = (float(col + l) + 0.5f) / 128.0f, v[l] = (float(row) + 0.5f) / 128.0f;
+      sampleGradLanes(*view, *s, 0, 16, u, v, zero, zero, zero, zero, 0.0f, {out[0], out[1], out[2], out[3]});
+      for (int l = 0; l < 16; ++l) {
+        const vec4f e = decodeTexelInline(TextureFormat::RGBA16Float, t->texel(0, 0, col + uint32_t(l), row));
+        const float* ev = &e.x;
+        for (int c = 0; c < 4; ++c) mismatches += std::memcmp(&ev[c], &out[c][l], 4) != 0;
+      }
+    }
+  REQUIRE(mismatches == 0);
+}
