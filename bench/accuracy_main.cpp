@@ -184,7 +184,7 @@ int main(int argc, char** argv) {
           "**reference** runs the same shader code in double precision (texture filtering and attachment formats are "
           "unchanged, so it isolates the shading arithmetic). Post passes always use exact float. "
           "In the PBR shaders the approximated functions are sqrt and inverseSqrt, which this CPU runs as vector "
-          "instructions, so fast mode buys no time here (in the table it is slower than exact: its approximations "
+          "instructions, so fast mode buys no time here (in the tables it is no faster than exact, within the run-to-run noise or slower: its approximations "
           "are not cheaper than a vector sqrt), and the double reference costs somewhat more than float (double "
           "lanes fill twice the registers); fast mode's error sits in the sharpest highlights (alpha near 1e-3), "
           "where inverseSqrt's 1.8e-3 relative error moves N.H by more than the GGX lobe is wide.\n\n"

@@ -245,8 +245,9 @@ public:
 
   // Texels at linear indices of one level (K lanes), decoded into o: the same values as
   // decodeTexelInline. Unorm channels convert across lanes (unorm8ToFloat, the decode table's
-  // values without a division or a lookup); sRGB channels go through their table lane by lane (the
-  // vectorizer's emulated gathers were slower than plain loads here).
+  // values without a lookup). sRGB channels and halves of 16 lanes use the register table and the
+  // hardware conversion on x86-64-v4 CPUs (kRegisterTables); otherwise sRGB goes through its table
+  // lane by lane (the vectorizer's emulated gathers were slower than plain loads here).
   template <int K>
   void decodeLanes(uint32_t level, const int64_t* idx, LaneBlock& o) const {
     const std::byte* base = levels_[level].base;

@@ -350,6 +350,24 @@ TEST_CASE("the LOD's log2 is within one ulp of log2 in double and exact at power
   REQUIRE(lodLog2(INFINITY) == INFINITY);
 }
 
+namespace {
+// A 2D texture to fill texel by texel (Texture::texel) and sample.
+std::shared_ptr<Texture> texture2d(Device& device, uint32_t w, uint32_t h, TextureFormat f) {
+  TextureDescriptor td;
+  td.size = {w, h, 1};
+  td.format = f;
+  td.usage = TextureUsage::TextureBinding | TextureUsage::CopyDst;
+  return device.createTexture(td);
+}
+// Whether lane l of a lane batch holds e's four components bit for bit (NaNs included).
+bool sameBits(const vec4f& e, const float (&out)[4][16], int l) {
+  const float ev[4] = {e.x, e.y, e.z, e.w};
+  for (int c = 0; c < 4; ++c)
+    if (std::memcmp(&ev[c], &out[c][l], 4) != 0) return false;
+  return true;
+}
+} // namespace
+
 TEST_CASE("textureLoad across lanes equals the scalar load in every lane, 0 out of bounds", "[shading][sampling]") {
   auto device = createDevice();
   const float coords[] = {-1.5f, -0.0f, 0.0f, 0.5f, 2.99f, 3.0f, 4.999f, 5.0f, 1e10f, -1e10f, NAN, INFINITY, -INFINITY};
@@ -357,11 +375,7 @@ TEST_CASE("textureLoad across lanes equals the scalar load in every lane, 0 out 
   for (TextureFormat f : {TextureFormat::RGBA8Unorm, TextureFormat::RGBA8UnormSrgb, TextureFormat::R8Unorm,
                           TextureFormat::RGBA16Float, TextureFormat::R32Float, TextureFormat::Depth32Float,
                           TextureFormat::RGBA32Float}) {
-    TextureDescriptor td;
-    td.size = {5, 3, 1};
-    td.format = f;
-    td.usage = TextureUsage::TextureBinding | TextureUsage::CopyDst;
-    auto t = device->createTexture(td);
+    auto t = texture2d(*device, 5, 3, f);
     // Distinct, finite bytes in every texel (for half, the exponent bits are kept below 0x7c00).
     for (uint32_t y = 0; y < 3; ++y)
       for (uint32_t x = 0; x < 5; ++x) {
@@ -380,10 +394,7 @@ TEST_CASE("textureLoad across lanes equals the scalar load in every lane, 0 out 
           const bool in = xs[l] >= 0 && xs[l] < 5 && ys[l] >= 0 && ys[l] < 3;
           const vec4f e = in ? loadTexel(*view, int(xs[l]), int(ys[l]), 0, 0) : vec4f{0, 0, 0, 0};
           INFO("format " << int(f) << " n " << n << " lane " << l << " at " << xs[l] << ", " << ys[l]);
-          REQUIRE(std::memcmp(&e.x, &out[0][l], 4) == 0);
-          REQUIRE(std::memcmp(&e.y, &out[1][l], 4) == 0);
-          REQUIRE(std::memcmp(&e.z, &out[2][l], 4) == 0);
-          REQUIRE(std::memcmp(&e.w, &out[3][l], 4) == 0);
+          REQUIRE(sameBits(e, out, l));
         }
       }
   }
@@ -392,11 +403,7 @@ TEST_CASE("textureLoad across lanes equals the scalar load in every lane, 0 out 
 TEST_CASE("sRGB and unorm texels of every byte value decode the same across 16 lanes as one at a time", "[shading][sampling]") {
   auto device = createDevice();
   for (TextureFormat f : {TextureFormat::RGBA8UnormSrgb, TextureFormat::RGBA8Unorm}) {
-    TextureDescriptor td;
-    td.size = {16, 16, 1};
-    td.format = f;
-    td.usage = TextureUsage::TextureBinding | TextureUsage::CopyDst;
-    auto t = device->createTexture(td);
+    auto t = texture2d(*device, 16, 16, f);
     // Texel k = x + 16 y holds bytes k, 255 - k, 7k mod 256 and 3k + 1 mod 256: every byte value
     // appears in every channel.
     for (uint32_t k = 0; k < 256; ++k) {
@@ -413,10 +420,7 @@ TEST_CASE("sRGB and unorm texels of every byte value decode the same across 16 l
       for (int l = 0; l < 16; ++l) {
         const vec4f e = decodeTexelInline(f, t->texel(0, 0, uint32_t(l), row));
         INFO("format " << int(f) << " texel " << l << ", " << row);
-        REQUIRE(std::memcmp(&e.x, &out[0][l], 4) == 0);
-        REQUIRE(std::memcmp(&e.y, &out[1][l], 4) == 0);
-        REQUIRE(std::memcmp(&e.z, &out[2][l], 4) == 0);
-        REQUIRE(std::memcmp(&e.w, &out[3][l], 4) == 0);
+        REQUIRE(sameBits(e, out, l));
       }
     }
   }
@@ -425,11 +429,7 @@ TEST_CASE("sRGB and unorm texels of every byte value decode the same across 16 l
 TEST_CASE("every rgba16float bit pattern decodes the same across 16 lanes as one at a time", "[shading][sampling]") {
   // 128 x 128 texels of 4 halves hold all 65536 patterns (NaNs, infinities, subnormals included).
   auto device = createDevice();
-  TextureDescriptor td;
-  td.size = {128, 128, 1};
-  td.format = TextureFormat::RGBA16Float;
-  td.usage = TextureUsage::TextureBinding | TextureUsage::CopyDst;
-  auto t = device->createTexture(td);
+  auto t = texture2d(*device, 128, 128, TextureFormat::RGBA16Float);
   for (uint32_t k = 0; k < 128 * 128; ++k)
     for (uint32_t c = 0; c < 4; ++c) {
       const uint16_t h = uint16_t(4 * k + c);
@@ -445,9 +445,7 @@ TEST_CASE("every rgba16float bit pattern decodes the same across 16 lanes as one
       for (int l = 0; l < 16; ++l) u[l] = (float(col + l) + 0.5f) / 128.0f, v[l] = (float(row) + 0.5f) / 128.0f;
       sampleGradLanes(*view, *s, 0, 16, u, v, zero, zero, zero, zero, 0.0f, {out[0], out[1], out[2], out[3]});
       for (int l = 0; l < 16; ++l) {
-        const vec4f e = decodeTexelInline(TextureFormat::RGBA16Float, t->texel(0, 0, col + uint32_t(l), row));
-        const float* ev = &e.x;
-        for (int c = 0; c < 4; ++c) mismatches += std::memcmp(&ev[c], &out[c][l], 4) != 0;
+        mismatches += !sameBits(decodeTexelInline(TextureFormat::RGBA16Float, t->texel(0, 0, col + uint32_t(l), row)), out, l);
       }
     }
   REQUIRE(mismatches == 0);
