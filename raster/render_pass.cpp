@@ -123,9 +123,15 @@ EdgeSetup edgesOf(const Triangle& t) {
   return e;
 }
 
-// Barycentric weight i at the fixed-point point (X, Y), from the edge functions.
+// Edge function i at the fixed-point point (X, Y), and the barycentric weight it gives.
+[[gnu::always_inline]] inline int64_t edgeAt(const EdgeSetup& es, int i, int64_t X, int64_t Y) {
+  return es.A[i] * X + es.B[i] * Y + es.C[i];
+}
+[[gnu::always_inline]] inline float weightOf(const EdgeSetup& es, int64_t edge) {
+  return float(double(edge) * es.invArea);
+}
 [[gnu::always_inline]] inline float barycentric(const EdgeSetup& es, int i, int64_t X, int64_t Y) {
-  return float(double(es.A[i] * X + es.B[i] * Y + es.C[i]) * es.invArea);
+  return weightOf(es, edgeAt(es, i, X, Y));
 }
 // Interpolated depth at (X, Y) (the z of @builtin(position) at a pixel centre).
 [[gnu::always_inline]] inline float depthAt(const EdgeSetup& es, const Triangle& t, int64_t X,
@@ -225,35 +231,34 @@ template <int N>
   inv.helperMask = 0;
   inv.activeMask = 0;
   inv.discardMask = 0;
-  // Pixel coordinates per lane; unused lanes repeat lane 0 so their arithmetic stays finite (they
-  // are never merged).
+  // Pixel coordinates per lane; unused quads repeat quad 0 so their arithmetic stays finite and
+  // their sampling joins quad 0's runs (they are never merged).
   int lx[N], ly[N];
   for (int q = 0; q < N / 4; ++q) {
     if (q < nQuads) inv.quadX[q] = quads[q].x, inv.quadY[q] = quads[q].y;
     for (int p = 0; p < 4; ++p) {
       int lane = q * 4 + p;
       bool used = q < nQuads;
-      lx[lane] = used ? quads[q].x + (p & 1) : quads[0].x;
-      ly[lane] = used ? quads[q].y + (p >> 1) : quads[0].y;
+      const QuadWork& qw = quads[used ? q : 0];
+      lx[lane] = qw.x + (p & 1);
+      ly[lane] = qw.y + (p >> 1);
       if (!used) continue;
       inv.activeMask |= 1u << lane;
       if (!quads[q].coverage[p]) inv.helperMask |= 1u << lane;
     }
   }
   // Barycentrics at pixel centres from the fixed-point edge functions (structure of arrays, so
-  // every loop below runs across the lanes).
-  // The edge functions at a quad's four centres differ by A * S and B * S: one product per quad
-  // and edge, then additions (the same integers barycentric() computes).
+  // every loop below runs across the lanes). The edge functions at a quad's four centres differ by
+  // A * S and B * S: one evaluation per quad and edge, then additions (the same integers).
   float lam[3][N];
   for (int i = 0; i < 3; ++i) {
     int64_t e[N];
     const int64_t dx = es.A[i] * S, dy = es.B[i] * S;
     for (int q = 0; q < N / 4; ++q) {
-      const QuadWork& qw = quads[q < nQuads ? q : 0];
-      const int64_t e0 = es.A[i] * (qw.x * S + S / 2) + es.B[i] * (qw.y * S + S / 2) + es.C[i];
+      const int64_t e0 = edgeAt(es, i, lx[4 * q] * S + S / 2, ly[4 * q] * S + S / 2);
       e[4 * q] = e0, e[4 * q + 1] = e0 + dx, e[4 * q + 2] = e0 + dy, e[4 * q + 3] = e0 + dx + dy;
     }
-    for (int lane = 0; lane < N; ++lane) lam[i][lane] = float(double(e[lane]) * es.invArea);
+    for (int lane = 0; lane < N; ++lane) lam[i][lane] = weightOf(es, e[lane]);
   }
   for (int lane = 0; lane < N; ++lane) {
     inv.position[0][lane] = float(lx[lane]) + 0.5f;

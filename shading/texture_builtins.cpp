@@ -21,6 +21,15 @@ namespace {
 // Tessera maps them to 0 so output stays finite and deterministic.
 float finiteOr0(float v) { return std::fabs(v) <= std::numeric_limits<float>::max() ? v : 0.0f; }
 
+// K lanes of src, of which the first n are real: src itself when n == K, else a copy in pad with
+// lane 0 repeated, so every lane's arithmetic in a fixed-count loop stays defined.
+template <int K>
+const float* padLanes(const float* src, int n, float* pad) {
+  if (n >= K) return src;
+  for (int l = 0; l < K; ++l) pad[l] = src[l < n ? l : 0];
+  return pad;
+}
+
 // Texel indices are int64: u = 1e6 with repeat on a 4096-texel texture is 4e9, past int32.
 int64_t wrapIndex(int64_t i, int64_t size, AddressMode mode) {
   switch (mode) {
@@ -43,7 +52,7 @@ int64_t wrapIndex(int64_t i, int64_t size, AddressMode mode) {
 // Written without branches (a non-finite coordinate is 0, the product is clamped so it converts
 // to int64) so the lane loops that call it vectorize.
 inline double texelSpace(float u, int64_t size) {
-  const double x = double(std::fabs(u) <= std::numeric_limits<float>::max() ? u : 0.0f) * double(size);
+  const double x = double(finiteOr0(u)) * double(size);
   return x < -4.0e15 ? -4.0e15 : (x > 4.0e15 ? 4.0e15 : x);
 }
 
@@ -63,7 +72,7 @@ bool cpuHasV4() {
   __builtin_cpu_init(); // this runs in a static initializer, possibly before libgcc's own
   return __builtin_cpu_supports("x86-64-v4");
 }
-const bool kRegisterTables = cpuHasV4();
+const bool kCpuIsV4 = cpuHasV4();
 [[gnu::always_inline]] inline void lookup256(const float* table, const Ints16& idx, float* out) {
   Floats16 part[8];
   const Ints16 low = idx & 31;
@@ -80,12 +89,12 @@ const bool kRegisterTables = cpuHasV4();
   std::memcpy(out, &r, 64);
 }
 // 16 halves to floats with vcvtph2ps (exact, NaNs quieted as halfToFloat quiets them); only
-// called where kRegisterTables holds, inlined into the x86-64-v4 clones.
+// called where kCpuIsV4 holds, inlined into the x86-64-v4 clones.
 [[gnu::target("avx512f")]] inline void halfsToFloats16(const uint16_t* h, float* out) {
   _mm512_storeu_ps(out, _mm512_cvtph_ps(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(h))));
 }
 #else
-constexpr bool kRegisterTables = false;
+constexpr bool kCpuIsV4 = false;
 #endif
 
 // Mip levels a view can have: log2(16384) + 1 for the largest 2D size the device allows.
@@ -139,7 +148,7 @@ public:
     FilterMode filter;
     uint32_t l0, l1; // l1 == l0: one level
     float f;         // weight of l1
-    bool sameLevels(const LevelChoice& o) const { return filter == o.filter && l0 == o.l0 && l1 == o.l1; }
+    bool operator==(const LevelChoice&) const = default;
   };
   LevelChoice chooseLevels(float lod) const {
     uint32_t key;
@@ -198,9 +207,8 @@ public:
   // passes); a fixed trip count is what lets them vectorize. Runs shorter than K repeat lane 0.
   template <int K>
   static void texelSpaceLanes(int n, const float* u, int64_t size, double offset, double* x) {
-    float p[K];
-    for (int l = 0; l < K; ++l) p[l] = u[0];
-    std::memcpy(p, u, sizeof(float) * size_t(n));
+    float pad[K];
+    const float* p = padLanes<K>(u, n, pad);
     for (int l = 0; l < K; ++l) x[l] = texelSpace(p[l], size) - offset;
   }
 
@@ -246,7 +254,7 @@ public:
   // Texels at linear indices of one level (K lanes), decoded into o: the same values as
   // decodeTexelInline. Unorm channels convert across lanes (unorm8ToFloat, the decode table's
   // values without a lookup). sRGB channels and halves of 16 lanes use the register table and the
-  // hardware conversion on x86-64-v4 CPUs (kRegisterTables); otherwise sRGB goes through its table
+  // hardware conversion on x86-64-v4 CPUs (kCpuIsV4); otherwise sRGB goes through its table
   // lane by lane (the vectorizer's emulated gathers were slower than plain loads here).
   template <int K>
   void decodeLanes(uint32_t level, const int64_t* idx, LaneBlock& o) const {
@@ -262,7 +270,7 @@ public:
       if (!srgb) return;
 #if defined(__GNUC__) && !defined(__clang__)
       if constexpr (K == 16)
-        if (kRegisterTables) {
+        if (kCpuIsV4) {
           Ints16 words;
           std::memcpy(&words, word, 64);
           for (int c = 0; c < 3; ++c) lookup256(srgb8_, (words >> (8 * c)) & 0xff, o[c]);
@@ -280,7 +288,7 @@ public:
       for (int l = 0; l < K; ++l) std::memcpy(&word[l], base + size_t(idx[l]) * 8, 8);
 #if defined(__GNUC__) && !defined(__clang__)
       if constexpr (K == 16)
-        if (kRegisterTables) { // x86-64-v4: the hardware conversion, 16 lanes per instruction
+        if (kCpuIsV4) { // x86-64-v4: the hardware conversion, 16 lanes per instruction
           for (int c = 0; c < 4; ++c) {
             uint16_t h[K];
             for (int l = 0; l < K; ++l) h[l] = uint16_t(word[l] >> (16 * c));
@@ -415,20 +423,21 @@ inline float lodOfScale(float pmax, float bias, float lodMin, float lodMax) {
   return lod < lodMin ? lodMin : (lod > lodMax ? lodMax : lod);
 }
 
-// The larger of a footprint's two axes in texels of a w x h level 0.
-inline float footprintScale(float dudx, float dvdx, float dudy, float dvdy, float w, float h) {
+// A footprint's two axes (along x and along y) in texels of a w x h level 0, and the larger.
+struct FootprintAxes {
+  float px, py;
+  float major() const { return px < py ? py : px; }
+};
+inline FootprintAxes footprintAxes(float dudx, float dvdx, float dudy, float dvdy, float w, float h) {
   const float dxu = finiteOr0(dudx) * w, dxv = finiteOr0(dvdx) * h;
   const float dyu = finiteOr0(dudy) * w, dyv = finiteOr0(dvdy) * h;
-  const float px = std::sqrt(dxu * dxu + dxv * dxv), py = std::sqrt(dyu * dyu + dyv * dyv);
-  return px < py ? py : px;
+  return {std::sqrt(dxu * dxu + dxv * dxv), std::sqrt(dyu * dyu + dyv * dyv)};
 }
 
 LodPlan planLod(const Lookup& lk, const SamplerDescriptor& d, const Footprint& fp, float bias) {
-  const float w = float(lk.width(0)), h = float(lk.height(0));
-  float dxu = finiteOr0(fp.dudx) * w, dxv = finiteOr0(fp.dvdx) * h;
-  float dyu = finiteOr0(fp.dudy) * w, dyv = finiteOr0(fp.dvdy) * h;
-  float px = std::sqrt(dxu * dxu + dxv * dxv), py = std::sqrt(dyu * dyu + dyv * dyv);
-  float pmax = footprintScale(fp.dudx, fp.dvdx, fp.dudy, fp.dvdy, w, h), pmin = std::min(px, py);
+  const FootprintAxes axes = footprintAxes(fp.dudx, fp.dvdx, fp.dudy, fp.dvdy, float(lk.width(0)), float(lk.height(0)));
+  const float px = axes.px, py = axes.py;
+  float pmax = axes.major(), pmin = std::min(px, py);
   LodPlan plan{0.0f, 1, 0.0f, 0.0f};
   int maxAniso = std::max<int>(1, d.maxAnisotropy);
   if (maxAniso > 1 && pmax > 0.0f) {
@@ -448,7 +457,7 @@ void lodLanes(const Lookup& lk, const SamplerDescriptor& d, const float* dudx, c
               const float* dudy, const float* dvdy, float bias, float* lod) {
   const float w = float(lk.width(0)), h = float(lk.height(0));
   for (int l = 0; l < Lookup::kMaxLanes; ++l)
-    lod[l] = lodOfScale(footprintScale(dudx[l], dvdx[l], dudy[l], dvdy[l], w, h), bias, d.lodMinClamp,
+    lod[l] = lodOfScale(footprintAxes(dudx[l], dvdx[l], dudy[l], dvdy[l], w, h).major(), bias, d.lodMinClamp,
                         d.lodMaxClamp);
 }
 
@@ -497,6 +506,22 @@ void scatter(const Lookup::LaneBlock& b, int first, int n, LaneOut out) {
 }
 } // namespace
 
+namespace {
+// Lanes [base, base + m) filtered in runs of equal level keys (Lookup::chooseLevelsLanes), each
+// lane with its own weight of the second level; with oneRun every lane shares key[0].
+void filterByLevels(const Lookup& lk, int base, int m, const float* u, const float* v, const uint32_t* key,
+                    const float* f, bool oneRun, LaneOut out) {
+  int first = 0;
+  for (int i = 1; i <= m; ++i) {
+    if (i < m && (oneRun || key[i] == key[first])) continue;
+    Lookup::LaneBlock b;
+    sampleLanes(lk, i - first, u + base + first, v + base + first, Lookup::choiceOf(key[first], f[first]), f + first, b);
+    scatter(b, base + first, i - first, out);
+    first = i;
+  }
+}
+} // namespace
+
 // The lane batches are compiled per ISA like the SIMD shaders (see runFragmentSimd in
 // core/shader.hpp; Clang, the fuzzing build, gets one baseline copy).
 #if !defined(__clang__)
@@ -510,37 +535,22 @@ void sampleGradLanes(const TextureView& t, const Sampler& s, uint32_t layer, int
     // Lanes are filtered in runs that share a level choice, since each lane's result depends only
     // on its coordinates and that choice. The choice cannot depend on the LOD with one level and
     // one filter for magnification and minification (full-screen passes); otherwise the LODs of
-    // 16 lanes are computed across lanes, and a lane's choice is recomputed only where its LOD
-    // differs from the previous lane's (implicit derivatives are one per quad).
+    // 16 lanes and their level choices are computed across lanes.
     const bool lodFree = lk.levelCount() == 1 && d.magFilter == d.minFilter;
     for (int base = 0; base < n; base += Lookup::kMaxLanes) {
       const int m = std::min(n - base, Lookup::kMaxLanes);
       float lod[Lookup::kMaxLanes] = {};
-      if (!lodFree && m == Lookup::kMaxLanes) {
-        lodLanes(lk, d, dudx + base, dvdx + base, dudy + base, dvdy + base, bias, lod);
-      } else if (!lodFree) {
-        // Short batches repeat their first lane so every lane's arithmetic stays defined.
-        float g[4][Lookup::kMaxLanes];
-        const float* src[4] = {dudx + base, dvdx + base, dudy + base, dvdy + base};
-        for (int k = 0; k < 4; ++k)
-          for (int l = 0; l < Lookup::kMaxLanes; ++l) g[k][l] = src[k][l < m ? l : 0];
-        lodLanes(lk, d, g[0], g[1], g[2], g[3], bias, lod);
+      if (!lodFree) {
+        float pad[4][Lookup::kMaxLanes];
+        lodLanes(lk, d, padLanes<Lookup::kMaxLanes>(dudx + base, m, pad[0]),
+                 padLanes<Lookup::kMaxLanes>(dvdx + base, m, pad[1]), padLanes<Lookup::kMaxLanes>(dudy + base, m, pad[2]),
+                 padLanes<Lookup::kMaxLanes>(dvdy + base, m, pad[3]), bias, lod);
       }
       uint32_t key[Lookup::kMaxLanes];
       float f[Lookup::kMaxLanes];
       if (lodFree) lk.chooseLevelsLanes<1>(lod, key, f); // one choice for every lane
       else lk.chooseLevelsLanes<Lookup::kMaxLanes>(lod, key, f);
-      int first = 0;
-      auto flush = [&](int end) {
-        Lookup::LaneBlock b;
-        sampleLanes(lk, end - first, u + base + first, v + base + first, Lookup::choiceOf(key[first], f[first]),
-                    f + first, b);
-        scatter(b, base + first, end - first, out);
-        first = end;
-      };
-      for (int i = 1; i < m && !lodFree; ++i)
-        if (key[i] != key[first]) flush(i);
-      flush(m);
+      filterByLevels(lk, base, m, u, v, key, f, lodFree, out);
     }
     return;
   }
@@ -567,7 +577,7 @@ void sampleGradLanes(const TextureView& t, const Sampler& s, uint32_t layer, int
     const Lookup::LevelChoice c = lk.chooseLevels(p.lod);
     int end = i + 1; // a run never exceeds kMaxLanes lanes from its first
     while (end < n && end - first < Lookup::kMaxLanes && sameFootprint(fp, {dudx[end], dvdx[end], dudy[end], dvdy[end]})) ++end;
-    if (!(i > first && plan.probes == 1 && p.probes == 1 && c.sameLevels(choice) && c.f == choice.f)) flush(i), plan = p, choice = c;
+    if (!(i > first && plan.probes == 1 && p.probes == 1 && c == choice)) flush(i), plan = p, choice = c;
     i = end;
   }
   flush(n);
@@ -580,21 +590,16 @@ void sampleLevelLanes(const TextureView& t, const Sampler& s, uint32_t layer, in
                       const float* lod, LaneOut out) {
   const Lookup lk(t, &s.descriptor(), layer);
   const auto& d = s.descriptor();
-  auto choose = [&](int i) { return lk.chooseLevels(std::clamp(finiteOr0(lod[i]), d.lodMinClamp, d.lodMaxClamp)); };
-  for (int first = 0; first < n;) {
-    const Lookup::LevelChoice c = choose(first);
-    float f[Lookup::kMaxLanes];
-    f[0] = c.f;
-    int end = first + 1;
-    for (; end < n && end - first < Lookup::kMaxLanes; ++end) {
-      const Lookup::LevelChoice e = choose(end);
-      if (!e.sameLevels(c)) break;
-      f[end - first] = e.f;
-    }
-    Lookup::LaneBlock b;
-    sampleLanes(lk, end - first, u + first, v + first, c, f, b);
-    scatter(b, first, end - first, out);
-    first = end;
+  constexpr int K = Lookup::kMaxLanes;
+  for (int base = 0; base < n; base += K) {
+    const int m = std::min(n - base, K);
+    float pad[K], lodc[K];
+    const float* raw = padLanes<K>(lod + base, m, pad);
+    for (int l = 0; l < K; ++l) lodc[l] = std::clamp(finiteOr0(raw[l]), d.lodMinClamp, d.lodMaxClamp);
+    uint32_t key[K];
+    float f[K];
+    lk.chooseLevelsLanes<K>(lodc, key, f);
+    filterByLevels(lk, base, m, u, v, key, f, false, out);
   }
 }
 
@@ -615,11 +620,7 @@ void loadLanes(const TextureView& t, uint32_t layer, uint32_t level, int n, cons
     // Out-of-bounds loads return 0 (one of the results the spec allows), never a stray read; such
     // lanes (and a short batch's padding) read texel 0 and are then zeroed.
     float padX[K], padY[K];
-    const float *px = x + base, *py = y + base;
-    if (m < K) {
-      for (int l = 0; l < K; ++l) padX[l] = px[l < m ? l : 0], padY[l] = py[l < m ? l : 0];
-      px = padX, py = padY;
-    }
+    const float *px = padLanes<K>(x + base, m, padX), *py = padLanes<K>(y + base, m, padY);
     int32_t in[K]; // 0 or 1 (an int per lane, the width of the float compares, so the loop vectorizes)
     int64_t idx[K];
     for (int l = 0; l < K; ++l) {
