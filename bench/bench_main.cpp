@@ -125,6 +125,9 @@ void sceneWorkload(Workload& w, std::shared_ptr<SceneRun> run, Scene scene, uint
     run->gpu = run->renderer->upload(*sc, run->settings);
   };
   w.frame = [run](Device&) {
+    // The previous frame is let go first, as a render loop presents a frame and drops it: the
+    // renderer then reuses its output texture, as Dawn's side renders into one target.
+    run->last.reset();
     FrameOutput out = run->renderer->render(run->gpu, run->settings);
     run->last = out.color, run->transientBytes = out.peakTransientBytes;
   };

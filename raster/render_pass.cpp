@@ -27,6 +27,7 @@ struct TileRasterizer::Workers {
 
 // Each draw's geometry: its triangles after clipping and setup, in primitive order.
 struct DrawGeometry {
+  std::vector<AssembledPrimitive> prims; // the vertex stage's output, reused from pass to pass
   std::vector<Triangle> tris;
   uint64_t clipped = 0, culled = 0, vertices = 0;
   double vertexMs = 0, setupMs = 0;
@@ -715,9 +716,13 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
 
   // Vertex stage, clipping and setup, draw by draw (primitive order is submission order).
   auto t0 = std::chrono::steady_clock::now();
-  // Reused buffers keep their capacity; everything else of a DrawData starts fresh.
-  pc.draws.resize(pass.draws.size());
-  for (DrawData& d : pc.draws) {
+  // Per-draw buffers keep their capacity from pass to pass and frame to frame (the lists only
+  // grow), so repeated frames neither reallocate nor fault in fresh pages; everything else of a
+  // DrawData starts fresh.
+  const size_t drawCount = pass.draws.size();
+  if (pc.draws.size() < drawCount) pc.draws.resize(drawCount);
+  for (size_t i = 0; i < drawCount; ++i) {
+    DrawData& d = pc.draws[i];
     std::vector<float> keep = std::move(d.vertices);
     keep.clear();
     d = DrawData{};
@@ -727,32 +732,35 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
   // Draws run their geometry in parallel, each into its own triangle list (bins then see
   // submission order); with a pixel-history recorder, serially.
   std::vector<DrawGeometry>& geo = scratch_->geo;
-  geo.resize(pass.draws.size());
-  for (DrawGeometry& g : geo)
+  if (geo.size() < drawCount) geo.resize(drawCount);
+  for (size_t i = 0; i < drawCount; ++i) {
+    DrawGeometry& g = geo[i];
     g.tris.clear(), g.clipped = g.culled = g.vertices = 0, g.vertexMs = g.setupMs = 0;
+  }
   auto geometry = [&](size_t i) {
     DrawData& d = pc.draws[i];
     d.cmd = &pass.draws[i];
     d.pipeline = pass.draws[i].pipeline.get();
     auto tv = std::chrono::steady_clock::now();
-    std::vector<AssembledPrimitive> prims = runVertexStage(d, workers_->threads);
+    runVertexStage(d, workers_->threads, geo[i].prims);
     geo[i].vertexMs = msSince(tv);
     geo[i].vertices = d.vertices.size() / d.stride;
     auto ts = std::chrono::steady_clock::now();
-    for (auto& p : prims)
+    for (auto& p : geo[i].prims)
       clipAndSetup(d, uint32_t(i), p, sctx, geo[i].tris, geo[i].clipped, geo[i].culled);
     geo[i].setupMs = msSince(ts);
   };
   auto tg = std::chrono::steady_clock::now();
   workers_->arena.execute([&] {
-    if (workers_->threads > 1 && !pc.history && pass.draws.size() > 1)
-      tbb::parallel_for(size_t(0), pass.draws.size(), [&](size_t i) { geometry(i); });
+    if (workers_->threads > 1 && !pc.history && drawCount > 1)
+      tbb::parallel_for(size_t(0), drawCount, [&](size_t i) { geometry(i); });
     else
-      for (size_t i = 0; i < pass.draws.size(); ++i) geometry(i);
+      for (size_t i = 0; i < drawCount; ++i) geometry(i);
   });
   double geometryWall = msSince(tg), vsum = 0, ssum = 0;
   size_t total = 0;
-  for (auto& g : geo) {
+  for (size_t i = 0; i < drawCount; ++i) {
+    const DrawGeometry& g = geo[i];
     total += g.tris.size(), vsum += g.vertexMs, ssum += g.setupMs;
     stats_.trianglesClipped += g.clipped, stats_.trianglesCulled += g.culled,
         stats_.vertices += g.vertices;
@@ -761,8 +769,8 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
   // Stage times are the wall time of the geometry phase split by the stages' shares.
   double vertexMs = vsum + ssum > 0 ? geometryWall * vsum / (vsum + ssum) : 0,
          setupMs = geometryWall - vertexMs;
-  for (const DrawData& d : pc.draws)
-    if (d.webglDepthTriangles && !d.pipeline->descriptor().primitive.unclippedDepth)
+  for (size_t i = 0; i < drawCount; ++i)
+    if (const DrawData& d = pc.draws[i]; d.webglDepthTriangles && !d.pipeline->descriptor().primitive.unclippedDepth)
       device.errors().warnOnce(
           "near-plane-minus-one", d.pipeline->label(),
           fmt::format("draw with pipeline {} has {} triangles wholly at -w <= z < 0, which WebGPU "
@@ -781,10 +789,11 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
   const int tilesX = int((pass.width + kTileSize - 1) / kTileSize);
   const int tilesY = int((pass.height + kTileSize - 1) / kTileSize);
   auto& bins = scratch_->bins;
-  bins.resize(size_t(tilesX) * tilesY);
-  for (auto& b : bins) b.clear();
-  for (const DrawGeometry& g : geo)
-    for (const Triangle& t : g.tris) {
+  const size_t tileCount = size_t(tilesX) * tilesY;
+  if (bins.size() < tileCount) bins.resize(tileCount); // grow only, as the per-draw lists
+  for (size_t ti = 0; ti < tileCount; ++ti) bins[ti].clear();
+  for (size_t i = 0; i < drawCount; ++i)
+    for (const Triangle& t : geo[i].tris) {
       int bx0 = t.minX >> kTileSizeLog2, bx1 = t.maxX >> kTileSizeLog2;
       int by0 = t.minY >> kTileSizeLog2, by1 = t.maxY >> kTileSizeLog2;
       bool single = bx0 == bx1 && by0 == by1;
@@ -823,9 +832,9 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
   // Pixel history needs events in primitive order across the frame: run tiles serially then.
   if (workers_->threads > 1 && !pc.history)
     workers_->arena.execute(
-        [&] { tbb::parallel_for(size_t(0), bins.size(), [&](size_t ti) { doTile(ti); }); });
+        [&] { tbb::parallel_for(size_t(0), tileCount, [&](size_t ti) { doTile(ti); }); });
   else
-    for (size_t ti = 0; ti < bins.size(); ++ti) doTile(ti);
+    for (size_t ti = 0; ti < tileCount; ++ti) doTile(ti);
   stats_.rasterMs += msSince(tr);
 
   // Resolve and store ops.

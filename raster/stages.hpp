@@ -16,9 +16,10 @@ struct AssembledPrimitive {
   uint32_t primitiveId;
 };
 
-// Resolves bind groups, fetches vertices and runs the vertex shader; fills d.vertices and returns
-// the assembled primitives (strip restarts handled).
-std::vector<AssembledPrimitive> runVertexStage(DrawData& d, uint32_t threads);
+// Resolves bind groups, fetches vertices and runs the vertex shader; fills d.vertices and
+// replaces prims with the assembled primitives (strip restarts handled). prims is the caller's so
+// its capacity survives from pass to pass.
+void runVertexStage(DrawData& d, uint32_t threads, std::vector<AssembledPrimitive>& prims);
 
 struct SetupContext {
   uint32_t targetWidth, targetHeight;

@@ -57,7 +57,7 @@ uint32_t readIndex(const IndexBufferBinding& ib, uint32_t i) {
 
 } // namespace
 
-std::vector<AssembledPrimitive> runVertexStage(DrawData& d, uint32_t threads) {
+void runVertexStage(DrawData& d, uint32_t threads, std::vector<AssembledPrimitive>& prims) {
   const DrawCommand& cmd = *d.cmd;
   const RenderPipeline& p = *d.pipeline;
   const auto& desc = p.descriptor();
@@ -129,7 +129,7 @@ std::vector<AssembledPrimitive> runVertexStage(DrawData& d, uint32_t threads) {
     for (uint32_t s = 0; s < total; ++s) shade(s);
 
   // Primitive assembly.
-  std::vector<AssembledPrimitive> prims;
+  prims.clear();
   const auto topo = desc.primitive.topology;
   for (uint32_t inst = 0; inst < cmd.instanceCount; ++inst) {
     uint32_t primId = 0;
@@ -173,7 +173,6 @@ std::vector<AssembledPrimitive> runVertexStage(DrawData& d, uint32_t threads) {
     }
     emitRun();
   }
-  return prims;
 }
 
 } // namespace tessera::raster
