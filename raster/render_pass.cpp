@@ -209,6 +209,13 @@ inline uint64_t blockClip(int bx, int by, int x0, int y0, int x1, int y1) {
   return stored[0];
 }
 
+// The compiler's vector of N elements of T (GCC/Clang vector extensions; a typedef in a class
+// template, where GCC accepts a dependent vector_size).
+template <class T, int N>
+struct VectorOf {
+  typedef T type __attribute__((vector_size(sizeof(T) * N)));
+};
+
 struct QuadWork {
   int x, y;             // top-left pixel of the 2x2 quad
   uint16_t coverage[4]; // per pixel: covered-sample bits
@@ -232,71 +239,79 @@ template <int N>
   inv.helperMask = 0;
   inv.activeMask = 0;
   inv.discardMask = 0;
-  // Pixel coordinates per lane; unused quads repeat quad 0 so their arithmetic stays finite and
-  // their sampling joins quad 0's runs (they are never merged).
-  int lx[N], ly[N];
+  // Per-lane values are computed as whole vectors of N lanes (GCC vector extensions) and stored
+  // whole: built lane by lane, GCC stored them one element at a time and the loops below loaded
+  // them as vectors, a store-forwarding stall on every batch. The arithmetic is the same IEEE
+  // operations lane by lane (no contraction), so both paths keep their results.
+  using VF = typename VectorOf<float, N>::type;
+  using VD = typename VectorOf<double, N>::type;
+  using VL = typename VectorOf<int64_t, N>::type;
+  using VI = typename VectorOf<int32_t, N>::type;
+  VI quadOf, px, py; // each lane's quad, and its pixel's offset within the quad
+  for (int lane = 0; lane < N; ++lane) quadOf[lane] = lane / 4, px[lane] = lane & 1, py[lane] = (lane >> 1) & 1;
+  // Unused quads repeat quad 0, so their arithmetic stays finite and their sampling joins quad
+  // 0's runs (they are never merged).
+  int qx[4], qy[4];
+  for (int q = 0; q < 4; ++q) {
+    const QuadWork& qw = quads[q < nQuads && q < N / 4 ? q : 0];
+    qx[q] = qw.x, qy[q] = qw.y;
+  }
   for (int q = 0; q < N / 4; ++q) {
     if (q < nQuads) inv.quadX[q] = quads[q].x, inv.quadY[q] = quads[q].y;
     for (int p = 0; p < 4; ++p) {
-      int lane = q * 4 + p;
-      bool used = q < nQuads;
-      const QuadWork& qw = quads[used ? q : 0];
-      lx[lane] = qw.x + (p & 1);
-      ly[lane] = qw.y + (p >> 1);
-      if (!used) continue;
+      const int lane = q * 4 + p;
+      if (q >= nQuads) continue;
       inv.activeMask |= 1u << lane;
       if (!quads[q].coverage[p]) inv.helperMask |= 1u << lane;
     }
   }
-  // Barycentrics at pixel centres from the fixed-point edge functions (structure of arrays, so
-  // every loop below runs across the lanes). The edge functions at a quad's four centres differ by
-  // A * S and B * S: one evaluation per quad and edge, then additions (the same integers).
-  float lam[3][N];
+  // Each quad's value spread over its four lanes by selects of broadcasts (registers only).
+  VI lx = VI{} + qx[0], ly = VI{} + qy[0];
+  for (int q = 1; q < N / 4; ++q) lx = quadOf == q ? VI{} + qx[q] : lx, ly = quadOf == q ? VI{} + qy[q] : ly;
+  lx += px, ly += py;
+  const VL quadOfL = __builtin_convertvector(quadOf, VL);
+  // Barycentrics at pixel centres from the fixed-point edge functions. The edge functions at a
+  // quad's four centres differ by A * S and B * S: one evaluation per quad and edge, then
+  // additions (the same integers).
+  const VL pxL = __builtin_convertvector(px, VL), pyL = __builtin_convertvector(py, VL);
+  VF lam[3];
   for (int i = 0; i < 3; ++i) {
-    int64_t e[N];
-    const int64_t dx = es.A[i] * S, dy = es.B[i] * S;
-    for (int q = 0; q < N / 4; ++q) {
-      const int64_t e0 = edgeAt(es, i, lx[4 * q] * S + S / 2, ly[4 * q] * S + S / 2);
-      e[4 * q] = e0, e[4 * q + 1] = e0 + dx, e[4 * q + 2] = e0 + dy, e[4 * q + 3] = e0 + dx + dy;
-    }
-    for (int lane = 0; lane < N; ++lane) lam[i][lane] = weightOf(es, e[lane]);
+    int64_t e0[4];
+    for (int q = 0; q < 4; ++q) e0[q] = edgeAt(es, i, qx[q] * S + S / 2, qy[q] * S + S / 2);
+    VL e = VL{} + e0[0];
+    for (int q = 1; q < N / 4; ++q) e = quadOfL == q ? VL{} + e0[q] : e;
+    e += pxL * (es.A[i] * S) + pyL * (es.B[i] * S);
+    // weightOf for every lane: float(double(edge) * invArea).
+    lam[i] = __builtin_convertvector(__builtin_convertvector(e, VD) * es.invArea, VF);
   }
-  for (int lane = 0; lane < N; ++lane) {
-    inv.position[0][lane] = float(lx[lane]) + 0.5f;
-    inv.position[1][lane] = float(ly[lane]) + 0.5f;
-    inv.position[2][lane] = lam[0][lane] * t.z[0] + lam[1][lane] * t.z[1] + lam[2][lane] * t.z[2];
-    inv.position[3][lane] =
-        lam[0][lane] * t.invW[0] + lam[1][lane] * t.invW[1] + lam[2][lane] * t.invW[2];
-  }
+  const auto store = [](F32<N>& dst, VF v) { std::memcpy(dst.v, &v, sizeof v); };
+  store(inv.position[0], __builtin_convertvector(lx, VF) + 0.5f);
+  store(inv.position[1], __builtin_convertvector(ly, VF) + 0.5f);
+  store(inv.position[2], lam[0] * t.z[0] + lam[1] * t.z[1] + lam[2] * t.z[2]);
+  store(inv.position[3], lam[0] * t.invW[0] + lam[1] * t.invW[1] + lam[2] * t.invW[2]);
   const float* v0 = d.vertex(t.v[0]);
   const float* v1 = d.vertex(t.v[1]);
   const float* v2 = d.vertex(t.v[2]);
   const float* vp = d.vertex(t.provoking);
   // Perspective-correct weights once per lane: q_i = l_i / w_i, then one reciprocal of their
   // sum, as GPUs interpolate (a reciprocal per lane, a multiply per component).
-  float pw[3][N], rsum[N];
-  for (int lane = 0; lane < N; ++lane) {
-    pw[0][lane] = lam[0][lane] * t.invW[0], pw[1][lane] = lam[1][lane] * t.invW[1],
-    pw[2][lane] = lam[2][lane] * t.invW[2];
-    rsum[lane] = 1.0f / (pw[0][lane] + pw[1][lane] + pw[2][lane]);
-  }
+  const VF pw[3] = {lam[0] * t.invW[0], lam[1] * t.invW[1], lam[2] * t.invW[2]};
+  const VF rsum = 1.0f / (pw[0] + pw[1] + pw[2]);
   for (uint32_t loc = 0; loc < d.locations; ++loc) {
     const InterpolationType it = d.interpolation[loc];
     // Only the components the fragment stage declares; the rest read as 0.
     for (int c = 0; c < 4; ++c) {
       const int k = 4 + 4 * int(loc) + c;
       const float a0 = v0[k], a1 = v1[k], a2 = v2[k];
-      float* out = inv.inputs[loc][c].v;
+      F32<N>& out = inv.inputs[loc][c];
       if (c >= d.components[loc])
-        for (int lane = 0; lane < N; ++lane) out[lane] = 0.0f;
+        store(out, VF{} + 0.0f);
       else if (it == InterpolationType::Flat)
-        for (int lane = 0; lane < N; ++lane) out[lane] = vp[k];
+        store(out, VF{} + vp[k]);
       else if (it == InterpolationType::Linear)
-        for (int lane = 0; lane < N; ++lane)
-          out[lane] = lam[0][lane] * a0 + lam[1][lane] * a1 + lam[2][lane] * a2;
+        store(out, lam[0] * a0 + lam[1] * a1 + lam[2] * a2);
       else
-        for (int lane = 0; lane < N; ++lane)
-          out[lane] = (pw[0][lane] * a0 + pw[1][lane] * a1 + pw[2][lane] * a2) * rsum[lane];
+        store(out, (pw[0] * a0 + pw[1] * a1 + pw[2] * a2) * rsum);
     }
   }
   if (fs) {
@@ -581,8 +596,12 @@ template <int N>
       for (int qy = bys & ~1; qy <= bye; qy += 2)
         for (int qx = bxs & ~1; qx <= bxe; qx += 2) {
           // Built in place: assembling a local quad and copying it stalled on store forwarding.
+          // x and y go in as one 8-byte store: shadeQuads reads them as one 8-byte load, which
+          // two 4-byte stores still in flight cannot forward to (measured: a stall on every batch).
           QuadWork& qw = batch[n];
-          qw.x = qx, qw.y = qy;
+          const int xy[2] = {qx, qy};
+          static_assert(offsetof(QuadWork, y) == offsetof(QuadWork, x) + sizeof(int));
+          std::memcpy(&qw.x, xy, sizeof xy);
           bool any = false;
           if (pc.samples == 1) {
             const int sh = (qy - by) * 8 + (qx - bx);
