@@ -244,8 +244,6 @@ template <int N>
   // them as vectors, a store-forwarding stall on every batch. The arithmetic is the same IEEE
   // operations lane by lane (no contraction), so both paths keep their results.
   using VF = typename VectorOf<float, N>::type;
-  using VD = typename VectorOf<double, N>::type;
-  using VL = typename VectorOf<int64_t, N>::type;
   using VI = typename VectorOf<int32_t, N>::type;
   VI quadOf, px, py; // each lane's quad, and its pixel's offset within the quad
   for (int lane = 0; lane < N; ++lane) quadOf[lane] = lane / 4, px[lane] = lane & 1, py[lane] = (lane >> 1) & 1;
@@ -269,20 +267,33 @@ template <int N>
   VI lx = VI{} + qx[0], ly = VI{} + qy[0];
   for (int q = 1; q < N / 4; ++q) lx = quadOf == q ? VI{} + qx[q] : lx, ly = quadOf == q ? VI{} + qy[q] : ly;
   lx += px, ly += py;
-  const VL quadOfL = __builtin_convertvector(quadOf, VL);
-  // Barycentrics at pixel centres from the fixed-point edge functions. The edge functions at a
-  // quad's four centres differ by A * S and B * S: one evaluation per quad and edge, then
-  // additions (the same integers).
-  const VL pxL = __builtin_convertvector(px, VL), pyL = __builtin_convertvector(py, VL);
+  // The double-precision part runs in pieces of H lanes: a vector of 16 doubles has no register
+  // type, and GCC kept such values in memory, built element by element (the same stall).
+  constexpr int H = N < 8 ? N : 8; // 8 doubles fill a 512-bit register
+  static_assert(N == H || N == 2 * H);
+  using VDH = typename VectorOf<double, H>::type;
+  using VLH = typename VectorOf<int64_t, H>::type;
+  using VFH = typename VectorOf<float, H>::type;
+  VLH quadOfH, pxH, pyH;
+  for (int lane = 0; lane < H; ++lane) quadOfH[lane] = lane / 4, pxH[lane] = lane & 1, pyH[lane] = (lane >> 1) & 1;
   VF lam[3];
   for (int i = 0; i < 3; ++i) {
     int64_t e0[4];
     for (int q = 0; q < 4; ++q) e0[q] = edgeAt(es, i, qx[q] * S + S / 2, qy[q] * S + S / 2);
-    VL e = VL{} + e0[0];
-    for (int q = 1; q < N / 4; ++q) e = quadOfL == q ? VL{} + e0[q] : e;
-    e += pxL * (es.A[i] * S) + pyL * (es.B[i] * S);
-    // weightOf for every lane: float(double(edge) * invArea).
-    lam[i] = __builtin_convertvector(__builtin_convertvector(e, VD) * es.invArea, VF);
+    VFH piece[2];
+    for (int h = 0; h < N / H; ++h) {
+      const int q0 = h * H / 4; // first quad of this piece
+      VLH e = VLH{} + e0[q0];
+      for (int q = 1; q < H / 4; ++q) e = quadOfH == q ? VLH{} + e0[q0 + q] : e;
+      e += pxH * (es.A[i] * S) + pyH * (es.B[i] * S);
+      // weightOf for every lane: float(double(edge) * invArea).
+      piece[h] = __builtin_convertvector(__builtin_convertvector(e, VDH) * es.invArea, VFH);
+    }
+    if constexpr (N == H)
+      lam[i] = piece[0];
+    else
+      lam[i] = __builtin_shufflevector(piece[0], piece[1], 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13,
+                                       14, 15);
   }
   const auto store = [](F32<N>& dst, VF v) { std::memcpy(dst.v, &v, sizeof v); };
   store(inv.position[0], __builtin_convertvector(lx, VF) + 0.5f);
