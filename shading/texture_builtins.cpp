@@ -93,6 +93,18 @@ const bool kCpuIsV4 = cpuHasV4();
 [[gnu::target("avx512f")]] inline void halfsToFloats16(const uint16_t* h, float* out) {
   _mm512_storeu_ps(out, _mm512_cvtph_ps(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(h))));
 }
+// unorm8ToFloat of 16 bytes (each in the low 8 bits of its lane) without a division: the
+// product with 1/255 is within an ulp, and one FMA step corrects it to the IEEE quotient
+// (q + (v - 255 q) / 255, the residual exact by the FMA). The test of all 256 values in every
+// channel (tests/shading/sampling_test.cpp) checks it against the quotient. Only called where
+// kCpuIsV4 holds.
+[[gnu::target("avx512f,fma")]] inline void unorm8ToFloats16(const Ints16& bytes, float* out) {
+  __m512i b;
+  std::memcpy(&b, &bytes, 64);
+  const __m512 v = _mm512_cvtepi32_ps(b), r = _mm512_set1_ps(1.0f / 255.0f);
+  const __m512 q = _mm512_mul_ps(v, r);
+  _mm512_storeu_ps(out, _mm512_fmadd_ps(_mm512_fnmadd_ps(q, _mm512_set1_ps(255.0f), v), r, q));
+}
 #else
 constexpr bool kCpuIsV4 = false;
 #endif
@@ -262,21 +274,26 @@ public:
     switch (format_) {
     case TextureFormat::RGBA8Unorm:
     case TextureFormat::RGBA8UnormSrgb: {
-      uint32_t word[K];
-      for (int l = 0; l < K; ++l) std::memcpy(&word[l], base + size_t(idx[l]) * 4, 4);
       const bool srgb = format_ == TextureFormat::RGBA8UnormSrgb;
-      for (int c = srgb ? 3 : 0; c < 4; ++c)
-        for (int l = 0; l < K; ++l) o[c][l] = unorm8ToFloat((word[l] >> (8 * c)) & 0xffu);
-      if (!srgb) return;
 #if defined(__GNUC__) && !defined(__clang__)
       if constexpr (K == 16)
         if (kCpuIsV4) {
+          // Plain loads: AVX-512 gathers measured slower here (fullscreen 15.7 -> 19.8 ms).
+          uint32_t loaded[K];
+          for (int l = 0; l < K; ++l) std::memcpy(&loaded[l], base + size_t(idx[l]) * 4, 4);
           Ints16 words;
-          std::memcpy(&words, word, 64);
-          for (int c = 0; c < 3; ++c) lookup256(srgb8_, (words >> (8 * c)) & 0xff, o[c]);
+          std::memcpy(&words, loaded, 64);
+          for (int c = srgb ? 3 : 0; c < 4; ++c) unorm8ToFloats16((words >> (8 * c)) & 0xff, o[c]);
+          if (srgb)
+            for (int c = 0; c < 3; ++c) lookup256(srgb8_, (words >> (8 * c)) & 0xff, o[c]);
           return;
         }
 #endif
+      uint32_t word[K];
+      for (int l = 0; l < K; ++l) std::memcpy(&word[l], base + size_t(idx[l]) * 4, 4);
+      for (int c = srgb ? 3 : 0; c < 4; ++c)
+        for (int l = 0; l < K; ++l) o[c][l] = unorm8ToFloat((word[l] >> (8 * c)) & 0xffu);
+      if (!srgb) return;
       for (int l = 0; l < K; ++l) {
         const std::byte* p = base + size_t(idx[l]) * 4;
         for (int c = 0; c < 3; ++c) o[c][l] = srgb8_[uint8_t(p[c])];
@@ -302,6 +319,16 @@ public:
       return;
     }
     case TextureFormat::R8Unorm: {
+#if defined(__GNUC__) && !defined(__clang__)
+      if constexpr (K == 16)
+        if (kCpuIsV4) {
+          Ints16 bytes;
+          for (int l = 0; l < K; ++l) bytes[l] = int32_t(uint8_t(base[size_t(idx[l])]));
+          unorm8ToFloats16(bytes, o[0]);
+          for (int l = 0; l < K; ++l) o[1][l] = 0.0f, o[2][l] = 0.0f, o[3][l] = 1.0f;
+          return;
+        }
+#endif
       for (int l = 0; l < K; ++l) o[0][l] = unorm8ToFloat(uint8_t(base[size_t(idx[l])]));
       for (int l = 0; l < K; ++l) o[1][l] = 0.0f, o[2][l] = 0.0f, o[3][l] = 1.0f;
       return;

@@ -400,15 +400,17 @@ TEST_CASE("textureLoad across lanes equals the scalar load in every lane, 0 out 
   }
 }
 
-TEST_CASE("sRGB and unorm texels of every byte value decode the same across 16 lanes as one at a time", "[shading][sampling]") {
+TEST_CASE("sRGB and unorm8 texels of every byte value decode the same across 16 lanes as one at a time", "[shading][sampling]") {
   auto device = createDevice();
-  for (TextureFormat f : {TextureFormat::RGBA8UnormSrgb, TextureFormat::RGBA8Unorm}) {
+  for (TextureFormat f : {TextureFormat::RGBA8UnormSrgb, TextureFormat::RGBA8Unorm, TextureFormat::R8Unorm}) {
     auto t = texture2d(*device, 16, 16, f);
-    // Texel k = x + 16 y holds bytes k, 255 - k, 7k mod 256 and 3k + 1 mod 256: every byte value
-    // appears in every channel.
+    // Texel k = x + 16 y holds bytes k, 255 - k, 7k mod 256 and 3k + 1 mod 256 (r8unorm: k):
+    // every byte value appears in every channel.
     for (uint32_t k = 0; k < 256; ++k) {
       std::byte* p = t->texel(0, 0, k % 16, k / 16);
-      p[0] = std::byte(k), p[1] = std::byte(255 - k), p[2] = std::byte((7 * k) & 255), p[3] = std::byte((3 * k + 1) & 255);
+      p[0] = std::byte(k);
+      if (f != TextureFormat::R8Unorm)
+        p[1] = std::byte(255 - k), p[2] = std::byte((7 * k) & 255), p[3] = std::byte((3 * k + 1) & 255);
     }
     auto view = t->createView();
     SamplerDescriptor sd; // nearest
