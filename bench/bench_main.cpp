@@ -24,6 +24,7 @@
 #include <nlohmann/json.hpp>
 #include <sys/resource.h>
 #include <unistd.h>
+#include <map>
 #include <set>
 #include <thread>
 
@@ -104,6 +105,10 @@ struct Workload {
   std::function<void(Device&)> setup;
   std::function<std::shared_ptr<Texture>()> output; // the frame's final image (compared with Dawn's)
   std::function<Footprint()> footprint;            // after a frame
+  // Wall time of each pass of the last frame (scene workloads; empty for a single pass).
+  std::function<std::vector<std::pair<std::string, double>>()> passTimes = [] {
+    return std::vector<std::pair<std::string, double>>{};
+  };
 };
 
 struct SceneRun {
@@ -112,6 +117,7 @@ struct SceneRun {
   FrameSettings settings;
   std::shared_ptr<Texture> last;
   uint64_t transientBytes = 0;
+  std::vector<std::pair<std::string, double>> passTimes;
 };
 
 // Renders a scene workload: setup uploads, frame renders the graph once.
@@ -129,8 +135,9 @@ void sceneWorkload(Workload& w, std::shared_ptr<SceneRun> run, Scene scene, uint
     // renderer then reuses its output texture, as Dawn's side renders into one target.
     run->last.reset();
     FrameOutput out = run->renderer->render(run->gpu, run->settings);
-    run->last = out.color, run->transientBytes = out.peakTransientBytes;
+    run->last = out.color, run->transientBytes = out.peakTransientBytes, run->passTimes = out.passTimesMs;
   };
+  w.passTimes = [run] { return run->passTimes; };
   w.output = [run] { return run->last; };
   w.footprint = [run] { return Footprint{run->transientBytes + textureBytes(*run->last), sceneBytes(run->gpu)}; };
 }
@@ -401,11 +408,15 @@ int main(int argc, char** argv) {
     rec.readback(*w.output(), "output");
     device->setRecorder(nullptr);
     std::vector<double> t;
+    std::map<std::string, std::vector<double>> perPass; // --only prints each pass's median
     for (int i = 0; i < frames; ++i) {
       auto a = Clock::now();
       w.frame(*device);
       t.push_back(ms(a, Clock::now()));
+      for (const auto& [pass, pms] : w.passTimes()) perPass[pass].push_back(pms);
     }
+    if (!only.empty())
+      for (auto& [pass, times] : perPass) std::fprintf(stderr, "  pass %-20s %s ms\n", pass.c_str(), fmtMs(stats(times)).c_str());
     Measured m{w.name, w.description, stats(t), {}, {}, ""};
     fs::path trace = fs::path(out) / "traces" / w.name;
     fs::create_directories(trace.parent_path());

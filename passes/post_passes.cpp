@@ -29,6 +29,10 @@ void PostPasses::addChain(FrameGraph& g, const FrameSettings& s, ResourceId hdr,
   if (fx.fxaa) steps.push_back(3);
   ResourceId current = hdr;
   auto linear = pipelines_.linearClamp();
+  // Tone map and grade read their input at the output's own texel centres (same size): a nearest
+  // sampler fetches exactly that texel, where a linear one blends in neighbours at weights of
+  // about 1e-4 (the centre's rounding error) for four times the taps.
+  auto nearest = pipelines_.nearestClamp();
   for (size_t i = 0; i < steps.size(); ++i) {
     bool last = i + 1 == steps.size();
     ResourceId target = last ? output : g.createTexture(fmt::format("post {}", i), {w, h, hdrFormat});
@@ -69,7 +73,7 @@ void PostPasses::addChain(FrameGraph& g, const FrameSettings& s, ResourceId hdr,
       shaders::ToneMapUniforms u;
       u.exposure = s.exposure;
       u.op = uint32_t(s.toneMap);
-      pipelines_.add(g, {"tonemap", toneMap_, "fs_tonemap", {{0, current}, {1, ~ResourceId(0), linear}}, uniformBytes(u), 2,
+      pipelines_.add(g, {"tonemap", toneMap_, "fs_tonemap", {{0, current}, {1, ~ResourceId(0), nearest}}, uniformBytes(u), 2,
                          target, targetFormat});
       break;
     }
@@ -77,7 +81,7 @@ void PostPasses::addChain(FrameGraph& g, const FrameSettings& s, ResourceId hdr,
       shaders::GradeUniforms u{};
       for (int c = 0; c < 3; ++c) u.lift[c] = s.grade.lift[c], u.gamma[c] = s.grade.gamma[c], u.gain[c] = s.grade.gain[c];
       u.contrast = s.grade.contrast, u.saturation = s.grade.saturation;
-      pipelines_.add(g, {"grade", grade_, "fs_grade", {{0, current}, {1, ~ResourceId(0), linear}}, uniformBytes(u), 2,
+      pipelines_.add(g, {"grade", grade_, "fs_grade", {{0, current}, {1, ~ResourceId(0), nearest}}, uniformBytes(u), 2,
                          target, targetFormat});
       break;
     }
@@ -92,7 +96,7 @@ void PostPasses::addChain(FrameGraph& g, const FrameSettings& s, ResourceId hdr,
   }
   if (steps.empty()) {
     // SSR without post: copy the composited image to the output.
-    pipelines_.add(g, {"copy", blit_, "fs_blit", {{0, current}, {1, ~ResourceId(0), pipelines_.nearestClamp()}}, {}, 2,
+    pipelines_.add(g, {"copy", blit_, "fs_blit", {{0, current}, {1, ~ResourceId(0), nearest}}, {}, 2,
                        output, s.outputFormat});
   }
 }

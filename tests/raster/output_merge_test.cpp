@@ -1,8 +1,10 @@
 // Output merge: depth compare functions, depth write, depth bias, stencil, blending (every factor
 // and operation, against an independent evaluation), write masks, load and store ops.
+#include "raster/pixel_history.hpp"
 #include "support/render_helpers.hpp"
 
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 
 using namespace tessera;
@@ -282,4 +284,66 @@ TEST_CASE("fragments that discard or write frag_depth are merged accordingly", "
   pd2.depthStencil = DepthStencilState{TextureFormat::Depth32Float, true, CompareFunction::Always};
   h.draw(color, pd2, h.vertices(quad(-1, -1, 1, 1, 0.5f, 1, 0, 0, 0.75f)), 6, {}, depth, 1.0f);
   REQUIRE(h.read(depth).pixel(2, 2)[0] == 0.75f);
+}
+
+// The early depth test (before shading) is an optimisation: it must drop exactly the fragments
+// the merge's depth test would fail. Pixel history turns it off for the whole pass, so the same
+// frame with a history recorder attached is the reference. The target is 61 pixels wide, so some
+// 8x8 blocks straddle the right edge (tested pixel by pixel) and the rest are tested by rows.
+TEST_CASE("the early depth test drops exactly the fragments the merge's depth test fails", "[raster][depth]") {
+  const uint32_t W = 61, H = 37;
+  // Overlapping triangles, deterministic (a linear congruential sequence), depths on a coarse grid
+  // so that equal depths (ties for Equal and LessEqual) occur.
+  uint32_t state = 12345;
+  auto next = [&] { return (state = state * 1664525u + 1013904223u) >> 8; };
+  std::vector<ColorVertex> tris;
+  for (int i = 0; i < 90; ++i) {
+    const float z = float(next() % 9) / 8.0f;
+    for (int k = 0; k < 3; ++k) {
+      const float x = float(next() % 2001) / 1000.0f - 1.0f, y = float(next() % 2001) / 1000.0f - 1.0f;
+      // Depth varies across some triangles (slopes for the bias), constant across others.
+      const float zk = i % 2 ? z : std::min(1.0f, z + 0.05f * float(k));
+      tris.push_back({x, y, zk, 1.0f, float(i % 7) / 6.0f, float(i % 5) / 4.0f, float(i % 3) / 2.0f, 1.0f});
+    }
+  }
+  struct Variant {
+    CompareFunction fn;
+    float clear;
+    int32_t bias;
+    float slope;
+    bool narrowRange;
+  };
+  const Variant variants[] = {{CompareFunction::Less, 1.0f, 0, 0.0f, false},
+                              {CompareFunction::LessEqual, 1.0f, 0, 0.0f, false},
+                              {CompareFunction::Greater, 0.0f, 0, 0.0f, false},
+                              {CompareFunction::GreaterEqual, 0.0f, 0, 0.0f, true},
+                              {CompareFunction::Equal, 0.5f, 0, 0.0f, false},
+                              {CompareFunction::NotEqual, 0.5f, 0, 0.0f, false},
+                              {CompareFunction::Less, 1.0f, 1000, 2.0f, true}};
+  for (const Variant& v : variants) {
+    std::vector<uint8_t> color[2], depth[2];
+    for (int withHistory = 0; withHistory < 2; ++withHistory) {
+      Harness h(2);
+      PixelHistoryRecorder hist(0, 0);
+      if (withHistory) rasterizerOf(*h.device)->setPixelHistory(&hist);
+      auto target = h.target(W, H);
+      TextureDescriptor d;
+      d.size = {W, H, 1};
+      d.format = TextureFormat::Depth32Float;
+      d.usage = TextureUsage::RenderAttachment | TextureUsage::CopySrc;
+      auto z = h.device->createTexture(d);
+      auto pd = h.colorPipeline(TextureFormat::RGBA8Unorm);
+      pd.depthStencil = DepthStencilState{TextureFormat::Depth32Float, true, v.fn};
+      pd.depthStencil->depthBias = v.bias, pd.depthStencil->depthBiasSlopeScale = v.slope;
+      h.draw(target, pd, h.vertices(tris), uint32_t(tris.size()), {0, 0, 0, 1}, z, v.clear, [&](RenderPassEncoder& p) {
+        if (v.narrowRange) p.setViewport(0, 0, float(W), float(H), 0.25f, 0.75f);
+      });
+      color[withHistory] = h.readBytes(target), depth[withHistory] = h.readBytes(z);
+    }
+    INFO("compare function " << int(v.fn) << ", bias " << v.bias);
+    REQUIRE(color[0] == color[1]);
+    REQUIRE(depth[0] == depth[1]);
+    // The frame is not trivial: some fragments landed and some failed.
+    REQUIRE(std::count(color[0].begin(), color[0].end(), uint8_t(0)) < std::ptrdiff_t(color[0].size()));
+  }
 }
