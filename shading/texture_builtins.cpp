@@ -109,6 +109,10 @@ const bool kCpuIsV4 = cpuHasV4();
 constexpr bool kCpuIsV4 = false;
 #endif
 
+// The sRGB decode table, fetched once: each built-in call builds a Lookup, and the function's
+// guarded static showed in profiles of texture-heavy passes.
+const float* const kSrgb8Decode = srgb8DecodeTable();
+
 // Mip levels a view can have: log2(16384) + 1 for the largest 2D size the device allows.
 constexpr uint32_t kMaxViewLevels = 15;
 
@@ -120,7 +124,7 @@ class Lookup {
 public:
   Lookup(const TextureView& t, const SamplerDescriptor* d, uint32_t layer)
       : d_(d), levelCount_(std::min(t.mipLevelCount(), kMaxViewLevels)), texelBytes_(t.texture().texelBytes()),
-        format_(t.format()), unorm8_(unorm8DecodeTable()), srgb8_(srgb8DecodeTable()) {
+        format_(t.format()), srgb8_(kSrgb8Decode) {
     for (uint32_t l = 0; l < levelCount_; ++l)
       levels_[l] = {t.texture().texel(t.baseMipLevel() + l, t.baseArrayLayer() + layer, 0, 0), int64_t(t.width(l)),
                     int64_t(t.height(l))};
@@ -385,7 +389,6 @@ private:
   const SamplerDescriptor* d_;
   uint32_t levelCount_, texelBytes_;
   TextureFormat format_;
-  const float* unorm8_;
   const float* srgb8_;
   LevelRef levels_[kMaxViewLevels];
 };
