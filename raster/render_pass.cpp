@@ -7,6 +7,7 @@
 #include "raster/stages.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cstring>
 #include <fmt/format.h>
@@ -216,16 +217,38 @@ struct VectorOf {
   typedef T type __attribute__((vector_size(sizeof(T) * N)));
 };
 
+// The 16 packed texels of four side-by-side quads (lane 4 q + 2 r + c is quad q's pixel (c, r))
+// written as the two rows of 8 texels they form: quad q's row r is the 64-bit element 2 q + r of
+// a 4-byte block, or elements 4 q + 2 r and 4 q + 2 r + 1 of an 8-byte one.
+[[gnu::always_inline]] inline void storeWholeRows(const std::byte* packed, size_t bytes, std::byte* row0,
+                                                  std::byte* row1) {
+  using V8 = VectorOf<uint64_t, 8>::type;
+  using V4 = VectorOf<uint64_t, 4>::type;
+  if (bytes == 4) {
+    V8 v;
+    std::memcpy(&v, packed, sizeof v);
+    const V4 r0 = __builtin_shufflevector(v, v, 0, 2, 4, 6), r1 = __builtin_shufflevector(v, v, 1, 3, 5, 7);
+    std::memcpy(row0, &r0, sizeof r0), std::memcpy(row1, &r1, sizeof r1);
+    return;
+  }
+  V8 a, b;
+  std::memcpy(&a, packed, sizeof a), std::memcpy(&b, packed + sizeof a, sizeof b);
+  const V8 r0 = __builtin_shufflevector(a, b, 0, 1, 4, 5, 8, 9, 12, 13);
+  const V8 r1 = __builtin_shufflevector(a, b, 2, 3, 6, 7, 10, 11, 14, 15);
+  std::memcpy(row0, &r0, sizeof r0), std::memcpy(row1, &r1, sizeof r1);
+}
+
 struct QuadWork {
   int x, y;             // top-left pixel of the 2x2 quad
   uint16_t coverage[4]; // per pixel: covered-sample bits
 };
 
-// Shades up to N/4 quads of one triangle and merges their covered samples.
+// Shades up to N/4 quads of one triangle and merges their covered samples. laneCover: bit
+// 4 q + p is set where pixel p of quad q has a covered sample.
 template <int N>
 [[gnu::always_inline]] inline void shadeQuads(PassContext& pc, const Triangle& t,
                                               const EdgeSetup& es, const QuadWork* quads,
-                                              int nQuads) {
+                                              int nQuads, uint32_t laneCover) {
   const DrawData& d = pc.draws[t.draw];
   const RenderPipeline& pipe = *d.pipeline;
   const auto& desc = pipe.descriptor();
@@ -254,15 +277,9 @@ template <int N>
     const QuadWork& qw = quads[q < nQuads && q < N / 4 ? q : 0];
     qx[q] = qw.x, qy[q] = qw.y;
   }
-  for (int q = 0; q < N / 4; ++q) {
-    if (q < nQuads) inv.quadX[q] = quads[q].x, inv.quadY[q] = quads[q].y;
-    for (int p = 0; p < 4; ++p) {
-      const int lane = q * 4 + p;
-      if (q >= nQuads) continue;
-      inv.activeMask |= 1u << lane;
-      if (!quads[q].coverage[p]) inv.helperMask |= 1u << lane;
-    }
-  }
+  for (int q = 0; q < nQuads; ++q) inv.quadX[q] = quads[q].x, inv.quadY[q] = quads[q].y;
+  inv.activeMask = LaneMask((uint64_t(1) << (4 * nQuads)) - 1); // nQuads <= 4: at most 16 lanes
+  inv.helperMask = inv.activeMask & ~laneCover;
   // Each quad's value spread over its four lanes by selects of broadcasts (registers only).
   VI lx = VI{} + qx[0], ly = VI{} + qy[0];
   for (int q = 1; q < N / 4; ++q) lx = quadOf == q ? VI{} + qx[q] : lx, ly = quadOf == q ? VI{} + qy[q] : ly;
@@ -389,32 +406,46 @@ template <int N>
   // pre-encoded. The same tests as the general loop below, without its per-sample branches.
   if (allPacked && pc.samples == 1 && !hasStencil && !pc.history) {
     const bool writesDepth = fs && fs->writesFragDepth;
-    for (int q = 0; q < nQuads; ++q) {
-      uint32_t write = 0; // bit p: pixel p of the quad is written
-      for (int p = 0; p < 4; ++p) {
-        const int lane = q * 4 + p;
-        if (!(quads[q].coverage[p] & sampleMask & 1u) || ((inv.discardMask >> lane) & 1u)) continue;
-        if (hasDepth) {
-          const int px = quads[q].x + (p & 1), py = quads[q].y + (p >> 1);
-          const float z = testedDepth(writesDepth ? inv.fragDepth[lane] : inv.position[2][lane], t,
-                                      cmd.viewport);
-          std::byte* dsTexel = pc.depth.at(px, py, 0);
-          if (!compare(ds->depthCompare, z, storedDepth(pc.depth.format, dsTexel))) continue;
-          if (depthWrite) {
-            const float nz[4] = {z, 0, 0, 0};
-            storeTexel(pc.depth.format, nz, dsTexel);
-          }
+    // The lanes written: covered, not discarded, sample 0 in the pipeline's mask, and through
+    // the depth test (in lane order; a batch's quads are distinct pixels).
+    uint32_t write = (sampleMask & 1u) ? laneCover & ~inv.discardMask : 0u;
+    if (hasDepth)
+      for (uint32_t m = write; m; m &= m - 1) {
+        const int lane = std::countr_zero(m), q = lane / 4, p = lane % 4;
+        const int px = quads[q].x + (p & 1), py = quads[q].y + (p >> 1);
+        const float z = testedDepth(writesDepth ? inv.fragDepth[lane] : inv.position[2][lane], t, cmd.viewport);
+        std::byte* dsTexel = pc.depth.at(px, py, 0);
+        if (!compare(ds->depthCompare, z, storedDepth(pc.depth.format, dsTexel))) {
+          write &= ~(1u << lane);
+          continue;
         }
-        write |= 1u << p;
+        if (depthWrite) {
+          const float nz[4] = {z, 0, 0, 0};
+          storeTexel(pc.depth.format, nz, dsTexel);
+        }
       }
-      if (!write) continue;
-      // Each row of the quad is two adjacent texels in the target and two adjacent lanes in the
+    if (!write) return;
+    // Four quads side by side, written whole (full-screen passes, large triangles): each of the
+    // two pixel rows is 8 adjacent texels, gathered from the packed block by one permute.
+    bool wholeRows = false;
+    if constexpr (N == 16)
+      wholeRows = write == 0xFFFFu && quads[1].x == quads[0].x + 2 && quads[2].x == quads[0].x + 4 &&
+                  quads[3].x == quads[0].x + 6 && quads[1].y == quads[0].y && quads[2].y == quads[0].y &&
+                  quads[3].y == quads[0].y;
+    for (size_t i = 0; i < nTargets && i < pc.colorCount; ++i) {
+      if (!prePacked[i]) continue;
+      const size_t bytes = packedBytes[i];
+      if constexpr (N == 16)
+        if (wholeRows && (bytes == 4 || bytes == 8)) {
+          storeWholeRows(packed[i], bytes, pc.colors[i].at(quads[0].x, quads[0].y, 0),
+                         pc.colors[i].at(quads[0].x, quads[0].y + 1, 0));
+          continue;
+        }
+      // Each row of a quad is two adjacent texels in the target and two adjacent lanes in the
       // packed block: a row written whole is one copy.
-      for (size_t i = 0; i < nTargets && i < pc.colorCount; ++i) {
-        if (!prePacked[i]) continue;
-        const size_t bytes = packedBytes[i];
+      for (int q = 0; q < nQuads; ++q)
         for (int r = 0; r < 2; ++r) {
-          const uint32_t row = (write >> (2 * r)) & 3u;
+          const uint32_t row = (write >> (4 * q + 2 * r)) & 3u;
           if (!row) continue;
           std::byte* dst = pc.colors[i].at(quads[q].x, quads[q].y + r, 0);
           const std::byte* src = packed[i] + size_t(q * 4 + 2 * r) * bytes;
@@ -425,7 +456,6 @@ template <int N>
           if (row & 1u) copyTexel(dst, src, bytes);
           if (row & 2u) copyTexel(dst + bytes, src + bytes, bytes);
         }
-      }
     }
     return;
   }
@@ -576,6 +606,7 @@ template <int N>
   const uint16_t allSamples = uint16_t((1u << pc.samples) - 1u);
   QuadWork batch[N / 4];
   int n = 0;
+  uint32_t laneCover = 0; // bit 4 q + p: pixel p of batch[q] has a covered sample
   // 8x8-pixel blocks (llvmpipe's trivial accept / reject): each edge is evaluated at the block's
   // extreme sample positions; a block outside one edge is skipped, a block inside all three needs
   // no per-sample edge test. Blocks are quad-aligned, so no quad straddles two.
@@ -613,18 +644,15 @@ template <int N>
           const int xy[2] = {qx, qy};
           static_assert(offsetof(QuadWork, y) == offsetof(QuadWork, x) + sizeof(int));
           std::memcpy(&qw.x, xy, sizeof xy);
-          bool any = false;
+          uint32_t covered = 0; // bit p: pixel p has a covered sample
           if (pc.samples == 1) {
             const int sh = (qy - by) * 8 + (qx - bx);
-            const uint32_t bits = (uint32_t(cover >> sh) & 3u) | (uint32_t(cover >> (sh + 8)) & 3u)
-                                                                     << 2;
-            if (!bits) continue;
-            for (int p = 0; p < 4; ++p) {
-              uint16_t cov = uint16_t((bits >> p) & 1u);
-              if (earlyZ && cov && !passesEarlyZ(qx + (p & 1), qy + (p >> 1), 0)) cov = 0;
-              qw.coverage[p] = cov;
-              any |= cov != 0;
-            }
+            covered = (uint32_t(cover >> sh) & 3u) | (uint32_t(cover >> (sh + 8)) & 3u) << 2;
+            if (!covered) continue;
+            if (earlyZ)
+              for (int p = 0; p < 4; ++p)
+                if (((covered >> p) & 1u) && !passesEarlyZ(qx + (p & 1), qy + (p >> 1), 0)) covered &= ~(1u << p);
+            for (int p = 0; p < 4; ++p) qw.coverage[p] = uint16_t((covered >> p) & 1u);
           } else
             for (int p = 0; p < 4; ++p) {
               int px = qx + (p & 1), py = qy + (p >> 1);
@@ -643,16 +671,17 @@ template <int N>
                 for (uint32_t s = 0; s < pc.samples; ++s)
                   if (((cov >> s) & 1u) && !passesEarlyZ(px, py, s)) cov &= uint16_t(~(1u << s));
               qw.coverage[p] = cov;
-              any |= cov != 0;
+              covered |= uint32_t(cov != 0) << p;
             }
-          if (!any) continue;
+          if (!covered) continue;
+          laneCover |= covered << (4 * n);
           if (++n == N / 4) {
-            shadeQuads<N>(pc, t, es, batch, n);
-            n = 0;
+            shadeQuads<N>(pc, t, es, batch, n, laneCover);
+            n = 0, laneCover = 0;
           }
         }
     }
-  if (n) shadeQuads<N>(pc, t, es, batch, n);
+  if (n) shadeQuads<N>(pc, t, es, batch, n, laneCover);
 }
 
 // Fills a subresource with one encoded texel: the texel is repeated into a block, the block
