@@ -107,6 +107,9 @@ bool isUnorm(TextureFormat f) {
   }
 }
 
+// The widest texel of any attachment format (rgba32float).
+constexpr size_t kMaxTexelBytes = 16;
+
 // Per-triangle values the quad loop needs, derived once per tile visit.
 struct EdgeSetup {
   int64_t A[3], B[3], C[3];
@@ -385,7 +388,6 @@ template <int N>
   // Targets written without blending or masks (and no pixel history, which needs each value)
   // take the shader's output as is: their texels are encoded for all lanes at once (loops across
   // lanes), then copied.
-  constexpr size_t kMaxTexelBytes = 16; // rgba32float, the widest colour format
   alignas(64) std::byte packed[kMaxColorAttachments][N * kMaxTexelBytes];
   bool prePacked[kMaxColorAttachments] = {};
   size_t packedBytes[kMaxColorAttachments] = {};
@@ -695,12 +697,6 @@ void fillWithTexel(std::vector<std::byte>& sub, const std::byte* texel, size_t t
     std::memcpy(sub.data() + off, block.data(), std::min(block.size(), sub.size() - off));
 }
 
-void clearAttachment(Texture& tex, uint32_t level, uint32_t layer, const float value[4]) {
-  std::vector<std::byte> texel(tex.texelBytes());
-  std::memset(texel.data(), 0, texel.size());
-  encodeTexel(tex.format(), value, texel.data());
-  fillWithTexel(tex.subresource(level, layer), texel.data(), texel.size());
-}
 
 Attachment attachmentOf(const TextureView& v) {
   Attachment a;
@@ -714,6 +710,22 @@ Attachment attachmentOf(const TextureView& v) {
   a.samples = a.tex->sampleCount();
   a.texelBytes = a.tex->texelBytes();
   return a;
+}
+
+// A clear load op deferred to the tiles: one tile row of the clear texel (every sample).
+struct TileClear {
+  Attachment att;
+  std::vector<std::byte> row; // kTileSize pixels x samples texels
+};
+TileClear tileClearOf(const Attachment& a, const std::byte* texel) {
+  TileClear c{a, std::vector<std::byte>(size_t(kTileSize) * a.samples * a.texelBytes)};
+  for (size_t off = 0; off < c.row.size(); off += a.texelBytes) std::memcpy(c.row.data() + off, texel, a.texelBytes);
+  return c;
+}
+// Fills the pixels [x0, x1] x [y0, y1] (within one tile) of the attachment with the clear texel.
+void clearTile(const TileClear& c, int x0, int y0, int x1, int y1) {
+  const size_t bytes = size_t(x1 - x0 + 1) * c.att.samples * c.att.texelBytes;
+  for (int y = y0; y <= y1; ++y) std::memcpy(c.att.at(x0, y, 0), c.row.data(), bytes);
 }
 
 } // namespace
@@ -736,7 +748,18 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
   ++stats_.passes;
   if (pc.history) pc.history->beginPass(pass.descriptor.label);
 
-  // Load ops.
+  // Load ops. A clear covering a whole attachment is done tile by tile: each tile fills its own
+  // rectangle just before rasterizing it, so clears run on every worker and leave the tile's
+  // lines in cache for the fragments that follow. Attachments the tiles do not cover exactly
+  // (never, for a valid pass) are cleared here.
+  std::vector<TileClear> tileClears;
+  const auto clearLater = [&](const Attachment& a, const std::byte* texel) {
+    if (a.width == pass.width && a.tex->mipHeight(a.level) == pass.height) {
+      tileClears.push_back(tileClearOf(a, texel));
+      return;
+    }
+    fillWithTexel(a.tex->subresource(a.level, a.layer), texel, a.texelBytes);
+  };
   const auto& desc = pass.descriptor;
   pc.colorCount = uint32_t(desc.colorAttachments.size());
   for (size_t i = 0; i < desc.colorAttachments.size(); ++i) {
@@ -746,7 +769,9 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
     if (ca->loadOp == LoadOp::Clear) {
       Color c = ca->clearValue.value_or(Color{});
       float v[4] = {float(c.r), float(c.g), float(c.b), float(c.a)};
-      clearAttachment(*pc.colors[i].tex, pc.colors[i].level, pc.colors[i].layer, v);
+      std::byte texel[kMaxTexelBytes] = {};
+      encodeTexel(pc.colors[i].format, v, texel);
+      clearLater(pc.colors[i], texel);
     }
   }
   if (desc.depthStencilAttachment) {
@@ -760,10 +785,10 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
     float v[4] = {da.depthClearValue, 0, 0, 0};
     if (clearDepth && (clearStencil || !fi.hasStencil)) {
       // Every aspect cleared: one texel pattern for the whole subresource.
-      std::vector<std::byte> texel(t.texelBytes(), std::byte{0});
-      encodeTexel(pc.depth.format, v, texel.data());
-      if (clearStencil) encodeStencil(pc.depth.format, uint8_t(da.stencilClearValue), texel.data());
-      fillWithTexel(sub, texel.data(), texel.size());
+      std::byte texel[kMaxTexelBytes] = {};
+      encodeTexel(pc.depth.format, v, texel);
+      if (clearStencil) encodeStencil(pc.depth.format, uint8_t(da.stencilClearValue), texel);
+      clearLater(pc.depth, texel);
     } else if (clearDepth || clearStencil) {
       for (size_t off = 0; off < sub.size(); off += t.texelBytes()) {
         if (clearDepth) encodeTexel(pc.depth.format, v, sub.data() + off);
@@ -881,6 +906,7 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
     int x0 = tx * kTileSize, y0 = ty * kTileSize;
     int x1 = std::min<int>(x0 + kTileSize, int(pass.width)) - 1;
     int y1 = std::min<int>(y0 + kTileSize, int(pass.height)) - 1;
+    for (const TileClear& c : tileClears) clearTile(c, x0, y0, x1, y1);
     for (const Triangle* t : bins[ti]) {
       if (pc.simd)
         rasterTriangleInTileSimd(pc, *t, x0, y0, x1, y1);
