@@ -180,6 +180,10 @@ EdgeSetup edgesOf(const Triangle& t) {
 // once (a fixed-length loop across lanes, in int64 like the per-sample test).
 [[gnu::always_inline]] inline uint64_t blockCoverage(const EdgeSetup& es, const Triangle& t, int bx,
                                                      int by, int64_t S, int64_t sx, int64_t sy) {
+  // A x for the block's 8 columns, once per block; each row adds B y + C + bias (the same sums).
+  int64_t ax[3][8];
+  for (int i = 0; i < 3; ++i)
+    for (int c = 0; c < 8; ++c) ax[i][c] = es.A[i] * ((bx + c) * S + sx);
   uint64_t mask = 0;
   for (int r = 0; r < 8; ++r) {
     const int64_t Y = (by + r) * S + sy;
@@ -187,7 +191,7 @@ EdgeSetup edgesOf(const Triangle& t) {
     for (int c = 0; c < 8; ++c) in[c] = true;
     for (int i = 0; i < 3; ++i) {
       const int64_t rowC = es.B[i] * Y + es.C[i] + t.edgeBias[i];
-      for (int c = 0; c < 8; ++c) in[c] &= es.A[i] * ((bx + c) * S + sx) + rowC >= 0;
+      for (int c = 0; c < 8; ++c) in[c] &= ax[i][c] + rowC >= 0;
     }
     uint64_t bits = 0;
     for (int c = 0; c < 8; ++c) bits |= uint64_t(in[c]) << c;
