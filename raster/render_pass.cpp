@@ -266,8 +266,6 @@ template <int N>
   inv.frontFacing = t.front;
   inv.primitiveIndex = t.primitiveId;
   inv.bindings = &d.bindings;
-  inv.helperMask = 0;
-  inv.activeMask = 0;
   inv.discardMask = 0;
   // Per-lane values are computed as whole vectors of N lanes (GCC vector extensions) and stored
   // whole: built lane by lane, GCC stored them one element at a time and the loops below loaded
@@ -700,7 +698,6 @@ void fillWithTexel(std::vector<std::byte>& sub, const std::byte* texel, size_t t
   for (size_t off = 0; off < sub.size(); off += block.size())
     std::memcpy(sub.data() + off, block.data(), std::min(block.size(), sub.size() - off));
 }
-
 
 Attachment attachmentOf(const TextureView& v) {
   Attachment a;

@@ -109,22 +109,23 @@ const bool kCpuIsV4 = cpuHasV4();
 constexpr bool kCpuIsV4 = false;
 #endif
 
-// The sRGB decode table, fetched once: each built-in call builds a Lookup, and the function's
-// guarded static showed in profiles of texture-heavy passes.
+// The sRGB decode table, fetched once: each built-in call builds a Lookup, and a call per Lookup
+// measured slower in full-screen passes (10.6 -> 11.3 ms). Lookup falls back to the call if a
+// static initializer elsewhere samples before this one has run.
 const float* const kSrgb8Decode = srgb8DecodeTable();
 
 // Mip levels a view can have: log2(16384) + 1 for the largest 2D size the device allows.
 constexpr uint32_t kMaxViewLevels = 15;
 
 // What one built-in call needs of its view and sampler, resolved once for all of the call's
-// lanes: each level's base pointer and size, the format's decoder and its tables. Each tap is
-// then an index and a decode (the same arithmetic as decodeTexel: unorm through the v / 255
-// table, sRGB through its table, half by bits).
+// lanes: each level's base pointer and size, the format's decoder and (for sRGB) its table. Each
+// tap is then an index and a decode (the same values as decodeTexel: unorm as the quotient
+// v / 255, sRGB through its table, half by bits).
 class Lookup {
 public:
   Lookup(const TextureView& t, const SamplerDescriptor* d, uint32_t layer)
       : d_(d), levelCount_(std::min(t.mipLevelCount(), kMaxViewLevels)), texelBytes_(t.texture().texelBytes()),
-        format_(t.format()), srgb8_(kSrgb8Decode) {
+        format_(t.format()), srgb8_(kSrgb8Decode ? kSrgb8Decode : srgb8DecodeTable()) {
     for (uint32_t l = 0; l < levelCount_; ++l)
       levels_[l] = {t.texture().texel(t.baseMipLevel() + l, t.baseArrayLayer() + layer, 0, 0), int64_t(t.width(l)),
                     int64_t(t.height(l))};
@@ -269,8 +270,9 @@ public:
 
   // Texels at linear indices of one level (K lanes), decoded into o: the same values as
   // decodeTexelInline. Unorm channels convert across lanes (unorm8ToFloat, the decode table's
-  // values without a lookup). sRGB channels and halves of 16 lanes use the register table and the
-  // hardware conversion on x86-64-v4 CPUs (kCpuIsV4); otherwise sRGB goes through its table
+  // values without a lookup; on x86-64-v4 CPUs, 16 lanes as the FMA-corrected product). sRGB
+  // channels and halves of 16 lanes use the register table and the hardware conversion on
+  // x86-64-v4 CPUs (kCpuIsV4); otherwise sRGB goes through its table
   // lane by lane (the vectorizer's emulated gathers were slower than plain loads here).
   template <int K>
   void decodeLanes(uint32_t level, const int64_t* idx, LaneBlock& o) const {
@@ -282,7 +284,9 @@ public:
 #if defined(__GNUC__) && !defined(__clang__)
       if constexpr (K == 16)
         if (kCpuIsV4) {
-          // Plain loads: AVX-512 gathers measured slower here (fullscreen 15.7 -> 19.8 ms).
+          // Plain loads: AVX-512 gathers measured slower here (fullscreen 15.7 -> 19.8 ms). The
+          // loads are repeated in each branch on purpose: hoisted above it, full-screen measured
+          // 10.5 -> 11.4 ms (GCC then spilled the words instead of building the vector directly).
           uint32_t loaded[K];
           for (int l = 0; l < K; ++l) std::memcpy(&loaded[l], base + size_t(idx[l]) * 4, 4);
           Ints16 words;
