@@ -55,14 +55,21 @@ const float* srgb8EncodeThresholds();
 // Every such bucket spans less than one code step, so one or two threshold compares finish
 // the encode.
 const uint8_t* srgb8EncodeBuckets();
+// linearToSrgb8 with the tables passed in, without branches (so loops of it across lanes
+// vectorize): the bucket's first code, plus one if the next code's threshold is reached. One
+// step always suffices (checked over every float in (0, 1); the threshold test in
+// tests/core/format_test.cpp would catch a bucket holding two thresholds).
+inline uint8_t linearToSrgb8(float l, const float* thresholds, const uint8_t* buckets) {
+  const bool inside = l > 0.0f && l < 1.0f; // false for NaN
+  const uint32_t k = buckets[inside ? std::bit_cast<uint32_t>(l) >> 16 : 0u];
+  const uint32_t next = k < 255u ? k + 1u : 255u;
+  const uint32_t code = k + uint32_t(k < 255u && thresholds[next] <= l); // the largest k with t[k] <= l
+  return uint8_t(inside ? code : (l >= 1.0f ? 255u : 0u));
+}
 inline uint8_t linearToSrgb8(float l) {
-  if (!(l > 0.0f)) return 0;
-  if (l >= 1.0f) return 255;
   static const float* const t = srgb8EncodeThresholds();
   static const uint8_t* const buckets = srgb8EncodeBuckets();
-  int k = buckets[std::bit_cast<uint32_t>(l) >> 16];
-  while (k < 255 && t[k + 1] <= l) ++k; // the largest k with t[k] <= l
-  return uint8_t(k);
+  return linearToSrgb8(l, t, buckets);
 }
 
 // Unorm conversion of the spec (round to nearest after clamping to [0,1]; NaN converts to 0).

@@ -129,9 +129,12 @@ template <int N>
     const bool srgb = f == TextureFormat::RGBA8UnormSrgb;
     for (int c = srgb ? 3 : 0; c < 4; ++c)
       for (int l = 0; l < N; ++l) ch[c][l] = floatToUnorm(color[c][l], 8);
-    if (srgb)
+    if (srgb) {
+      const float* thresholds = srgb8EncodeThresholds();
+      const uint8_t* buckets = srgb8EncodeBuckets();
       for (int c = 0; c < 3; ++c)
-        for (int l = 0; l < N; ++l) ch[c][l] = linearToSrgb8(color[c][l]);
+        for (int l = 0; l < N; ++l) ch[c][l] = linearToSrgb8(color[c][l], thresholds, buckets);
+    }
     uint32_t word[N];
     for (int l = 0; l < N; ++l) word[l] = ch[0][l] | ch[1][l] << 8 | ch[2][l] << 16 | ch[3][l] << 24;
     std::memcpy(out, word, sizeof word); // little-endian: byte c is channel c
