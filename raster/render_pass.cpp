@@ -84,6 +84,7 @@ struct PassContext {
   Attachment colors[kMaxColorAttachments];
   uint32_t colorCount = 0;
   Attachment depth;
+  bool depthAspect = false, stencilAspect = false; // the depth attachment has them (set once per pass)
   uint32_t samples = 1;
   uint32_t subpixelBits = 8;
   int64_t sampleX[4], sampleY[4]; // sample offsets within a pixel, fixed point
@@ -375,8 +376,8 @@ template <int N>
   const auto* dsa = pc.pass->descriptor.depthStencilAttachment
                         ? &*pc.pass->descriptor.depthStencilAttachment
                         : nullptr;
-  const bool hasDepth = ds && pc.depth.tex && formatInfo(pc.depth.format).isDepth;
-  const bool hasStencil = ds && pc.depth.tex && formatInfo(pc.depth.format).hasStencil;
+  const bool hasDepth = ds && pc.depthAspect;
+  const bool hasStencil = ds && pc.stencilAspect;
   const StencilFaceState& sf =
       ds ? (t.front ? ds->stencilFront : ds->stencilBack) : StencilFaceState{};
   const uint8_t sref = uint8_t(cmd.stencilReference);
@@ -585,12 +586,12 @@ template <int N>
   const EntryPoint* fsEntry = dd.pipeline->fragmentEntry();
   const DepthStencilState* dss = pdesc.depthStencil ? &*pdesc.depthStencil : nullptr;
   bool stencilWrites = false;
-  if (dss && pc.depth.tex && formatInfo(pc.depth.format).hasStencil)
+  if (dss && pc.stencilAspect)
     for (const StencilFaceState* f : {&dss->stencilFront, &dss->stencilBack})
       stencilWrites |= f->failOp != StencilOperation::Keep ||
                        f->depthFailOp != StencilOperation::Keep ||
                        f->passOp != StencilOperation::Keep || f->compare != CompareFunction::Always;
-  const bool earlyZ = !pc.history && dss && pc.depth.tex && formatInfo(pc.depth.format).isDepth &&
+  const bool earlyZ = !pc.history && dss && pc.depthAspect &&
                       dss->depthCompare != CompareFunction::Always && !stencilWrites &&
                       !(fsEntry && fsEntry->writesFragDepth);
   const Viewport& vpt = dd.cmd->viewport;
@@ -779,6 +780,7 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
     const auto& da = *desc.depthStencilAttachment;
     pc.depth = attachmentOf(*da.view);
     const FormatInfo& fi = formatInfo(pc.depth.format);
+    pc.depthAspect = fi.isDepth, pc.stencilAspect = fi.hasStencil;
     Texture& t = *pc.depth.tex;
     bool clearDepth = fi.isDepth && da.depthLoadOp == LoadOp::Clear;
     bool clearStencil = fi.hasStencil && da.stencilLoadOp == LoadOp::Clear;
