@@ -536,7 +536,37 @@ int main(int argc, char** argv) {
       double tris = 49.0 * seg * (seg / 2) * 2 + 2;
       byTriangles.push_back({tris / 1e6, timeScene(s, 960, 540, 0)});
     }
-    for (uint32_t th : {1u, 2u}) byThreads.push_back({th, timeScene(pbrWorkload(), W, H, th)});
+    {
+      // 1 and 2 threads alternate frame by frame (7 each, medians), so a noisy neighbour slows
+      // both alike; timed one after the other, one busy moment decided the ratio.
+      struct Run {
+        std::unique_ptr<Device> device;
+        std::unique_ptr<SceneRenderer> renderer;
+        GpuScene gpu;
+        FrameSettings fs;
+        std::vector<double> times;
+      };
+      Run runs[2];
+      for (uint32_t th = 1; th <= 2; ++th) {
+        Run& run = runs[th - 1];
+        RasterOptions ro;
+        ro.threads = th;
+        run.device = createDevice(ro);
+        run.renderer = std::make_unique<SceneRenderer>(*run.device);
+        Scene s = pbrWorkload();
+        run.fs = s.settings;
+        run.fs.width = W, run.fs.height = H;
+        run.gpu = run.renderer->upload(s, run.fs);
+        run.renderer->render(run.gpu, run.fs); // warm-up
+      }
+      for (int i = 0; i < 7; ++i)
+        for (Run& run : runs) {
+          auto a = Clock::now();
+          run.renderer->render(run.gpu, run.fs);
+          run.times.push_back(ms(a, Clock::now()));
+        }
+      for (uint32_t th = 1; th <= 2; ++th) byThreads.push_back({th, stats(runs[th - 1].times).median});
+    }
     writeLineSvg(fs::path(out) / "scaling-pixels.svg", "PBR spheres: time vs pixels (Tessera)", byPixels, "megapixels");
     writeLineSvg(fs::path(out) / "scaling-triangles.svg", "Spheres at 960x540: time vs triangles (Tessera)", byTriangles,
                  "million triangles");
@@ -606,7 +636,7 @@ int main(int argc, char** argv) {
       for (auto& p : byPixels) md << fmt::format("| {:.2f} | {:.1f} |\n", p.first, p.second);
       md << "\n| million triangles | ms |\n|---|---|\n";
       for (auto& p : byTriangles) md << fmt::format("| {:.3f} | {:.1f} |\n", p.first, p.second);
-      md << "\n| threads | ms (PBR, 1080p) |\n|---|---|\n";
+      md << "\n| threads | ms (PBR, 1080p; 1 and 2 threads alternate frame by frame, median of 7) |\n|---|---|\n";
       for (auto& p : byThreads) md << fmt::format("| {} | {:.1f} |\n", p.first, p.second);
       if (byThreads.size() == 2) md << fmt::format("\n2 threads vs 1: {:.2f}x faster.\n", byThreads[0].second / byThreads[1].second);
       md << "\n![pixels](performance/scaling-pixels.svg) ![triangles](performance/scaling-triangles.svg)\n";
