@@ -318,7 +318,7 @@ template <int N>
       lam[i] = __builtin_shufflevector(piece[0], piece[1], 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13,
                                        14, 15);
   }
-  const auto store = [](F32<N>& dst, VF v) { std::memcpy(dst.v, &v, sizeof v); };
+  const auto store = [](F32<N>& dst, const VF& v) { std::memcpy(dst.v, &v, sizeof v); };
   store(inv.position[0], __builtin_convertvector(lx, VF) + 0.5f);
   store(inv.position[1], __builtin_convertvector(ly, VF) + 0.5f);
   store(inv.position[2], lam[0] * t.z[0] + lam[1] * t.z[1] + lam[2] * t.z[2]);
