@@ -52,8 +52,7 @@ const float* unorm8DecodeTable();
 // [k]: the smallest float l that encodes to at least k (256 entries).
 const float* srgb8EncodeThresholds();
 // [b]: the code of the smallest float whose top 16 bits are b, for 0 < l < 1 (b < 0x3f80).
-// Every such bucket spans less than one code step, so one or two threshold compares finish
-// the encode.
+// Every such bucket spans less than one code step, so one threshold compare finishes the encode.
 const uint8_t* srgb8EncodeBuckets();
 // linearToSrgb8 with the tables passed in, without branches (so loops of it across lanes
 // vectorize): the bucket's first code, plus one if the next code's threshold is reached. One

@@ -152,11 +152,18 @@ using LaneMask = uint32_t;
 // (1 << i) per lane, for the vector forms of the comparisons and select below (the bit loops
 // they replace stayed scalar in shader bodies). Vectors are filled through references and stay
 // local to each function, as in Lanes::elementwise.
+// The compiler's vector of N elements of T (GCC/Clang vector extensions; a typedef in a class
+// template, where GCC accepts a dependent vector_size).
+template <class T, int N>
+struct VectorOf {
+  typedef T type __attribute__((vector_size(sizeof(T) * N)));
+};
+
 template <class T, int N>
 struct LaneVectors {
   using I = std::conditional_t<sizeof(T) == 4, int32_t, int64_t>;
-  typedef T V __attribute__((vector_size(sizeof(T) * N)));
-  typedef I VI __attribute__((vector_size(sizeof(T) * N)));
+  using V = typename VectorOf<T, N>::type;
+  using VI = typename VectorOf<I, N>::type;
   static constexpr auto kBits = [] {
     struct { I v[N]; } b{};
     for (int i = 0; i < N; ++i) b.v[i] = I(1) << i;

@@ -218,13 +218,6 @@ inline uint64_t blockClip(int bx, int by, int x0, int y0, int x1, int y1) {
   return stored[0];
 }
 
-// The compiler's vector of N elements of T (GCC/Clang vector extensions; a typedef in a class
-// template, where GCC accepts a dependent vector_size).
-template <class T, int N>
-struct VectorOf {
-  typedef T type __attribute__((vector_size(sizeof(T) * N)));
-};
-
 // The 16 packed texels of four side-by-side quads (lane 4 q + 2 r + c is quad q's pixel (c, r))
 // written as the two rows of 8 texels they form: quad q's row r is the 64-bit element 2 q + r of
 // a 4-byte block, or elements 4 q + 2 r and 4 q + 2 r + 1 of an 8-byte one.

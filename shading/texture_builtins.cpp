@@ -66,8 +66,8 @@ vec4f lerp4(const vec4f& a, const vec4f& b, float t) {
 // on bits 5, 6 and 7. Only worth it where the permute is one instruction, so its callers take it
 // only on CPUs with AVX-512 (x86-64-v4), where the v4 clone runs; Clang has no variable
 // __builtin_shuffle and keeps the table loads. Same values as table[idx], bit for bit.
-using Floats16 = float __attribute__((vector_size(64)));
-using Ints16 = int32_t __attribute__((vector_size(64)));
+using Floats16 = VectorOf<float, 16>::type;
+using Ints16 = VectorOf<int32_t, 16>::type;
 bool cpuHasV4() {
   __builtin_cpu_init(); // this runs in a static initializer, possibly before libgcc's own
   return __builtin_cpu_supports("x86-64-v4");
@@ -272,8 +272,8 @@ public:
   // decodeTexelInline. Unorm channels convert across lanes (unorm8ToFloat, the decode table's
   // values without a lookup; on x86-64-v4 CPUs, 16 lanes as the FMA-corrected product). sRGB
   // channels and halves of 16 lanes use the register table and the hardware conversion on
-  // x86-64-v4 CPUs (kCpuIsV4); otherwise sRGB goes through its table
-  // lane by lane (the vectorizer's emulated gathers were slower than plain loads here).
+  // x86-64-v4 CPUs (kCpuIsV4); otherwise sRGB goes through its table lane by lane (the
+  // vectorizer's emulated gathers were slower than plain loads here).
   template <int K>
   void decodeLanes(uint32_t level, const int64_t* idx, LaneBlock& o) const {
     const std::byte* base = levels_[level].base;
@@ -327,17 +327,18 @@ public:
       return;
     }
     case TextureFormat::R8Unorm: {
+      bool done = false;
 #if defined(__GNUC__) && !defined(__clang__)
       if constexpr (K == 16)
         if (kCpuIsV4) {
           Ints16 bytes;
           for (int l = 0; l < K; ++l) bytes[l] = int32_t(uint8_t(base[size_t(idx[l])]));
           unorm8ToFloats16(bytes, o[0]);
-          for (int l = 0; l < K; ++l) o[1][l] = 0.0f, o[2][l] = 0.0f, o[3][l] = 1.0f;
-          return;
+          done = true;
         }
 #endif
-      for (int l = 0; l < K; ++l) o[0][l] = unorm8ToFloat(uint8_t(base[size_t(idx[l])]));
+      if (!done)
+        for (int l = 0; l < K; ++l) o[0][l] = unorm8ToFloat(uint8_t(base[size_t(idx[l])]));
       for (int l = 0; l < K; ++l) o[1][l] = 0.0f, o[2][l] = 0.0f, o[3][l] = 1.0f;
       return;
     }
