@@ -409,6 +409,7 @@ int main(int argc, char** argv) {
     device->setRecorder(nullptr);
     std::vector<double> t;
     std::map<std::string, std::vector<double>> perPass; // --only prints each pass's median
+    rasterizerOf(*device)->stats().reset();
     for (int i = 0; i < frames; ++i) {
       auto a = Clock::now();
       w.frame(*device);
@@ -416,7 +417,14 @@ int main(int argc, char** argv) {
       for (const auto& [pass, pms] : w.passTimes()) perPass[pass].push_back(pms);
     }
     if (!only.empty())
+    {
       for (auto& [pass, times] : perPass) std::fprintf(stderr, "  pass %-20s %s ms\n", pass.c_str(), fmtMs(stats(times)).c_str());
+      // Stage times are summed over the frames: print their mean per frame.
+      const RasterStats& st = rasterizerOf(*device)->stats();
+      const double f = frames;
+      std::fprintf(stderr, "  stages per frame: vertex %.2f, clip/setup %.2f, binning %.2f, raster+shade+merge %.2f ms\n",
+                   st.vertexMs / f, st.setupMs / f, st.binMs / f, st.rasterMs / f);
+    }
     Measured m{w.name, w.description, stats(t), {}, {}, ""};
     fs::path trace = fs::path(out) / "traces" / w.name;
     fs::create_directories(trace.parent_path());
