@@ -58,8 +58,8 @@ struct FragmentInvocation {
   static constexpr int kLanes = N;
   F32<N> position[4];                              // @builtin(position): x+0.5, y+0.5, z, 1/w
   F32<N> inputs[kMaxInterStageLocations][4];       // interpolated @location inputs
-  bool frontFacing = true;                         // one primitive per batch
-  uint32_t primitiveIndex = 0;
+  bool frontFacing = true;                         // one facing per batch
+  uint32_t primitiveIndex[N / 4] = {};             // per quad: a batch may hold several triangles of one draw
   LaneMask helperMask = 0;                         // lanes that only feed derivatives
   LaneMask activeMask = 0;                         // lanes with real or helper work
   F32<N> color[kMaxColorAttachments][4];           // @location(i) outputs

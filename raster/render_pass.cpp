@@ -244,21 +244,43 @@ struct QuadWork {
   uint16_t coverage[4]; // per pixel: covered-sample bits
 };
 
-// Shades up to N/4 quads of one triangle and merges their covered samples. laneCover: bit
-// 4 q + p is set where pixel p of quad q has a covered sample.
+// Quads waiting to be shaded as one batch of N lanes: up to N/4 quads of consecutive triangles
+// of one tile, all of one draw and one facing. Small triangles leave most of a batch empty when
+// each is shaded alone (PBR spheres: 29% of lanes), and a batch costs the same full or not.
+// No pixel is covered twice in a batch: a quad covering a pixel an earlier triangle's pending
+// quad covers flushes the batch first, so every early depth test and merge sees the depth buffer
+// it would see triangle by triangle, and the results do not change.
 template <int N>
-[[gnu::always_inline]] inline void shadeQuads(PassContext& pc, const Triangle& t,
-                                              const EdgeSetup& es, const QuadWork* quads,
-                                              int nQuads, uint32_t laneCover) {
-  const DrawData& d = pc.draws[t.draw];
+struct QuadBatch {
+  static constexpr int kQuads = N / 4;
+  QuadWork quads[kQuads];
+  uint8_t triOf[kQuads];        // each quad's triangle: an index into tris and edges
+  uint32_t primitive[kQuads];   // each quad's primitive index (@builtin(primitive_index))
+  const Triangle* tris[kQuads]; // the batch's triangles in primitive order (each has a quad)
+  EdgeSetup edges[kQuads];
+  int n = 0, nTris = 0;
+  uint32_t laneCover = 0; // bit 4 q + p: pixel p of quads[q] has a covered sample
+};
+
+// Shades the batch's quads and merges their covered samples. OneTri: the batch holds one
+// triangle (b.nTris == 1), whose values are broadcasts; compiled apart because the full-screen
+// pass measured 14% slower through the general code's per-quad indexing.
+template <int N, bool OneTri>
+[[gnu::always_inline]] inline void shadeQuads(PassContext& pc, const QuadBatch<N>& b) {
+  const QuadWork* quads = b.quads;
+  const int nQuads = b.n;
+  const uint32_t laneCover = b.laneCover;
+  const Triangle& t0 = *b.tris[0]; // the draw and the facing are the whole batch's
+  const DrawData& d = pc.draws[t0.draw];
   const RenderPipeline& pipe = *d.pipeline;
   const auto& desc = pipe.descriptor();
   const EntryPoint* fs = pipe.fragmentEntry();
   const int64_t S = int64_t(1) << pc.subpixelBits;
 
   FragmentInvocation<N> inv;
-  inv.frontFacing = t.front;
-  inv.primitiveIndex = t.primitiveId;
+  inv.frontFacing = t0.front;
+  // Element by element: one 16-byte copy of the four 4-byte stores just made would stall.
+  for (int q = 0; q < nQuads; ++q) inv.primitiveIndex[q] = b.primitive[q];
   inv.bindings = &d.bindings;
   inv.discardMask = 0;
   // Per-lane values are computed as whole vectors of N lanes (GCC vector extensions) and stored
@@ -271,11 +293,24 @@ template <int N>
   for (int lane = 0; lane < N; ++lane) quadOf[lane] = lane / 4, px[lane] = lane & 1, py[lane] = (lane >> 1) & 1;
   // Unused quads repeat quad 0, so their arithmetic stays finite and their sampling joins quad
   // 0's runs (they are never merged).
-  int qx[4], qy[4];
+  int qx[4], qy[4], tq[4]; // tq: each quad's index into b.tris
   for (int q = 0; q < 4; ++q) {
-    const QuadWork& qw = quads[q < nQuads && q < N / 4 ? q : 0];
-    qx[q] = qw.x, qy[q] = qw.y;
+    const int u = q < nQuads && q < N / 4 ? q : 0;
+    qx[q] = quads[u].x, qy[q] = quads[u].y, tq[q] = OneTri ? 0 : b.triOf[u];
   }
+  constexpr bool oneTri = OneTri;
+  // A per-triangle value, valueOf(triangle j), on every lane: one broadcast for a batch of one
+  // triangle, else each quad's value selected onto its lanes.
+  const auto spread = [&](VF& out, const auto& valueOf) __attribute__((always_inline)) {
+    if constexpr (oneTri) {
+      out = VF{} + valueOf(0);
+      return;
+    }
+    float perTri[4];
+    for (int j = 0; j < b.nTris; ++j) perTri[j] = valueOf(j);
+    out = VF{} + perTri[tq[0]];
+    for (int q = 1; q < N / 4; ++q) out = quadOf == q ? VF{} + perTri[tq[q]] : out;
+  };
   for (int q = 0; q < nQuads; ++q) inv.quadX[q] = quads[q].x, inv.quadY[q] = quads[q].y;
   inv.activeMask = LaneMask((uint64_t(1) << (4 * nQuads)) - 1); // nQuads <= 4: at most 16 lanes
   inv.helperMask = inv.activeMask & ~laneCover;
@@ -294,16 +329,28 @@ template <int N>
   for (int lane = 0; lane < H; ++lane) quadOfH[lane] = lane / 4, pxH[lane] = lane & 1, pyH[lane] = (lane >> 1) & 1;
   VF lam[3];
   for (int i = 0; i < 3; ++i) {
-    int64_t e0[4];
-    for (int q = 0; q < 4; ++q) e0[q] = edgeAt(es, i, qx[q] * S + S / 2, qy[q] * S + S / 2);
+    int64_t e0[4], stepX[4], stepY[4];
+    double invArea[4];
+    for (int q = 0; q < 4; ++q) {
+      const EdgeSetup& es = b.edges[tq[q]];
+      e0[q] = edgeAt(es, i, qx[q] * S + S / 2, qy[q] * S + S / 2);
+      stepX[q] = es.A[i] * S, stepY[q] = es.B[i] * S, invArea[q] = es.invArea;
+    }
     VFH piece[2];
     for (int h = 0; h < N / H; ++h) {
       const int q0 = h * H / 4; // first quad of this piece
-      VLH e = VLH{} + e0[q0];
-      for (int q = 1; q < H / 4; ++q) e = quadOfH == q ? VLH{} + e0[q0 + q] : e;
-      e += pxH * (es.A[i] * S) + pyH * (es.B[i] * S);
+      VLH e = VLH{} + e0[q0], ax = VLH{} + stepX[q0], by = VLH{} + stepY[q0];
+      VDH ia = VDH{} + invArea[q0];
+      for (int q = 1; q < H / 4; ++q) {
+        const auto mine = quadOfH == q;
+        e = mine ? VLH{} + e0[q0 + q] : e;
+        if constexpr (!oneTri)
+          ax = mine ? VLH{} + stepX[q0 + q] : ax, by = mine ? VLH{} + stepY[q0 + q] : by,
+          ia = mine ? VDH{} + invArea[q0 + q] : ia;
+      }
+      e += pxH * ax + pyH * by;
       // weightOf for every lane: float(double(edge) * invArea).
-      piece[h] = __builtin_convertvector(__builtin_convertvector(e, VDH) * es.invArea, VFH);
+      piece[h] = __builtin_convertvector(__builtin_convertvector(e, VDH) * ia, VFH);
     }
     if constexpr (N == H)
       lam[i] = piece[0];
@@ -314,28 +361,39 @@ template <int N>
   const auto store = [](F32<N>& dst, const VF& v) { std::memcpy(dst.v, &v, sizeof v); };
   store(inv.position[0], __builtin_convertvector(lx, VF) + 0.5f);
   store(inv.position[1], __builtin_convertvector(ly, VF) + 0.5f);
-  store(inv.position[2], lam[0] * t.z[0] + lam[1] * t.z[1] + lam[2] * t.z[2]);
-  store(inv.position[3], lam[0] * t.invW[0] + lam[1] * t.invW[1] + lam[2] * t.invW[2]);
-  const float* v0 = d.vertex(t.v[0]);
-  const float* v1 = d.vertex(t.v[1]);
-  const float* v2 = d.vertex(t.v[2]);
-  const float* vp = d.vertex(t.provoking);
+  // The triangles' per-vertex values on every lane.
+  VF z[3], invW[3];
+  for (int k = 0; k < 3; ++k) {
+    spread(z[k], [&](int j) { return b.tris[j]->z[k]; });
+    spread(invW[k], [&](int j) { return b.tris[j]->invW[k]; });
+  }
+  store(inv.position[2], lam[0] * z[0] + lam[1] * z[1] + lam[2] * z[2]);
+  store(inv.position[3], lam[0] * invW[0] + lam[1] * invW[1] + lam[2] * invW[2]);
   // Perspective-correct weights once per lane: q_i = l_i / w_i, then one reciprocal of their
   // sum, as GPUs interpolate (a reciprocal per lane, a multiply per component).
-  const VF pw[3] = {lam[0] * t.invW[0], lam[1] * t.invW[1], lam[2] * t.invW[2]};
+  const VF pw[3] = {lam[0] * invW[0], lam[1] * invW[1], lam[2] * invW[2]};
   const VF rsum = 1.0f / (pw[0] + pw[1] + pw[2]);
   for (uint32_t loc = 0; loc < d.locations; ++loc) {
     const InterpolationType it = d.interpolation[loc];
     // Only the components the fragment stage declares; the rest read as 0.
     for (int c = 0; c < 4; ++c) {
       const int k = 4 + 4 * int(loc) + c;
-      const float a0 = v0[k], a1 = v1[k], a2 = v2[k];
       F32<N>& out = inv.inputs[loc][c];
-      if (c >= d.components[loc])
+      if (c >= d.components[loc]) {
         store(out, VF{} + 0.0f);
-      else if (it == InterpolationType::Flat)
-        store(out, VF{} + vp[k]);
-      else if (it == InterpolationType::Linear)
+        continue;
+      }
+      if (it == InterpolationType::Flat) {
+        VF v;
+        spread(v, [&](int j) { return d.vertex(b.tris[j]->provoking)[k]; });
+        store(out, v);
+        continue;
+      }
+      VF a0, a1, a2;
+      spread(a0, [&](int j) { return d.vertex(b.tris[j]->v[0])[k]; });
+      spread(a1, [&](int j) { return d.vertex(b.tris[j]->v[1])[k]; });
+      spread(a2, [&](int j) { return d.vertex(b.tris[j]->v[2])[k]; });
+      if (it == InterpolationType::Linear)
         store(out, lam[0] * a0 + lam[1] * a1 + lam[2] * a2);
       else
         store(out, (pw[0] * a0 + pw[1] * a1 + pw[2] * a2) * rsum);
@@ -350,8 +408,8 @@ template <int N>
         FragmentDebugInfo info{pc.debugPixel[0],
                                pc.debugPixel[1],
                                (pc.debugPixel[0] & 1) | ((pc.debugPixel[1] & 1) << 1),
-                               t.draw,
-                               t.primitiveId,
+                               t0.draw,
+                               t0.primitiveId,
                                pipe.label().c_str(),
                                fs->name.c_str()};
         tessera_debug_fragment(
@@ -372,7 +430,7 @@ template <int N>
   const bool hasDepth = ds && pc.depthAspect;
   const bool hasStencil = ds && pc.stencilAspect;
   const StencilFaceState& sf =
-      ds ? (t.front ? ds->stencilFront : ds->stencilBack) : StencilFaceState{};
+      ds ? (t0.front ? ds->stencilFront : ds->stencilBack) : StencilFaceState{};
   const uint8_t sref = uint8_t(cmd.stencilReference);
   const uint8_t readMask = ds ? uint8_t(ds->stencilReadMask) : 0xFF;
   const uint8_t writeMaskS =
@@ -411,7 +469,8 @@ template <int N>
       for (uint32_t m = write; m; m &= m - 1) {
         const int lane = std::countr_zero(m), q = lane / 4, p = lane % 4;
         const int px = quads[q].x + (p & 1), py = quads[q].y + (p >> 1);
-        const float z = testedDepth(writesDepth ? inv.fragDepth[lane] : inv.position[2][lane], t, cmd.viewport);
+        const float z = testedDepth(writesDepth ? inv.fragDepth[lane] : inv.position[2][lane],
+                                    *b.tris[OneTri ? 0 : b.triOf[q]], cmd.viewport);
         std::byte* dsTexel = pc.depth.at(px, py, 0);
         if (!compare(ds->depthCompare, z, storedDepth(pc.depth.format, dsTexel))) {
           write &= ~(1u << lane);
@@ -460,6 +519,8 @@ template <int N>
 
   for (int q = 0; q < nQuads; ++q)
     for (int p = 0; p < 4; ++p) {
+      const Triangle& t = *b.tris[OneTri ? 0 : b.triOf[q]];
+      const EdgeSetup& es = b.edges[OneTri ? 0 : b.triOf[q]];
       int lane = q * 4 + p;
       uint32_t cov = quads[q].coverage[p] & sampleMask;
       if (!cov) continue;
@@ -551,21 +612,50 @@ template <int N>
 }
 
 template <int N>
-[[gnu::always_inline]] inline void rasterTriangleInTileImpl(PassContext& pc, const Triangle& t,
-                                                            int tx0, int ty0, int tx1, int ty1);
+void resetBatch(QuadBatch<N>& b) {
+  b.n = b.nTris = 0, b.laneCover = 0;
+}
+template <int N>
+[[gnu::always_inline]] inline void flushQuadsImpl(PassContext& pc, QuadBatch<N>& b) {
+  if (b.nTris == 1)
+    shadeQuads<N, true>(pc, b);
+  else if (b.n)
+    shadeQuads<N, false>(pc, b);
+  resetBatch(b);
+}
+template <int N>
+[[gnu::always_inline]] inline void rasterTriangleInTileImpl(PassContext& pc, QuadBatch<N>& batch,
+                                                            const Triangle& t, int tx0, int ty0,
+                                                            int tx1, int ty1);
 
 // The tile kernel of the SIMD path, compiled per ISA and chosen at load time (see
-// runFragmentSimd in core/shader.hpp); the reference path stays baseline.
+// runFragmentSimd in core/shader.hpp); the reference path stays baseline. Shading is one
+// function of its own, called from every place a batch is flushed, so it is compiled once.
 #if !defined(__clang__) // see runFragmentSimd in core/shader.hpp
 [[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
 #endif
-void rasterTriangleInTileSimd(PassContext& pc, const Triangle& t, int tx0, int ty0, int tx1, int ty1) {
-  rasterTriangleInTileImpl<16>(pc, t, tx0, ty0, tx1, ty1);
+void flushQuadsSimd(PassContext& pc, QuadBatch<16>& b) {
+  flushQuadsImpl<16>(pc, b);
+}
+#if !defined(__clang__)
+[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
+#endif
+void rasterTriangleInTileSimd(PassContext& pc, QuadBatch<16>& batch, const Triangle& t, int tx0,
+                              int ty0, int tx1, int ty1) {
+  rasterTriangleInTileImpl<16>(pc, batch, t, tx0, ty0, tx1, ty1);
+}
+template <int N>
+void flushQuads(PassContext& pc, QuadBatch<N>& b) {
+  if constexpr (N == 16)
+    flushQuadsSimd(pc, b);
+  else
+    flushQuadsImpl<N>(pc, b);
 }
 
 template <int N>
-[[gnu::always_inline]] inline void rasterTriangleInTileImpl(PassContext& pc, const Triangle& t,
-                                                            int tx0, int ty0, int tx1, int ty1) {
+[[gnu::always_inline]] inline void rasterTriangleInTileImpl(PassContext& pc, QuadBatch<N>& batch,
+                                                            const Triangle& t, int tx0, int ty0,
+                                                            int tx1, int ty1) {
   const EdgeSetup es = edgesOf(t);
   const int64_t S = int64_t(1) << pc.subpixelBits;
   int x0 = std::max(t.minX, tx0), y0 = std::max(t.minY, ty0);
@@ -602,9 +692,26 @@ template <int N>
     syMin = std::min(syMin, pc.sampleY[s]), syMax = std::max(syMax, pc.sampleY[s]);
   }
   const uint16_t allSamples = uint16_t((1u << pc.samples) - 1u);
-  QuadWork batch[N / 4];
-  int n = 0;
-  uint32_t laneCover = 0; // bit 4 q + p: pixel p of batch[q] has a covered sample
+  // A batch holds one draw and one facing (the shader sees one front_facing, one binding table).
+  if (batch.n && (batch.tris[0]->draw != t.draw || batch.tris[0]->front != t.front)) flushQuads<N>(pc, batch);
+  // The batch's quad count and lane mask live in registers while this triangle adds quads.
+  int n = batch.n;
+  uint32_t laneCover = batch.laneCover;
+  int mine = -1;      // this triangle's index in batch.tris, once it has a quad there
+  int ownFirst = n;   // batch.quads[ownFirst..] are this triangle's; those before, earlier ones'
+  // A full batch of one triangle (full-screen passes, large triangles) is shaded right here;
+  // other flushes call the one out-of-line shading function (through that call the full-screen
+  // pass measured 5% slower). Inlined, as every lambda here: a lambda left out of line is not
+  // one of the kernel's ISA clones and runs baseline code (measured 2.5x slower).
+  const auto flush = [&](bool full) __attribute__((always_inline)) {
+    batch.n = n, batch.laneCover = laneCover;
+    if (full && batch.nTris == 1) {
+      shadeQuads<N, true>(pc, batch);
+      resetBatch(batch);
+    } else
+      flushQuads<N>(pc, batch);
+    n = 0, laneCover = 0, mine = -1, ownFirst = 0;
+  };
   // 8x8-pixel blocks (llvmpipe's trivial accept / reject): each edge is evaluated at the block's
   // extreme sample positions; a block outside one edge is skipped, a block inside all three needs
   // no per-sample edge test. Blocks are quad-aligned, so no quad straddles two.
@@ -635,51 +742,71 @@ template <int N>
       }
       for (int qy = bys & ~1; qy <= bye; qy += 2)
         for (int qx = bxs & ~1; qx <= bxe; qx += 2) {
-          // Built in place: assembling a local quad and copying it stalled on store forwarding.
-          // x and y go in as one 8-byte store: shadeQuads reads them as one 8-byte load, which
-          // two 4-byte stores still in flight cannot forward to (measured: a stall on every batch).
-          QuadWork& qw = batch[n];
-          const int xy[2] = {qx, qy};
-          static_assert(offsetof(QuadWork, y) == offsetof(QuadWork, x) + sizeof(int));
-          std::memcpy(&qw.x, xy, sizeof xy);
+          uint16_t cov[4] = {}; // per pixel: covered-sample bits
           uint32_t covered = 0; // bit p: pixel p has a covered sample
           if (pc.samples == 1) {
             const int sh = (qy - by) * 8 + (qx - bx);
             covered = (uint32_t(cover >> sh) & 3u) | (uint32_t(cover >> (sh + 8)) & 3u) << 2;
-            if (!covered) continue;
-            if (earlyZ)
-              for (int p = 0; p < 4; ++p)
-                if (((covered >> p) & 1u) && !passesEarlyZ(qx + (p & 1), qy + (p >> 1), 0)) covered &= ~(1u << p);
-            for (int p = 0; p < 4; ++p) qw.coverage[p] = uint16_t((covered >> p) & 1u);
           } else
             for (int p = 0; p < 4; ++p) {
               int px = qx + (p & 1), py = qy + (p >> 1);
-              qw.coverage[p] = 0;
               if (px < x0 || px > x1 || py < y0 || py > y1) continue; // outside bbox/scissor/tile
-              uint16_t cov = full ? allSamples : 0;
+              cov[p] = full ? allSamples : 0;
               if (!full)
                 for (uint32_t s = 0; s < pc.samples; ++s) {
                   int64_t X = px * S + pc.sampleX[s], Y = py * S + pc.sampleY[s];
                   bool in = true;
                   for (int i = 0; i < 3 && in; ++i)
                     in = es.A[i] * X + es.B[i] * Y + es.C[i] + t.edgeBias[i] >= 0;
-                  cov |= uint16_t(in) << s;
+                  cov[p] |= uint16_t(in) << s;
                 }
-              if (earlyZ)
-                for (uint32_t s = 0; s < pc.samples; ++s)
-                  if (((cov >> s) & 1u) && !passesEarlyZ(px, py, s)) cov &= uint16_t(~(1u << s));
-              qw.coverage[p] = cov;
-              covered |= uint32_t(cov != 0) << p;
+              covered |= uint32_t(cov[p] != 0) << p;
             }
           if (!covered) continue;
-          laneCover |= covered << (4 * n);
-          if (++n == N / 4) {
-            shadeQuads<N>(pc, t, es, batch, n, laneCover);
-            n = 0, laneCover = 0;
+          // A pixel an earlier triangle's pending quad covers: that quad is merged first (before
+          // this quad's early depth test reads the depth it may write).
+          for (int q = 0; q < ownFirst; ++q)
+            if (batch.quads[q].x == qx && batch.quads[q].y == qy && ((laneCover >> (4 * q)) & covered)) {
+              flush(false);
+              break;
+            }
+          if (earlyZ) {
+            if (pc.samples == 1) {
+              for (int p = 0; p < 4; ++p)
+                if (((covered >> p) & 1u) && !passesEarlyZ(qx + (p & 1), qy + (p >> 1), 0)) covered &= ~(1u << p);
+            } else
+              for (int p = 0; p < 4; ++p) {
+                for (uint32_t s = 0; s < pc.samples; ++s)
+                  if (((cov[p] >> s) & 1u) && !passesEarlyZ(qx + (p & 1), qy + (p >> 1), s))
+                    cov[p] &= uint16_t(~(1u << s));
+                covered = (covered & ~(1u << p)) | uint32_t(cov[p] != 0) << p;
+              }
+            if (!covered) continue;
           }
+          // The four coverage words go in as one 8-byte store (four 2-byte stores stall the
+          // 8-byte copy that follows).
+          uint64_t covWords = 0;
+          for (int p = 0; p < 4; ++p)
+            covWords |= uint64_t(pc.samples == 1 ? (covered >> p) & 1u : cov[p]) << (16 * p);
+          if (mine < 0) {
+            mine = batch.nTris++;
+            batch.tris[mine] = &t, batch.edges[mine] = es;
+          }
+          // x and y go in as one 8-byte store: shadeQuads reads them as one 8-byte load, which
+          // two 4-byte stores still in flight cannot forward to (measured: a stall on every batch).
+          QuadWork& qw = batch.quads[n];
+          const int xy[2] = {qx, qy};
+          static_assert(offsetof(QuadWork, y) == offsetof(QuadWork, x) + sizeof(int));
+          std::memcpy(&qw.x, xy, sizeof xy);
+          static_assert(sizeof qw.coverage == sizeof covWords);
+          std::memcpy(qw.coverage, &covWords, sizeof covWords);
+          batch.triOf[n] = uint8_t(mine);
+          batch.primitive[n] = t.primitiveId;
+          laneCover |= covered << (4 * n);
+          if (++n == N / 4) flush(true);
         }
     }
-  if (n) shadeQuads<N>(pc, t, es, batch, n, laneCover);
+  batch.n = n, batch.laneCover = laneCover;
 }
 
 // Fills a subresource with one encoded texel: the texel is repeated into a block, the block
@@ -903,11 +1030,14 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
     int x1 = std::min<int>(x0 + kTileSize, int(pass.width)) - 1;
     int y1 = std::min<int>(y0 + kTileSize, int(pass.height)) - 1;
     for (const TileClear& c : tileClears) clearTile(c, x0, y0, x1, y1);
-    for (const Triangle* t : bins[ti]) {
-      if (pc.simd)
-        rasterTriangleInTileSimd(pc, *t, x0, y0, x1, y1);
-      else
-        rasterTriangleInTileImpl<4>(pc, *t, x0, y0, x1, y1);
+    if (pc.simd) {
+      QuadBatch<16> batch;
+      for (const Triangle* t : bins[ti]) rasterTriangleInTileSimd(pc, batch, *t, x0, y0, x1, y1);
+      flushQuads<16>(pc, batch);
+    } else {
+      QuadBatch<4> batch;
+      for (const Triangle* t : bins[ti]) rasterTriangleInTileImpl<4>(pc, batch, *t, x0, y0, x1, y1);
+      flushQuads<4>(pc, batch);
     }
   };
   // Pixel history needs events in primitive order across the frame: run tiles serially then.
