@@ -542,6 +542,20 @@ void scatter(const Lookup::LaneBlock& b, int first, int n, LaneOut out) {
 } // namespace
 
 namespace {
+// A 1x1 texture of one level (glTF's default white, a flat normal map): every tap of either
+// filter reads its one texel t, and blending equal texels gives t exactly (t + (t - t) w = t for
+// the weights, always in [0, 1): texelSpace makes a non-finite coordinate 0), so every lane gets
+// t without filtering. Not where that identity fails: a non-finite or -0 channel (Inf - Inf is
+// NaN; -0 + 0 is +0). Anisotropy is left out too: its probe average (k t) / k may round.
+bool sampleOneTexel(const Lookup& lk, const SamplerDescriptor& d, int n, LaneOut out) {
+  if (lk.levelCount() != 1 || lk.width(0) != 1 || lk.height(0) != 1 || d.maxAnisotropy > 1) return false;
+  const vec4f t = lk.texel(0, 0, 0);
+  for (float c : {t.x, t.y, t.z, t.w})
+    if (!std::isfinite(c) || std::signbit(c)) return false;
+  for (int i = 0; i < n; ++i) out.store(i, t);
+  return true;
+}
+
 // Lanes [base, base + m) filtered in runs of equal level keys (Lookup::chooseLevelsLanes), each
 // lane with its own weight of the second level; with oneRun every lane shares key[0].
 void filterByLevels(const Lookup& lk, int base, int m, const float* u, const float* v, const uint32_t* key,
@@ -566,6 +580,7 @@ void sampleGradLanes(const TextureView& t, const Sampler& s, uint32_t layer, int
                      const float* dudx, const float* dvdx, const float* dudy, const float* dvdy, float bias, LaneOut out) {
   const Lookup lk(t, &s.descriptor(), layer);
   const SamplerDescriptor& d = s.descriptor();
+  if (sampleOneTexel(lk, d, n, out)) return;
   if (d.maxAnisotropy <= 1) {
     // Lanes are filtered in runs that share a level choice, since each lane's result depends only
     // on its coordinates and that choice. The choice cannot depend on the LOD with one level and
@@ -625,6 +640,7 @@ void sampleLevelLanes(const TextureView& t, const Sampler& s, uint32_t layer, in
                       const float* lod, LaneOut out) {
   const Lookup lk(t, &s.descriptor(), layer);
   const auto& d = s.descriptor();
+  if (sampleOneTexel(lk, d, n, out)) return;
   constexpr int K = Lookup::kMaxLanes;
   for (int base = 0; base < n; base += K) {
     const int m = std::min(n - base, K);

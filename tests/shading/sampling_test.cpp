@@ -452,3 +452,50 @@ TEST_CASE("every rgba16float bit pattern decodes the same across 16 lanes as one
     }
   REQUIRE(mismatches == 0);
 }
+
+TEST_CASE("a 1x1 texture samples as its texel in every lane, and as the full filter where that differs", "[shading][sampling]") {
+  auto device = createDevice();
+  auto t = texture2d(*device, 1, 1, TextureFormat::RGBA32Float);
+  auto view = t->createView();
+  const float coords[] = {0.5f, -3.7f, 12.25f, 1e30f, -0.0f, NAN, INFINITY};
+  constexpr int kCoords = int(sizeof coords / sizeof coords[0]);
+  // Texels where t + (t - t) w = t holds, then ones where it does not (-0, Inf, NaN).
+  const vec4f texels[] = {{0.25f, 1.0f, 0.0f, 0.5f}, {3.0e38f, 1e-40f, 7.0f, 1.0f},
+                          {-0.0f, 1.0f, 1.0f, 1.0f}, {INFINITY, 0.0f, 0.0f, 1.0f}, {NAN, 0.0f, 0.0f, 1.0f}};
+  for (const vec4f& texel : texels) {
+    std::memcpy(t->texel(0, 0, 0, 0), &texel, sizeof texel);
+    const bool identity = std::isfinite(texel.x) && !std::signbit(texel.x);
+    for (FilterMode filter : {FilterMode::Nearest, FilterMode::Linear})
+      for (uint16_t aniso : {uint16_t(1), uint16_t(4)}) {
+        SamplerDescriptor sd;
+        sd.addressModeU = AddressMode::Repeat, sd.addressModeV = AddressMode::ClampToEdge;
+        sd.magFilter = sd.minFilter = filter;
+        sd.mipmapFilter = MipmapFilterMode::Linear;
+        sd.maxAnisotropy = aniso;
+        if (aniso > 1) sd.magFilter = sd.minFilter = FilterMode::Linear; // the spec requires linear filters with anisotropy
+        auto s = device->createSampler(sd);
+        for (int shift = 0; shift < kCoords; ++shift) {
+          // Footprints 20 times longer along x than along y: anisotropic samplers take 4 probes.
+          float u[16], v[16], du[16], dv[16], du2[16], dv2[16], lod[16], grad[4][16], level[4][16];
+          for (int l = 0; l < 16; ++l) {
+            u[l] = coords[(l + shift) % kCoords], v[l] = coords[(l * 3 + shift) % kCoords];
+            du[l] = float(l) * 0.3f, dv[l] = float(l % 5) * 0.1f, lod[l] = float(l) - 4.0f;
+            du2[l] = -dv[l] * 0.05f, dv2[l] = du[l] * 0.05f;
+          }
+          u[0] = v[0] = 0.5f; // one lane always in the identity's range
+          sampleGradLanes(*view, *s, 0, 16, u, v, du, dv, du2, dv2, 0.0f, {grad[0], grad[1], grad[2], grad[3]});
+          sampleLevelLanes(*view, *s, 0, 16, u, v, lod, {level[0], level[1], level[2], level[3]});
+          for (int l = 0; l < 16; ++l) {
+            INFO("texel " << texel.x << " filter " << int(filter) << " aniso " << aniso << " lane " << l << " at " << u[l]
+                          << ", " << v[l]);
+            REQUIRE(sameBits(sampleGradScalar(*view, *s, {u[l], v[l], 0}, {du[l], dv[l], du2[l], dv2[l]}, 0.0f), grad, l));
+            REQUIRE(sameBits(sampleLevel(*view, *s, {u[l], v[l], 0}, lod[l]), level, l));
+            if (identity && aniso == 1) { // non-finite coordinates included: texel space maps them to 0
+              REQUIRE(sameBits(texel, grad, l));
+              REQUIRE(sameBits(texel, level, l));
+            }
+          }
+        }
+      }
+  }
+}
