@@ -34,7 +34,7 @@ struct DrawData {
 // `subpixelBits` fractional bits; oriented so every edge function is positive inside.
 struct Triangle {
   int64_t x[3], y[3];
-  int64_t area2;           // twice the area, > 0, in fixed-point units squared
+  double invArea2;         // 1 / twice the area (> 0, fixed-point units squared): edge * invArea2 is a weight
   int64_t edgeBias[3];     // 0 for top-left edges, -1 otherwise (the fill rule)
   uint32_t v[3];           // vertex indices into the draw's DrawData
   uint32_t provoking;      // flat interpolation source (the first vertex of the primitive)
@@ -48,7 +48,7 @@ struct Triangle {
 };
 
 // Edge function of edge a->b at point p: positive on the interior side of a triangle oriented
-// so that area2 = edge(v0, v1, v2) > 0 (clockwise on screen, framebuffer Y down).
+// so that twice the area, edge(v0, v1, v2), is > 0 (clockwise on screen, framebuffer Y down).
 inline int64_t edgeFunction(int64_t ax, int64_t ay, int64_t bx, int64_t by, int64_t px, int64_t py) {
   return (bx - ax) * (py - ay) - (by - ay) * (px - ax);
 }

@@ -125,7 +125,7 @@ EdgeSetup edgesOf(const Triangle& t) {
     e.B[i] = t.x[b] - t.x[a];
     e.C[i] = -(e.A[i] * t.x[a] + e.B[i] * t.y[a]);
   }
-  e.invArea = 1.0 / double(t.area2);
+  e.invArea = t.invArea2;
   return e;
 }
 

@@ -89,7 +89,7 @@ bool setupTriangle(const DrawData& d, uint32_t drawIndex, ScreenVertex v[3], uin
     std::swap(v[1], v[2]);
     area = -area;
   }
-  t.area2 = area;
+  t.invArea2 = 1.0 / double(area); // once per triangle, not per tile it touches
   t.provoking = provoking;
   // Edge i is opposite vertex i: (v1->v2), (v2->v0), (v0->v1). Top-left rule: with this
   // orientation an edge going up (dy < 0) is a left edge, a horizontal one going right is a top
