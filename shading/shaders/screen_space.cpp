@@ -69,27 +69,39 @@ struct FsSsao {
     const Vec3<L> B = cross(N, T);
     L occlusion(0.0f);
     const uint32_t count = std::min(p.sampleCount, kMaxSsaoSamples);
-    for (uint32_t k = 0; k < count; ++k) {
-      const vec3f kk = p.kernel[k].xyz();
-      const Vec3<L> s = P + (T * L(kk.x) + B * L(kk.y) + N * L(kk.z)) * L(p.radius);
-      const Vec4<L> c = p.projection * Vec4<L>(s, L(1.0f));
-      const L su = c.x / c.w * L(0.5f) + L(0.5f), sv = L(0.5f) - c.y / c.w * L(0.5f);
-      // load_depth across lanes: the clamped texel of each on-screen lane, one textureLoad for all
-      // of them (off-screen lanes load texel 0 and take depth 1, as if they had continued).
-      L qx, qy;
-      LaneMask in = 0;
-      for (int i = 0; i < Lanes; ++i) {
-        const bool li = c.w[i] > 0.0f && !(su[i] < 0.0f || sv[i] < 0.0f || su[i] >= 1.0f || sv[i] >= 1.0f);
-        in |= LaneMask(li) << i;
-        qx[i] = li ? float(std::clamp(int(su[i] * p.width), 0, int(p.width) - 1)) : 0.0f;
-        qy[i] = li ? float(std::clamp(int(sv[i] * p.height), 0, int(p.height) - 1)) : 0.0f;
+    // The WGSL's loop in two passes over the samples, each sample's arithmetic unchanged: first
+    // every sample's position and texel, then the depth loads and the occlusion sum (in sample
+    // order). The loads of all samples are then independent of each other's arithmetic, so they
+    // overlap instead of each waiting behind its sample's divisions.
+    constexpr uint32_t kChunk = 16; // samples per pass: bounds the per-sample state on the stack
+    for (uint32_t k0 = 0; k0 < count; k0 += kChunk) {
+      const uint32_t m = std::min(count - k0, kChunk);
+      L sz[kChunk], su[kChunk], sv[kChunk], qx[kChunk], qy[kChunk];
+      LaneMask in[kChunk];
+      for (uint32_t j = 0; j < m; ++j) {
+        const vec3f kk = p.kernel[k0 + j].xyz();
+        const Vec3<L> s = P + (T * L(kk.x) + B * L(kk.y) + N * L(kk.z)) * L(p.radius);
+        const Vec4<L> c = p.projection * Vec4<L>(s, L(1.0f));
+        sz[j] = s.z;
+        su[j] = c.x / c.w * L(0.5f) + L(0.5f), sv[j] = L(0.5f) - c.y / c.w * L(0.5f);
+        // load_depth across lanes: the clamped texel of each on-screen lane, one textureLoad for
+        // all of them (off-screen lanes load texel 0 and take depth 1, as if they had continued).
+        in[j] = 0;
+        for (int i = 0; i < Lanes; ++i) {
+          const bool li = c.w[i] > 0.0f && !(su[j][i] < 0.0f || sv[j][i] < 0.0f || su[j][i] >= 1.0f || sv[j][i] >= 1.0f);
+          in[j] |= LaneMask(li) << i;
+          qx[j][i] = li ? float(std::clamp(int(su[j][i] * p.width), 0, int(p.width) - 1)) : 0.0f;
+          qy[j][i] = li ? float(std::clamp(int(sv[j][i] * p.height), 0, int(p.height) - 1)) : 0.0f;
+        }
       }
-      const L sd = select(L(1.0f), textureLoad(depthTex, qx, qy).x, in);
-      const LaneMask valid = in & lessThan(sd, L(1.0f));
-      const L sceneZ = view_position(p.inverseProjection, su, sv, sd).z;
-      const L rangeCheck = smoothstep(L(0.0f), L(1.0f), L(p.radius) / max(abs(P.z - sceneZ), L(1e-6f)));
-      const L hit = select(L(0.0f), L(1.0f), ~lessThan(sceneZ, s.z + L(p.bias)));
-      occlusion += select(L(0.0f), hit * rangeCheck, valid);
+      for (uint32_t j = 0; j < m; ++j) {
+        const L sd = select(L(1.0f), textureLoad(depthTex, qx[j], qy[j]).x, in[j]);
+        const LaneMask valid = in[j] & lessThan(sd, L(1.0f));
+        const L sceneZ = view_position(p.inverseProjection, su[j], sv[j], sd).z;
+        const L rangeCheck = smoothstep(L(0.0f), L(1.0f), L(p.radius) / max(abs(P.z - sceneZ), L(1e-6f)));
+        const L hit = select(L(0.0f), L(1.0f), ~lessThan(sceneZ, sz[j] + L(p.bias)));
+        occlusion += select(L(0.0f), hit * rangeCheck, valid);
+      }
     }
     const L ao = select(L(1.0f) - occlusion / L(float(std::max(count, 1u))), L(1.0f), sky);
     writeAo(f, ao);
