@@ -571,6 +571,22 @@ void filterByLevels(const Lookup& lk, int base, int m, const float* u, const flo
 }
 } // namespace
 
+// sampleGradLanes' last level choice on this thread (see there), with everything it depends on:
+// the sampler's filters and LOD clamps by value (a sampler created where a freed one was must
+// not match), the level-0 size and level count, the bias and the derivatives' bits.
+struct LevelChoiceCache {
+  FilterMode mag = FilterMode::Nearest, min = FilterMode::Nearest;
+  MipmapFilterMode mip = MipmapFilterMode::Nearest;
+  float lodMin = -1, lodMax = -1; // never a sampler's: no match before the first choice
+  int64_t width = 0, height = 0;
+  uint32_t levels = 0;
+  float bias = 0;
+  float deriv[4][Lookup::kMaxLanes] = {};
+  uint32_t key[Lookup::kMaxLanes] = {};
+  float f[Lookup::kMaxLanes] = {};
+};
+thread_local LevelChoiceCache levelChoiceCache;
+
 // The lane batches are compiled per ISA like the SIMD shaders (see runFragmentSimd in
 // core/shader.hpp; Clang, the fuzzing build, gets one baseline copy).
 #if !defined(__clang__)
@@ -589,18 +605,35 @@ void sampleGradLanes(const TextureView& t, const Sampler& s, uint32_t layer, int
     const bool lodFree = lk.levelCount() == 1 && d.magFilter == d.minFilter;
     for (int base = 0; base < n; base += Lookup::kMaxLanes) {
       const int m = std::min(n - base, Lookup::kMaxLanes);
-      float lod[Lookup::kMaxLanes] = {};
-      if (!lodFree) {
-        float pad[4][Lookup::kMaxLanes];
-        lodLanes(lk, d, padLanes<Lookup::kMaxLanes>(dudx + base, m, pad[0]),
-                 padLanes<Lookup::kMaxLanes>(dvdx + base, m, pad[1]), padLanes<Lookup::kMaxLanes>(dudy + base, m, pad[2]),
-                 padLanes<Lookup::kMaxLanes>(dvdy + base, m, pad[3]), bias, lod);
+      if (lodFree) {
+        const float lod[Lookup::kMaxLanes] = {};
+        uint32_t key[Lookup::kMaxLanes];
+        float f[Lookup::kMaxLanes];
+        lk.chooseLevelsLanes<1>(lod, key, f); // one choice for every lane
+        filterByLevels(lk, base, m, u, v, key, f, true, out);
+        continue;
       }
-      uint32_t key[Lookup::kMaxLanes];
-      float f[Lookup::kMaxLanes];
-      if (lodFree) lk.chooseLevelsLanes<1>(lod, key, f); // one choice for every lane
-      else lk.chooseLevelsLanes<Lookup::kMaxLanes>(lod, key, f);
-      filterByLevels(lk, base, m, u, v, key, f, lodFree, out);
+      // The level choice depends only on the derivatives, the bias, the sampler and the level
+      // sizes; the last one made on this thread is reused when they are the same, as when a
+      // material samples its albedo and normal maps (one size) with one sampler at one uv.
+      LevelChoiceCache& c = levelChoiceCache;
+      const float* deriv[4] = {dudx + base, dvdx + base, dudy + base, dvdy + base};
+      float lanes[4][Lookup::kMaxLanes];
+      for (int k = 0; k < 4; ++k) std::memcpy(lanes[k], padLanes<Lookup::kMaxLanes>(deriv[k], m, lanes[k]), sizeof lanes[k]);
+      const bool hit = c.mag == d.magFilter && c.min == d.minFilter && c.mip == d.mipmapFilter &&
+                       std::memcmp(&c.lodMin, &d.lodMinClamp, sizeof(float)) == 0 &&
+                       std::memcmp(&c.lodMax, &d.lodMaxClamp, sizeof(float)) == 0 && c.width == lk.width(0) &&
+                       c.height == lk.height(0) && c.levels == lk.levelCount() &&
+                       std::memcmp(&c.bias, &bias, sizeof bias) == 0 && std::memcmp(c.deriv, lanes, sizeof lanes) == 0;
+      if (!hit) {
+        float lod[Lookup::kMaxLanes];
+        lodLanes(lk, d, lanes[0], lanes[1], lanes[2], lanes[3], bias, lod);
+        lk.chooseLevelsLanes<Lookup::kMaxLanes>(lod, c.key, c.f);
+        c.mag = d.magFilter, c.min = d.minFilter, c.mip = d.mipmapFilter, c.lodMin = d.lodMinClamp, c.lodMax = d.lodMaxClamp;
+        c.width = lk.width(0), c.height = lk.height(0), c.levels = lk.levelCount(), c.bias = bias;
+        std::memcpy(c.deriv, lanes, sizeof lanes);
+      }
+      filterByLevels(lk, base, m, u, v, c.key, c.f, false, out);
     }
     return;
   }

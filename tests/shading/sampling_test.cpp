@@ -499,3 +499,53 @@ TEST_CASE("a 1x1 texture samples as its texel in every lane, and as the full fil
       }
   }
 }
+
+TEST_CASE("consecutive lane samples with equal derivatives still choose levels by their own sampler, size and bias", "[shading][sampling][lod]") {
+  Fixture fx;
+  // Level l of a ramp holds x + 1000 l, so a result shows the level it came from. The others
+  // differ from a in one thing: level count, width, height (the larger side sets the LOD here).
+  auto a = fx.ramp(64, 64, TextureFormat::R32Float, 7), fewer = fx.ramp(64, 64, TextureFormat::R32Float, 4);
+  auto wide = fx.ramp(128, 64, TextureFormat::R32Float, 7), tall = fx.ramp(64, 128, TextureFormat::R32Float, 7);
+  // Samplers that differ from trilinear in one thing each.
+  SamplerDescriptor sd;
+  sd.magFilter = sd.minFilter = FilterMode::Nearest, sd.mipmapFilter = MipmapFilterMode::Linear;
+  auto trilinear = fx.device->createSampler(sd);
+  SamplerDescriptor x = sd;
+  x.lodMaxClamp = 1.0f;
+  auto lodMax = fx.device->createSampler(x);
+  x = sd, x.lodMinClamp = 2.5f;
+  auto lodMin = fx.device->createSampler(x);
+  x = sd, x.mipmapFilter = MipmapFilterMode::Nearest;
+  auto mipNearest = fx.device->createSampler(x);
+  x = sd, x.minFilter = FilterMode::Linear;
+  auto minLinear = fx.device->createSampler(x);
+  x = sd, x.magFilter = FilterMode::Linear;
+  auto magLinear = fx.device->createSampler(x);
+  float u[16], v[16], du[16], zero[16] = {};
+  for (int l = 0; l < 16; ++l) {
+    u[l] = v[l] = (float(l) + 0.3f) / 16.0f;
+    du[l] = std::exp2(float(l % 8) - 2.7f) / 64.0f; // LODs from -2.7 to 4.3: magnified and minified lanes
+  }
+  struct Call {
+    const TextureView* view;
+    const Sampler* sampler;
+    float bias;
+  };
+  // Every call but the first repeats the previous one's derivatives and changes one input.
+  std::vector<Call> calls = {{a.get(), trilinear.get(), 0.0f}};
+  for (const Call& c : std::vector<Call>{{wide.get(), trilinear.get(), 0.0f}, {tall.get(), trilinear.get(), 0.0f},
+                                         {fewer.get(), trilinear.get(), 0.0f}, {a.get(), lodMax.get(), 0.0f},
+                                         {a.get(), lodMin.get(), 0.0f},        {a.get(), mipNearest.get(), 0.0f},
+                                         {a.get(), minLinear.get(), 0.0f},     {a.get(), magLinear.get(), 0.0f},
+                                         {a.get(), trilinear.get(), 1.5f}})
+    calls.push_back(c), calls.push_back(calls.front());
+  for (size_t i = 0; i < calls.size(); ++i) {
+    const Call& c = calls[i];
+    float out[4][16];
+    sampleGradLanes(*c.view, *c.sampler, 0, 16, u, v, du, zero, zero, du, c.bias, {out[0], out[1], out[2], out[3]});
+    for (int l = 0; l < 16; ++l) {
+      INFO("call " << i << " lane " << l);
+      REQUIRE(sameBits(sampleGradScalar(*c.view, *c.sampler, {u[l], v[l], 0}, {du[l], 0, 0, du[l]}, c.bias), out, l));
+    }
+  }
+}
