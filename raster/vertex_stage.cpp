@@ -104,9 +104,14 @@ void runVertexStage(DrawData& d, uint32_t threads, std::vector<AssembledPrimitiv
   const uint32_t total = range * cmd.instanceCount;
   d.vertices.assign(size_t(total) * d.stride, 0.0f);
 
-  auto shade = [&](uint32_t slot) {
+  // One invocation per range of vertices, zeroed once: each vertex overwrites the attributes it
+  // fetches and the outputs it writes (zeroing 512 bytes per vertex was 2% of the PBR frame).
+  // Outputs the fragment stage reads are cleared per vertex all the same, so a vertex shader
+  // that leaves one unwritten reads as 0, as with a fresh invocation.
+  auto shade = [&](VertexInvocation& inv, uint32_t slot) {
     uint32_t inst = slot / range, local = slot % range;
-    VertexInvocation inv;
+    for (uint32_t l = 0; l < d.locations; ++l) inv.outputs[l] = {0, 0, 0, 0};
+    inv.position = {0, 0, 0, 1};
     int64_t vid = lo + local;
     inv.vertexIndex = uint32_t(cmd.indexed ? vid + cmd.baseVertex : vid);
     inv.instanceIndex = cmd.firstInstance + inst;
@@ -123,10 +128,13 @@ void runVertexStage(DrawData& d, uint32_t threads, std::vector<AssembledPrimitiv
   constexpr uint32_t kGrain = 256; // vertices per task: amortises task overhead
   if (threads > 1 && total > kGrain)
     tbb::parallel_for(tbb::blocked_range<uint32_t>(0, total, kGrain), [&](const auto& r) {
-      for (uint32_t s = r.begin(); s < r.end(); ++s) shade(s);
+      VertexInvocation inv;
+      for (uint32_t s = r.begin(); s < r.end(); ++s) shade(inv, s);
     });
-  else
-    for (uint32_t s = 0; s < total; ++s) shade(s);
+  else {
+    VertexInvocation inv;
+    for (uint32_t s = 0; s < total; ++s) shade(inv, s);
+  }
 
   // Primitive assembly.
   prims.clear();
