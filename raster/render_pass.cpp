@@ -629,8 +629,9 @@ template <int N>
                                                             int tx1, int ty1);
 
 // The tile kernel of the SIMD path, compiled per ISA and chosen at load time (see
-// runFragmentSimd in core/shader.hpp); the reference path stays baseline. Shading is one
-// function of its own, called from every place a batch is flushed, so it is compiled once.
+// runFragmentSimd in core/shader.hpp); the reference path stays baseline. Shading has a
+// function of its own, called where a batch is flushed; only a full batch of one triangle is
+// shaded inline in the kernel (see its flush).
 #if !defined(__clang__) // see runFragmentSimd in core/shader.hpp
 [[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
 #endif

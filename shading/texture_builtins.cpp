@@ -571,6 +571,7 @@ void filterByLevels(const Lookup& lk, int base, int m, const float* u, const flo
 }
 } // namespace
 
+namespace {
 // sampleGradLanes' last level choice on this thread (see there), with everything it depends on:
 // the sampler's filters and LOD clamps by value (a sampler created where a freed one was must
 // not match), the level-0 size and level count, the bias and the derivatives' bits.
@@ -586,6 +587,7 @@ struct LevelChoiceCache {
   float f[Lookup::kMaxLanes] = {};
 };
 thread_local LevelChoiceCache levelChoiceCache;
+} // namespace
 
 // The lane batches are compiled per ISA like the SIMD shaders (see runFragmentSimd in
 // core/shader.hpp; Clang, the fuzzing build, gets one baseline copy).
