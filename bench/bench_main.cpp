@@ -306,6 +306,30 @@ double medianFrameMs(SceneRenderer& r, const GpuScene& gpu, const FrameSettings&
   return stats(v).median;
 }
 
+// A scene uploaded to a device of its own with the given thread count (0: every core), warmed
+// up by one frame; frameMs times one more frame.
+struct SceneTimer {
+  std::unique_ptr<Device> device;
+  std::unique_ptr<SceneRenderer> renderer;
+  GpuScene gpu;
+  FrameSettings fs;
+  SceneTimer(const Scene& s, uint32_t w, uint32_t h, uint32_t threads) {
+    RasterOptions ro;
+    ro.threads = threads;
+    device = createDevice(ro);
+    renderer = std::make_unique<SceneRenderer>(*device);
+    fs = s.settings;
+    fs.width = w, fs.height = h;
+    gpu = renderer->upload(s, fs);
+    renderer->render(gpu, fs);
+  }
+  double frameMs() {
+    auto a = Clock::now();
+    renderer->render(gpu, fs);
+    return ms(a, Clock::now());
+  }
+};
+
 const std::vector<std::string> kWorkloads = {"fullscreen-1080p", "pbr-spheres", "ssao-frame"};
 
 Workload makeWorkload(const std::string& name, uint32_t W, uint32_t H) {
@@ -416,8 +440,7 @@ int main(int argc, char** argv) {
       t.push_back(ms(a, Clock::now()));
       for (const auto& [pass, pms] : w.passTimes()) perPass[pass].push_back(pms);
     }
-    if (!only.empty())
-    {
+    if (!only.empty()) {
       for (auto& [pass, times] : perPass) std::fprintf(stderr, "  pass %-20s %s ms\n", pass.c_str(), fmtMs(stats(times)).c_str());
       // Stage times are summed over the frames: print their mean per frame.
       const RasterStats& st = rasterizerOf(*device)->stats();
@@ -527,13 +550,10 @@ int main(int argc, char** argv) {
   std::vector<std::pair<double, double>> byPixels, byTriangles;
   std::vector<std::pair<uint32_t, double>> byThreads;
   auto timeScene = [&](Scene s, uint32_t w, uint32_t h, uint32_t threads) {
-    RasterOptions ro;
-    ro.threads = threads;
-    auto device = createDevice(ro);
-    SceneRenderer r(*device);
-    FrameSettings fs = s.settings;
-    fs.width = w, fs.height = h;
-    return medianFrameMs(r, r.upload(s, fs), fs);
+    SceneTimer t(s, w, h, threads);
+    std::vector<double> v;
+    for (int i = 0; i < 3; ++i) v.push_back(t.frameMs());
+    return stats(v).median;
   };
   if (scaling) {
     for (auto [w, h] : {std::pair<uint32_t, uint32_t>{1280, 720}, {1920, 1080}, {3840, 2160}})
@@ -547,33 +567,11 @@ int main(int argc, char** argv) {
     {
       // 1 and 2 threads alternate frame by frame (7 each, medians), so a noisy neighbour slows
       // both alike; timed one after the other, one busy moment decided the ratio.
-      struct Run {
-        std::unique_ptr<Device> device;
-        std::unique_ptr<SceneRenderer> renderer;
-        GpuScene gpu;
-        FrameSettings fs;
-        std::vector<double> times;
-      };
-      Run runs[2];
-      for (uint32_t th = 1; th <= 2; ++th) {
-        Run& run = runs[th - 1];
-        RasterOptions ro;
-        ro.threads = th;
-        run.device = createDevice(ro);
-        run.renderer = std::make_unique<SceneRenderer>(*run.device);
-        Scene s = pbrWorkload();
-        run.fs = s.settings;
-        run.fs.width = W, run.fs.height = H;
-        run.gpu = run.renderer->upload(s, run.fs);
-        run.renderer->render(run.gpu, run.fs); // warm-up
-      }
+      SceneTimer runs[2] = {{pbrWorkload(), W, H, 1}, {pbrWorkload(), W, H, 2}};
+      std::vector<double> times[2];
       for (int i = 0; i < 7; ++i)
-        for (Run& run : runs) {
-          auto a = Clock::now();
-          run.renderer->render(run.gpu, run.fs);
-          run.times.push_back(ms(a, Clock::now()));
-        }
-      for (uint32_t th = 1; th <= 2; ++th) byThreads.push_back({th, stats(runs[th - 1].times).median});
+        for (int k = 0; k < 2; ++k) times[k].push_back(runs[k].frameMs());
+      for (uint32_t th = 1; th <= 2; ++th) byThreads.push_back({th, stats(times[th - 1]).median});
     }
     writeLineSvg(fs::path(out) / "scaling-pixels.svg", "PBR spheres: time vs pixels (Tessera)", byPixels, "megapixels");
     writeLineSvg(fs::path(out) / "scaling-triangles.svg", "Spheres at 960x540: time vs triangles (Tessera)", byTriangles,

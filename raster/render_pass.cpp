@@ -255,7 +255,6 @@ struct QuadBatch {
   static constexpr int kQuads = N / 4;
   QuadWork quads[kQuads];
   uint8_t triOf[kQuads];        // each quad's triangle: an index into tris and edges
-  uint32_t primitive[kQuads];   // each quad's primitive index (@builtin(primitive_index))
   const Triangle* tris[kQuads]; // the batch's triangles in primitive order (each has a quad)
   EdgeSetup edges[kQuads];
   int n = 0, nTris = 0;
@@ -277,10 +276,11 @@ template <int N, bool OneTri>
   const EntryPoint* fs = pipe.fragmentEntry();
   const int64_t S = int64_t(1) << pc.subpixelBits;
 
+  // Quad q's triangle, an index into b.tris and b.edges.
+  const auto triOf = [&](int q) __attribute__((always_inline)) { return OneTri ? 0 : int(b.triOf[q]); };
   FragmentInvocation<N> inv;
   inv.frontFacing = t0.front;
-  // Element by element: one 16-byte copy of the four 4-byte stores just made would stall.
-  for (int q = 0; q < nQuads; ++q) inv.primitiveIndex[q] = b.primitive[q];
+  for (int q = 0; q < nQuads; ++q) inv.primitiveIndex[q] = b.tris[triOf(q)]->primitiveId;
   inv.bindings = &d.bindings;
   inv.discardMask = 0;
   // Per-lane values are computed as whole vectors of N lanes (GCC vector extensions) and stored
@@ -296,13 +296,12 @@ template <int N, bool OneTri>
   int qx[4], qy[4], tq[4]; // tq: each quad's index into b.tris
   for (int q = 0; q < 4; ++q) {
     const int u = q < nQuads && q < N / 4 ? q : 0;
-    qx[q] = quads[u].x, qy[q] = quads[u].y, tq[q] = OneTri ? 0 : b.triOf[u];
+    qx[q] = quads[u].x, qy[q] = quads[u].y, tq[q] = triOf(u);
   }
-  constexpr bool oneTri = OneTri;
   // A per-triangle value, valueOf(triangle j), on every lane: one broadcast for a batch of one
   // triangle, else each quad's value selected onto its lanes.
   const auto spread = [&](VF& out, const auto& valueOf) __attribute__((always_inline)) {
-    if constexpr (oneTri) {
+    if constexpr (OneTri) {
       out = VF{} + valueOf(0);
       return;
     }
@@ -344,7 +343,7 @@ template <int N, bool OneTri>
       for (int q = 1; q < H / 4; ++q) {
         const auto mine = quadOfH == q;
         e = mine ? VLH{} + e0[q0 + q] : e;
-        if constexpr (!oneTri)
+        if constexpr (!OneTri)
           ax = mine ? VLH{} + stepX[q0 + q] : ax, by = mine ? VLH{} + stepY[q0 + q] : by,
           ia = mine ? VDH{} + invArea[q0 + q] : ia;
       }
@@ -470,7 +469,7 @@ template <int N, bool OneTri>
         const int lane = std::countr_zero(m), q = lane / 4, p = lane % 4;
         const int px = quads[q].x + (p & 1), py = quads[q].y + (p >> 1);
         const float z = testedDepth(writesDepth ? inv.fragDepth[lane] : inv.position[2][lane],
-                                    *b.tris[OneTri ? 0 : b.triOf[q]], cmd.viewport);
+                                    *b.tris[triOf(q)], cmd.viewport);
         std::byte* dsTexel = pc.depth.at(px, py, 0);
         if (!compare(ds->depthCompare, z, storedDepth(pc.depth.format, dsTexel))) {
           write &= ~(1u << lane);
@@ -519,8 +518,8 @@ template <int N, bool OneTri>
 
   for (int q = 0; q < nQuads; ++q)
     for (int p = 0; p < 4; ++p) {
-      const Triangle& t = *b.tris[OneTri ? 0 : b.triOf[q]];
-      const EdgeSetup& es = b.edges[OneTri ? 0 : b.triOf[q]];
+      const Triangle& t = *b.tris[triOf(q)];
+      const EdgeSetup& es = b.edges[triOf(q)];
       int lane = q * 4 + p;
       uint32_t cov = quads[q].coverage[p] & sampleMask;
       if (!cov) continue;
@@ -802,7 +801,6 @@ template <int N>
           static_assert(sizeof qw.coverage == sizeof covWords);
           std::memcpy(qw.coverage, &covWords, sizeof covWords);
           batch.triOf[n] = uint8_t(mine);
-          batch.primitive[n] = t.primitiveId;
           laneCover |= covered << (4 * n);
           if (++n == N / 4) flush(true);
         }

@@ -585,6 +585,23 @@ struct LevelChoiceCache {
   float deriv[4][Lookup::kMaxLanes] = {};
   uint32_t key[Lookup::kMaxLanes] = {};
   float f[Lookup::kMaxLanes] = {};
+
+  bool holds(const Lookup& lk, const SamplerDescriptor& d, float b, const float (&lanes)[4][Lookup::kMaxLanes]) const {
+    return mag == d.magFilter && min == d.minFilter && mip == d.mipmapFilter &&
+           std::memcmp(&lodMin, &d.lodMinClamp, sizeof lodMin) == 0 &&
+           std::memcmp(&lodMax, &d.lodMaxClamp, sizeof lodMax) == 0 && width == lk.width(0) &&
+           height == lk.height(0) && levels == lk.levelCount() && std::memcmp(&bias, &b, sizeof b) == 0 &&
+           std::memcmp(deriv, lanes, sizeof deriv) == 0;
+  }
+  // Chooses the levels of these lanes and remembers what the choice depended on.
+  void choose(const Lookup& lk, const SamplerDescriptor& d, float b, const float (&lanes)[4][Lookup::kMaxLanes]) {
+    float lod[Lookup::kMaxLanes];
+    lodLanes(lk, d, lanes[0], lanes[1], lanes[2], lanes[3], b, lod);
+    lk.chooseLevelsLanes<Lookup::kMaxLanes>(lod, key, f);
+    mag = d.magFilter, min = d.minFilter, mip = d.mipmapFilter, lodMin = d.lodMinClamp, lodMax = d.lodMaxClamp;
+    width = lk.width(0), height = lk.height(0), levels = lk.levelCount(), bias = b;
+    std::memcpy(deriv, lanes, sizeof deriv);
+  }
 };
 thread_local LevelChoiceCache levelChoiceCache;
 } // namespace
@@ -622,19 +639,7 @@ void sampleGradLanes(const TextureView& t, const Sampler& s, uint32_t layer, int
       const float* deriv[4] = {dudx + base, dvdx + base, dudy + base, dvdy + base};
       float lanes[4][Lookup::kMaxLanes];
       for (int k = 0; k < 4; ++k) std::memcpy(lanes[k], padLanes<Lookup::kMaxLanes>(deriv[k], m, lanes[k]), sizeof lanes[k]);
-      const bool hit = c.mag == d.magFilter && c.min == d.minFilter && c.mip == d.mipmapFilter &&
-                       std::memcmp(&c.lodMin, &d.lodMinClamp, sizeof(float)) == 0 &&
-                       std::memcmp(&c.lodMax, &d.lodMaxClamp, sizeof(float)) == 0 && c.width == lk.width(0) &&
-                       c.height == lk.height(0) && c.levels == lk.levelCount() &&
-                       std::memcmp(&c.bias, &bias, sizeof bias) == 0 && std::memcmp(c.deriv, lanes, sizeof lanes) == 0;
-      if (!hit) {
-        float lod[Lookup::kMaxLanes];
-        lodLanes(lk, d, lanes[0], lanes[1], lanes[2], lanes[3], bias, lod);
-        lk.chooseLevelsLanes<Lookup::kMaxLanes>(lod, c.key, c.f);
-        c.mag = d.magFilter, c.min = d.minFilter, c.mip = d.mipmapFilter, c.lodMin = d.lodMinClamp, c.lodMax = d.lodMaxClamp;
-        c.width = lk.width(0), c.height = lk.height(0), c.levels = lk.levelCount(), c.bias = bias;
-        std::memcpy(c.deriv, lanes, sizeof lanes);
-      }
+      if (!c.holds(lk, d, bias, lanes)) c.choose(lk, d, bias, lanes);
       filterByLevels(lk, base, m, u, v, c.key, c.f, false, out);
     }
     return;
