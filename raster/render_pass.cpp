@@ -259,6 +259,10 @@ struct QuadBatch {
   EdgeSetup edges[kQuads];
   int n = 0, nTris = 0;
   uint32_t laneCover = 0; // bit 4 q + p: pixel p of quads[q] has a covered sample
+  // The batch's draw ran the early depth test on every covered sample it holds. Nothing writes
+  // those pixels between that test and the batch's merge (a quad covering one flushes the batch
+  // first), and the test computes the merge's depth, so the merge's own test would pass.
+  bool depthTested = false;
 };
 
 // Shades the batch's quads and merges their covered samples. OneTri: the batch holds one
@@ -464,14 +468,14 @@ template <int N, bool OneTri>
     // The lanes written: covered, not discarded, sample 0 in the pipeline's mask, and through
     // the depth test (in lane order; a batch's quads are distinct pixels).
     uint32_t write = (sampleMask & 1u) ? laneCover & ~inv.discardMask : 0u;
-    if (hasDepth)
+    if (hasDepth && (depthWrite || !b.depthTested))
       for (uint32_t m = write; m; m &= m - 1) {
         const int lane = std::countr_zero(m), q = lane / 4, p = lane % 4;
         const int px = quads[q].x + (p & 1), py = quads[q].y + (p >> 1);
         const float z = testedDepth(writesDepth ? inv.fragDepth[lane] : inv.position[2][lane],
                                     *b.tris[triOf(q)], cmd.viewport);
         std::byte* dsTexel = pc.depth.at(px, py, 0);
-        if (!compare(ds->depthCompare, z, storedDepth(pc.depth.format, dsTexel))) {
+        if (!b.depthTested && !compare(ds->depthCompare, z, storedDepth(pc.depth.format, dsTexel))) {
           write &= ~(1u << lane);
           continue;
         }
@@ -680,10 +684,36 @@ template <int N>
   const Viewport& vpt = dd.cmd->viewport;
   // Whether sample s of pixel (px, py) passes the early depth test (the merge's depth, computed
   // the same way).
-  auto passesEarlyZ = [&](int px, int py, uint32_t s) {
+  const auto passesEarlyZ = [&](int px, int py, uint32_t s) __attribute__((always_inline)) {
     const float z =
         testedDepth(depthAt(es, t, px * S + pc.sampleX[s], py * S + pc.sampleY[s]), t, vpt);
     return compare(dss->depthCompare, z, storedDepth(pc.depth.format, pc.depth.at(px, py, s)));
+  };
+  // passesEarlyZ for the covered pixels of a quad at one sample per pixel, as bits. The four
+  // depths are computed as vectors of the quad's four pixels, the same operations in the same
+  // order as depthAt and testedDepth (pixel by pixel, their int64 edges, double weights and
+  // NaN-aware clamps were the kernel's hottest lines in the PBR frame). Only covered pixels are
+  // read (a quad's right column may lie past an odd-width target).
+  const auto earlyZQuad = [&](int qx, int qy, uint32_t covered) __attribute__((always_inline)) {
+    using VL = VectorOf<int64_t, 4>::type;
+    using VD = VectorOf<double, 4>::type;
+    using VF = VectorOf<float, 4>::type;
+    const VL X = (VL{0, 1, 0, 1} + qx) * S + pc.sampleX[0], Y = (VL{0, 0, 1, 1} + qy) * S + pc.sampleY[0];
+    VF b[3];
+    for (int i = 0; i < 3; ++i)
+      b[i] = __builtin_convertvector(__builtin_convertvector(es.A[i] * X + es.B[i] * Y + es.C[i], VD) * es.invArea, VF);
+    VF z = b[0] * t.z[0] + b[1] * t.z[1] + b[2] * t.z[2];
+    z = z + t.depthBias;
+    const VF lo = VF{} + vpt.minDepth, hi = VF{} + vpt.maxDepth;
+    z = z > lo || lo != lo ? z : lo; // maxNum
+    z = z < hi || hi != hi ? z : hi; // minNum
+    float zs[4], stored[4];
+    std::memcpy(zs, &z, sizeof zs);
+    for (int p = 0; p < 4; ++p)
+      stored[p] = (covered >> p) & 1u ? storedDepth(pc.depth.format, pc.depth.at(qx + (p & 1), qy + (p >> 1), 0)) : 0.0f;
+    uint32_t pass = 0;
+    for (int p = 0; p < 4; ++p) pass |= uint32_t(compare(dss->depthCompare, zs[p], stored[p])) << p;
+    return covered & pass;
   };
   // Sample offsets' extent, for the block tests below.
   int64_t sxMin = pc.sampleX[0], sxMax = sxMin, syMin = pc.sampleY[0], syMax = syMin;
@@ -771,10 +801,9 @@ template <int N>
               break;
             }
           if (earlyZ) {
-            if (pc.samples == 1) {
-              for (int p = 0; p < 4; ++p)
-                if (((covered >> p) & 1u) && !passesEarlyZ(qx + (p & 1), qy + (p >> 1), 0)) covered &= ~(1u << p);
-            } else
+            if (pc.samples == 1)
+              covered = earlyZQuad(qx, qy, covered);
+            else
               for (int p = 0; p < 4; ++p) {
                 for (uint32_t s = 0; s < pc.samples; ++s)
                   if (((cov[p] >> s) & 1u) && !passesEarlyZ(qx + (p & 1), qy + (p >> 1), s))
@@ -788,6 +817,7 @@ template <int N>
           uint64_t covWords = 0;
           for (int p = 0; p < 4; ++p)
             covWords |= uint64_t(pc.samples == 1 ? (covered >> p) & 1u : cov[p]) << (16 * p);
+          batch.depthTested = earlyZ; // one draw per batch, and earlyZ is the draw's
           if (mine < 0) {
             mine = batch.nTris++;
             batch.tris[mine] = &t, batch.edges[mine] = es;
