@@ -2,6 +2,7 @@
 // as the WebGPU spec's "output merging" steps define them.
 #pragma once
 #include "core/commands.hpp"
+#include "core/cpu_features.hpp"
 #include "core/format.hpp"
 #include "core/half.hpp"
 #include "core/lanes.hpp"
@@ -10,6 +11,9 @@
 #include <cstring>
 
 #include <cmath>
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace tessera::raster {
 
@@ -117,6 +121,23 @@ inline void storeTexel(TextureFormat f, const float* v, std::byte* dst) {
   default: encodeTexel(f, v, dst);
   }
 }
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+// floatToHalf of 16 floats by vcvtps2ph: both round to nearest even (normal, subnormal and
+// overflow to Inf alike); the instruction keeps a NaN's payload bits, so NaNs are then made the
+// one quiet NaN floatToHalf gives. Only called where kCpuIsV4 holds; inlined into the
+// x86-64-v4 clones of the tile kernel. tests/raster/output_merge_test.cpp checks it against
+// floatToHalf.
+[[gnu::target("avx512f,avx512bw,avx512vl")]] inline void floatsToHalves16(const float* in, uint16_t* out) {
+  const __m512 v = _mm512_loadu_ps(in);
+  const __m256i h = _mm512_cvtps_ph(v, _MM_FROUND_TO_NEAREST_INT);
+  const __m256i nan = _mm256_or_si256(
+      _mm512_cvtepi32_epi16(_mm512_and_si512(_mm512_srli_epi32(_mm512_castps_si512(v), 16), _mm512_set1_epi32(0x8000))),
+      _mm256_set1_epi16(0x7e00));
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(out),
+                      _mm256_mask_blend_epi16(_mm512_cmp_ps_mask(v, v, _CMP_UNORD_Q), h, nan));
+}
+#endif
+
 // N lanes of one fragment output encoded into N consecutive texels (the bytes storeTexel writes
 // per lane). The formats the standard passes write are loops across lanes: each channel is
 // encoded for every lane, then the channels are packed into each lane's texel.
@@ -141,11 +162,21 @@ template <int N>
     return;
   }
   case TextureFormat::RGBA16Float: {
-    uint64_t h[4][N];
-    for (int c = 0; c < 4; ++c)
-      for (int l = 0; l < N; ++l) h[c][l] = floatToHalf(color[c][l]);
+    uint16_t h[4][N];
+    bool done = false;
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+    if constexpr (N == 16)
+      if (kCpuIsV4) { // the hardware conversion, 16 lanes per instruction
+        for (int c = 0; c < 4; ++c) floatsToHalves16(color[c].v, h[c]);
+        done = true;
+      }
+#endif
+    if (!done)
+      for (int c = 0; c < 4; ++c)
+        for (int l = 0; l < N; ++l) h[c][l] = floatToHalf(color[c][l]);
     uint64_t word[N];
-    for (int l = 0; l < N; ++l) word[l] = h[0][l] | h[1][l] << 16 | h[2][l] << 32 | h[3][l] << 48;
+    for (int l = 0; l < N; ++l)
+      word[l] = uint64_t(h[0][l]) | uint64_t(h[1][l]) << 16 | uint64_t(h[2][l]) << 32 | uint64_t(h[3][l]) << 48;
     std::memcpy(out, word, sizeof word);
     return;
   }

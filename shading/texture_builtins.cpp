@@ -1,6 +1,7 @@
 #include "shading/texture_builtins.hpp"
 #include "shading/texel_decode.hpp"
 
+#include "core/cpu_features.hpp"
 #include "core/format.hpp"
 
 #include <algorithm>
@@ -68,11 +69,6 @@ vec4f lerp4(const vec4f& a, const vec4f& b, float t) {
 // __builtin_shuffle and keeps the table loads. Same values as table[idx], bit for bit.
 using Floats16 = VectorOf<float, 16>::type;
 using Ints16 = VectorOf<int32_t, 16>::type;
-bool cpuHasV4() {
-  __builtin_cpu_init(); // this runs in a static initializer, possibly before libgcc's own
-  return __builtin_cpu_supports("x86-64-v4");
-}
-const bool kCpuIsV4 = cpuHasV4();
 [[gnu::always_inline]] inline void lookup256(const float* table, const Ints16& idx, float* out) {
   Floats16 part[8];
   const Ints16 low = idx & 31;
@@ -105,8 +101,6 @@ const bool kCpuIsV4 = cpuHasV4();
   const __m512 q = _mm512_mul_ps(v, r);
   _mm512_storeu_ps(out, _mm512_fmadd_ps(_mm512_fnmadd_ps(q, _mm512_set1_ps(255.0f), v), r, q));
 }
-#else
-constexpr bool kCpuIsV4 = false;
 #endif
 
 // The sRGB decode table, fetched once: each built-in call builds a Lookup, and a call per Lookup

@@ -1,11 +1,14 @@
 // Output merge: depth compare functions, depth write, depth bias, stencil, blending (every factor
 // and operation, against an independent evaluation), write masks, load and store ops.
+#include "raster/output_merge.hpp"
 #include "raster/pixel_history.hpp"
 #include "support/render_helpers.hpp"
 
 #include <catch2/catch.hpp>
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstring>
 
 using namespace tessera;
 using namespace tessera::test;
@@ -346,4 +349,40 @@ TEST_CASE("the early depth test drops exactly the fragments the merge's depth te
     // The frame is not trivial: some fragments landed and some failed.
     REQUIRE(std::count(color[0].begin(), color[0].end(), uint8_t(0)) < std::ptrdiff_t(color[0].size()));
   }
+}
+
+// The SIMD path encodes rgba16float targets 16 lanes at a time (by vcvtps2ph on x86-64-v4 CPUs,
+// with NaNs made floatToHalf's quiet NaN): every value must encode as floatToHalf encodes it
+// (which tests/core/half_test.cpp checks against an independent decode). Values: a sweep of bit
+// patterns of every sign and exponent, the rounding midpoints of every finite half and the floats
+// just above them, NaNs with payloads, the subnormal and overflow edges.
+TEST_CASE("16-lane rgba16float encode equals floatToHalf lane by lane", "[raster][half]") {
+  std::vector<float> values;
+  for (uint64_t bits = 0; bits <= 0xffffffffu; bits += 65521) values.push_back(std::bit_cast<float>(uint32_t(bits)));
+  for (uint32_t h = 0; h < 0x7bff; ++h) {
+    const float a = halfToFloat(uint16_t(h)), b = halfToFloat(uint16_t(h + 1));
+    const float mid = float((double(a) + double(b)) / 2); // exact: halves have 11 significant bits
+    values.insert(values.end(), {mid, -mid, std::nextafter(mid, 1e9f), std::nextafter(mid, -1e9f)});
+  }
+  for (uint32_t nan : {0x7f800001u, 0x7fc00000u, 0x7fffffffu, 0xffbfffffu, 0x7f802000u, 0xffc01234u})
+    values.push_back(std::bit_cast<float>(nan));
+  values.insert(values.end(), {0.0f, -0.0f, 0x1p-24f, 0x1p-25f, 0x1.8p-25f, 0x1p-26f, 0x1p-14f, 0x1.ffcp-15f,
+                               65504.0f, 65519.0f, 65520.0f, -65520.0f, 1e30f, INFINITY, -INFINITY, 1e-40f});
+  while (values.size() % 16) values.push_back(1.0f);
+  size_t mismatches = 0;
+  for (size_t base = 0; base < values.size(); base += 16) {
+    F32<16> color[4];
+    for (int c = 0; c < 4; ++c)
+      for (int l = 0; l < 16; ++l) color[c][l] = values[base + (size_t(l) + 5 * size_t(c)) % 16]; // channels differ
+    std::byte packed[16 * 8];
+    raster::encodeLanes<16>(TextureFormat::RGBA16Float, color, packed);
+    for (int l = 0; l < 16; ++l)
+      for (int c = 0; c < 4; ++c) {
+        uint16_t got;
+        std::memcpy(&got, packed + 8 * l + 2 * c, 2);
+        if (got != floatToHalf(color[c][l])) ++mismatches;
+      }
+  }
+  REQUIRE(values.size() > 150000);
+  REQUIRE(mismatches == 0);
 }
