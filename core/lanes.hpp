@@ -175,6 +175,28 @@ struct LaneVectors {
   }
 };
 
+// The OR of a vector's N lanes (each holding its own mask bit, or 0), by halving: each step ORs
+// the vector with itself shifted by half its remaining width (a loop over the stored lanes
+// measured as the SSAO shader's hottest line).
+template <int N, class VI>
+[[gnu::always_inline]] inline LaneMask orOfLanes(VI v) {
+  if constexpr (N == 16) {
+    v |= __builtin_shufflevector(v, v, 8, 9, 10, 11, 12, 13, 14, 15, 0, 1, 2, 3, 4, 5, 6, 7);
+    v |= __builtin_shufflevector(v, v, 4, 5, 6, 7, 0, 1, 2, 3, 12, 13, 14, 15, 8, 9, 10, 11);
+    v |= __builtin_shufflevector(v, v, 2, 3, 0, 1, 6, 7, 4, 5, 10, 11, 8, 9, 14, 15, 12, 13);
+    v |= __builtin_shufflevector(v, v, 1, 0, 3, 2, 5, 4, 7, 6, 9, 8, 11, 10, 13, 12, 15, 14);
+    return LaneMask(v[0]);
+  } else if constexpr (N == 4) {
+    v |= __builtin_shufflevector(v, v, 2, 3, 0, 1);
+    v |= __builtin_shufflevector(v, v, 1, 0, 3, 2);
+    return LaneMask(v[0]);
+  } else {
+    LaneMask m = 0;
+    for (int i = 0; i < N; ++i) m |= LaneMask(v[i]);
+    return m;
+  }
+}
+
 template <class T, int N, class M>
 LaneMask lessThan(const Lanes<T, N, M>& a, const Lanes<T, N, M>& b) {
   LaneMask m = 0;
@@ -183,10 +205,7 @@ LaneMask lessThan(const Lanes<T, N, M>& a, const Lanes<T, N, M>& b) {
     typename LV::V x, y;
     typename LV::VI bits;
     LV::load(x, y, bits, a.v, b.v);
-    const typename LV::VI picked = (x < y) & bits;
-    typename LV::I p[N];
-    std::memcpy(p, &picked, sizeof p);
-    for (int i = 0; i < N; ++i) m |= LaneMask(p[i]);
+    m = orOfLanes<N>(typename LV::VI((x < y) & bits));
   } else {
     for (int i = 0; i < N; ++i) m |= LaneMask(a.v[i] < b.v[i]) << i;
   }

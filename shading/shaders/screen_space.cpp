@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace tessera::shaders {
 
@@ -38,6 +39,24 @@ struct PerPixel {
     }
   }
 };
+
+// clamp(i32(t) + offset, 0, size - 1) per lane, as a float (size a texture size, exact in
+// float): the same int32 conversion and clamp as lane by lane, as vector operations.
+template <int N>
+F32<N> clampedTexel(const F32<N>& t, int offset, float size) {
+  using VF = typename VectorOf<float, N>::type;
+  using VI = typename VectorOf<int32_t, N>::type;
+  VF v;
+  std::memcpy(&v, t.v, sizeof v);
+  VI i = __builtin_convertvector(v, VI) + offset; // truncation, as i32()
+  const int32_t last = int32_t(size) - 1;
+  i = i < 0 ? 0 : i;
+  i = i > last ? last : i;
+  F32<N> r;
+  v = __builtin_convertvector(i, VF);
+  std::memcpy(r.v, &v, sizeof v);
+  return r;
+}
 
 template <int N>
 void writeAo(FragmentInvocation<N>& f, const F32<N>& ao) {
@@ -124,11 +143,8 @@ struct FsSsaoBlur {
     L sum(0.0f), weight(0.0f);
     for (int y = -r; y < r; ++y)
       for (int x = -r; x < r; ++x) {
-        L qx, qy;
-        for (int i = 0; i < N; ++i) {
-          qx[i] = float(std::clamp(int(f.position[0][i]) + x, 0, int(p.width) - 1));
-          qy[i] = float(std::clamp(int(f.position[1][i]) + y, 0, int(p.height) - 1));
-        }
+        // clamp(pix + vec2i(x, y), 0, size - 1), pix the pixel centre's integer part.
+        const L qx = clampedTexel(f.position[0], x, p.width), qy = clampedTexel(f.position[1], y, p.height);
         const L dq = textureLoad(depthTex, qx, qy).x;
         const L zq = view_position(p.inverseProjection, (qx + L(0.5f)) / L(p.width), (qy + L(0.5f)) / L(p.height), dq).z;
         const LaneMask near = lessThan(dq, L(1.0f)) & ~greaterThan(abs(zq - zc), L(0.1f) * abs(zc));
