@@ -30,6 +30,7 @@ struct TileRasterizer::Workers {
 struct DrawGeometry {
   std::vector<AssembledPrimitive> prims; // the vertex stage's output, reused from pass to pass
   std::vector<Triangle> tris;
+  ScreenVertexCache screen; // the draw's vertices in framebuffer space, reused from pass to pass
   uint64_t clipped = 0, culled = 0, vertices = 0;
   double vertexMs = 0, setupMs = 0;
 };
@@ -982,8 +983,9 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
     geo[i].vertexMs = msSince(tv);
     geo[i].vertices = d.vertices.size() / d.stride;
     auto ts = std::chrono::steady_clock::now();
+    prepareScreenVertices(d, sctx, geo[i].screen);
     for (auto& p : geo[i].prims)
-      clipAndSetup(d, uint32_t(i), p, sctx, geo[i].tris, geo[i].clipped, geo[i].culled);
+      clipAndSetup(d, uint32_t(i), p, sctx, geo[i].screen, geo[i].tris, geo[i].clipped, geo[i].culled);
     geo[i].setupMs = msSince(ts);
   };
   auto tg = std::chrono::steady_clock::now();

@@ -42,12 +42,6 @@ void clipPolygon(DrawData& d, std::vector<uint32_t>& poly, const Plane& pl) {
   poly.swap(out);
 }
 
-struct ScreenVertex {
-  double fx, fy;  // framebuffer position (pixels)
-  float z, invW;
-  uint32_t slot;
-};
-
 // Whether the watched pixel's centre lies inside the (fixed-point) triangle, either winding.
 bool coversWatched(const SetupContext& ctx, const int64_t x[3], const int64_t y[3]) {
   int64_t S = int64_t(1) << ctx.subpixelBits;
@@ -60,11 +54,10 @@ bool coversWatched(const SetupContext& ctx, const int64_t x[3], const int64_t y[
 bool setupTriangle(const DrawData& d, uint32_t drawIndex, ScreenVertex v[3], uint32_t provoking, uint32_t primId,
                    const SetupContext& ctx, std::vector<Triangle>& out, uint64_t& culled, bool isPolygon) {
   const auto& desc = d.pipeline->descriptor();
-  const double scale = double(1u << ctx.subpixelBits);
   Triangle t{};
   for (int i = 0; i < 3; ++i) {
-    t.x[i] = std::llround(v[i].fx * scale);
-    t.y[i] = std::llround(v[i].fy * scale);
+    t.x[i] = v[i].x;
+    t.y[i] = v[i].y;
     t.z[i] = v[i].z;
     t.invW[i] = v[i].invW;
     t.v[i] = v[i].slot;
@@ -160,7 +153,13 @@ bool setupTriangle(const DrawData& d, uint32_t drawIndex, ScreenVertex v[3], uin
   return true;
 }
 
-ScreenVertex toScreen(const DrawData& d, uint32_t slot) {
+// Rounds a framebuffer position to the fixed-point grid of the setup.
+void snap(ScreenVertex& s, const SetupContext& ctx) {
+  const double scale = double(1u << ctx.subpixelBits);
+  s.x = std::llround(s.fx * scale), s.y = std::llround(s.fy * scale);
+}
+
+ScreenVertex toScreen(const DrawData& d, const SetupContext& ctx, uint32_t slot) {
   const float* p = d.vertex(slot);
   const auto& vp = d.cmd->viewport;
   double invW = 1.0 / double(p[3]);
@@ -171,35 +170,62 @@ ScreenVertex toScreen(const DrawData& d, uint32_t slot) {
   s.z = float(vp.minDepth + nz * (double(vp.maxDepth) - vp.minDepth));
   s.invW = float(invW);
   s.slot = slot;
+  snap(s, ctx);
   return s;
 }
 
-} // namespace
-
-uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive& prim, const SetupContext& ctx,
-                      std::vector<Triangle>& out, uint64_t& clippedCount, uint64_t& culledCount) {
-  const auto& desc = d.pipeline->descriptor();
-  const bool unclipped = desc.primitive.unclippedDepth;
-  const float G = kGuardBand;
-  // Clip planes as dot(plane, position) >= 0: the guard band in x and y, then 0 <= z <= w (or
-  // only w > 0 with unclippedDepth).
-  const Plane all[6] = {{1, 0, 0, G}, {-1, 0, 0, G}, {0, 1, 0, G}, {0, -1, 0, G}, {0, 0, 1, 0}, {0, 0, -1, 1}};
+// Whether a clip-space position is inside the clip volume (the planes clipAndSetup clips to).
+struct ClipVolume {
+  explicit ClipVolume(bool unclippedDepth) : unclipped(unclippedDepth) {}
+  bool unclipped;
+  const Plane all[6] = {{1, 0, 0, kGuardBand}, {-1, 0, 0, kGuardBand}, {0, 1, 0, kGuardBand},
+                        {0, -1, 0, kGuardBand}, {0, 0, 1, 0},        {0, 0, -1, 1}};
   const Plane wPositive{0, 0, 0, 1};
-  const int nPlanes = unclipped ? 5 : 6;
-  auto plane = [&](int i) -> const Plane& { return unclipped && i == 4 ? wPositive : all[i]; };
-  auto inside = [&](uint32_t slot) {
-    const float* p = d.vertex(slot);
+  int planes() const { return unclipped ? 5 : 6; }
+  // Planes as dot(plane, position) >= 0: the guard band in x and y, then 0 <= z <= w (or only
+  // w > 0 with unclippedDepth).
+  const Plane& plane(int i) const { return unclipped && i == 4 ? wPositive : all[i]; }
+  bool inside(const float* p) const {
     if (!(p[3] > kMinW)) return false;
-    for (int i = 0; i < nPlanes; ++i)
+    for (int i = 0; i < planes(); ++i)
       if (!(plane(i).eval(p) >= 0)) return false;
     return true;
+  }
+};
+
+} // namespace
+
+void prepareScreenVertices(const DrawData& d, const SetupContext& ctx, ScreenVertexCache& cache) {
+  const ClipVolume clip(d.pipeline->descriptor().primitive.unclippedDepth);
+  const uint32_t n = uint32_t(d.vertices.size() / d.stride);
+  cache.screen.resize(n), cache.inside.resize(n);
+  for (uint32_t i = 0; i < n; ++i) {
+    cache.inside[i] = clip.inside(d.vertex(i));
+    if (cache.inside[i]) cache.screen[i] = toScreen(d, ctx, i);
+  }
+}
+
+uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive& prim, const SetupContext& ctx,
+                      const ScreenVertexCache& cache, std::vector<Triangle>& out, uint64_t& clippedCount,
+                      uint64_t& culledCount) {
+  const ClipVolume clip(d.pipeline->descriptor().primitive.unclippedDepth);
+  const bool unclipped = clip.unclipped;
+  const int nPlanes = clip.planes();
+  const auto plane = [&](int i) -> const Plane& { return clip.plane(i); };
+  const auto inside = [&](uint32_t slot) {
+    return slot < cache.inside.size() ? cache.inside[slot] != 0 : clip.inside(d.vertex(slot));
+  };
+  const auto toScreenCached = [&](uint32_t slot) {
+    // Only inside vertices are cached (a clipped polygon can keep a vertex whose w is below
+    // kMinW: the planes alone accept it).
+    return slot < cache.inside.size() && cache.inside[slot] ? cache.screen[slot] : toScreen(d, ctx, slot);
   };
   size_t before = out.size();
 
   if (prim.count == 3) {
     if (inside(prim.v[0]) && inside(prim.v[1]) && inside(prim.v[2])) {
       // The common case: no clipping, no allocation.
-      ScreenVertex tri[3] = {toScreen(d, prim.v[0]), toScreen(d, prim.v[1]), toScreen(d, prim.v[2])};
+      ScreenVertex tri[3] = {toScreenCached(prim.v[0]), toScreenCached(prim.v[1]), toScreenCached(prim.v[2])};
       setupTriangle(d, drawIndex, tri, prim.v[0], prim.primitiveId, ctx, out, culledCount, true);
       return uint32_t(out.size() - before);
     }
@@ -226,7 +252,7 @@ uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive&
           const double S = double(1u << ctx.subpixelBits);
           int64_t x[3], y[3];
           for (int i = 0; i < 3; ++i) {
-            ScreenVertex sv = toScreen(d, prim.v[i]);
+            ScreenVertex sv = toScreen(d, ctx, prim.v[i]);
             x[i] = std::llround(std::clamp(sv.fx, -1e12, 1e12) * S), y[i] = std::llround(std::clamp(sv.fy, -1e12, 1e12) * S);
           }
           if (coversWatched(ctx, x, y)) ctx.history->rejected(*d.cmd, drawIndex, prim.primitiveId, FragmentFate::Clipped);
@@ -235,7 +261,7 @@ uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive&
       }
     }
     std::vector<ScreenVertex> sv;
-    for (uint32_t s : poly) sv.push_back(toScreen(d, s));
+    for (uint32_t s : poly) sv.push_back(toScreenCached(s));
     for (size_t i = 1; i + 1 < sv.size(); ++i) {
       ScreenVertex tri[3] = {sv[0], sv[i], sv[i + 1]};
       setupTriangle(d, drawIndex, tri, prim.v[0], prim.primitiveId, ctx, out, culledCount, true);
@@ -269,14 +295,15 @@ uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive&
       }
     }
   }
-  ScreenVertex a = toScreen(d, seg[0]);
-  ScreenVertex b = prim.count == 2 ? toScreen(d, seg[1]) : a;
+  ScreenVertex a = toScreenCached(seg[0]);
+  ScreenVertex b = prim.count == 2 ? toScreenCached(seg[1]) : a;
   double ox, oy, ex = 0, ey = 0;
   if (prim.count == 1) ox = 0.5, oy = 0.5, ex = 0.5, ey = 0.5;
   else if (std::fabs(b.fx - a.fx) >= std::fabs(b.fy - a.fy)) ox = 0.0, oy = 0.5;
   else ox = 0.5, oy = 0.0;
   auto shifted = [&](ScreenVertex s, double sx, double sy) {
     s.fx += sx, s.fy += sy;
+    snap(s, ctx);
     return s;
   };
   ScreenVertex q[4];

@@ -28,11 +28,28 @@ struct SetupContext {
   PixelHistoryRecorder* history;    // records primitives rejected at the watched pixel
 };
 
+// A vertex in framebuffer space: its position in pixels, snapped to fixed point, its depth after
+// the viewport transform and 1 / w.
+struct ScreenVertex {
+  double fx, fy;  // framebuffer position (pixels)
+  int64_t x, y;   // fx, fy in fixed point (subpixelBits fractional bits), rounded to nearest
+  float z, invW;
+  uint32_t slot;
+};
+// Each shaded vertex's clip test and, where it is inside, its ScreenVertex: computed once per
+// vertex instead of once per triangle using it (a mesh vertex is shared by about six). Vertices
+// that clipping appends lie past the cache and are computed where used.
+struct ScreenVertexCache {
+  std::vector<ScreenVertex> screen;
+  std::vector<uint8_t> inside; // inside every clip plane (and w above its minimum)
+};
+void prepareScreenVertices(const DrawData& d, const SetupContext& ctx, ScreenVertexCache& cache);
+
 // Clips one primitive in homogeneous space and appends the set-up triangles (lines and points
 // become 1-pixel-wide quads of two triangles). Returns the number appended.
 uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive& prim,
-                      const SetupContext& ctx, std::vector<Triangle>& out, uint64_t& clippedCount,
-                      uint64_t& culledCount);
+                      const SetupContext& ctx, const ScreenVertexCache& cache, std::vector<Triangle>& out,
+                      uint64_t& clippedCount, uint64_t& culledCount);
 
 // Resolves the bind groups of a draw into its table (dynamic offsets applied).
 void resolveBindings(const DrawCommand& cmd, BindingTable& table);
