@@ -80,6 +80,40 @@ template <class T, int N, class M>
 Lanes<T, N, M> sin(const Lanes<T, N, M>& x) { return Lanes<T, N, M>::map(x, [](T v) { return std::sin(v); }); }
 template <class T, int N, class M>
 Lanes<T, N, M> cos(const Lanes<T, N, M>& x) { return Lanes<T, N, M>::map(x, [](T v) { return std::cos(v); }); }
+// sin and cos of N float lanes at once, as vectors: evaluated in double (Cody-Waite reduction by
+// pi/2 with fdlibm's two-part constant, Taylor series to r^15 / r^16 on |r| <= pi/4, relative
+// error about 3e-16) and rounded to float, so each result is the correctly rounded one unless the
+// exact value lies within about 3e-16 of a float midpoint. tests/shading/arithmetic_test.cpp
+// checks 2M arguments against double-precision sin and cos. Lanes with |x| > 1e5 (where the
+// reduction's k * P1 would stop being exact) or non-finite x take std::sin and std::cos.
+template <int N, class M>
+void sinCos(const Lanes<float, N, M>& x, Lanes<float, N, M>& s, Lanes<float, N, M>& c) {
+  constexpr int H = N < 8 ? N : 8; // 8 doubles fill a 512-bit register
+  using VD = typename VectorOf<double, H>::type;
+  using VL = typename VectorOf<int64_t, H>::type;
+  constexpr double kTwoOverPi = 0.63661977236758134308, kP1 = 1.57079632673412561417, // 33 bits of pi/2
+      kP2 = 6.07710050650619224932e-11,                                               // pi/2 - kP1
+      kRound = 6755399441055744.0; // 1.5 * 2^52: adding and subtracting it rounds to nearest
+  for (int h = 0; h < N; h += H) {
+    VD xd;
+    for (int l = 0; l < H; ++l) xd[l] = double(x.v[h + l]);
+    const VD k = (xd * kTwoOverPi + kRound) - kRound;
+    const VD r = (xd - k * kP1) - k * kP2, r2 = r * r;
+    const VD sr = r + r * r2 * (-1.0 / 6 + r2 * (1.0 / 120 + r2 * (-1.0 / 5040 + r2 * (1.0 / 362880 + r2 * (-1.0 / 39916800 +
+                  r2 * (1.0 / 6227020800 + r2 * (-1.0 / 1307674368000)))))));
+    const VD cr = 1.0 + r2 * (-0.5 + r2 * (1.0 / 24 + r2 * (-1.0 / 720 + r2 * (1.0 / 40320 + r2 * (-1.0 / 3628800 +
+                  r2 * (1.0 / 479001600 + r2 * (-1.0 / 87178291200 + r2 * (1.0 / 20922789888000))))))));
+    // Quadrant q = k mod 4: sin x = sin r, cos r, -sin r, -cos r; cos x = cos r, -sin r, -cos r, sin r.
+    const VL q = __builtin_convertvector(k, VL) & 3;
+    VD sv = (q & 1) != 0 ? cr : sr, cv = (q & 1) != 0 ? sr : cr;
+    sv = (q & 2) != 0 ? -sv : sv;
+    cv = ((q + 1) & 2) != 0 ? -cv : cv;
+    for (int l = 0; l < H; ++l) s.v[h + l] = float(sv[l]), c.v[h + l] = float(cv[l]);
+  }
+  for (int l = 0; l < N; ++l)
+    if (!(std::fabs(x.v[l]) <= 1e5f)) s.v[l] = std::sin(x.v[l]), c.v[l] = std::cos(x.v[l]);
+}
+
 template <class T, int N, class M>
 Lanes<T, N, M> min(const Lanes<T, N, M>& a, const Lanes<T, N, M>& b) {
   return minNum(a, b);

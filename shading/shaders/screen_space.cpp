@@ -21,12 +21,22 @@ Vec3<T> view_position(const mat4x4f& invProj, T u, T v, T depth) {
   return Vec3<T>(p.x, p.y, p.z) / p.w;
 }
 
-vec3f hash_rotation(uint32_t x, uint32_t y) {
-  uint32_t h = x * 1973u + y * 9277u + 89173u;
+// hash_rotation of each lane's pixel (its position's integer part): the hash in uint32 vectors,
+// cos and sin by sinCos across the lanes.
+template <int N>
+Vec3<F32<N>> hash_rotation(const F32<N>& px, const F32<N>& py) {
+  using VF = typename VectorOf<float, N>::type;
+  using VU = typename VectorOf<uint32_t, N>::type;
+  VF x, y;
+  std::memcpy(&x, px.v, sizeof x), std::memcpy(&y, py.v, sizeof y);
+  VU h = __builtin_convertvector(x, VU) * 1973u + __builtin_convertvector(y, VU) * 9277u + 89173u;
   h = (h ^ (h >> 13u)) * 1274126177u;
   h = h ^ (h >> 16u);
-  float angle = float(h & 65535u) / 65536.0f * 6.28318530718f;
-  return {std::cos(angle), std::sin(angle), 0.0f};
+  const VF angle = __builtin_convertvector(h & 65535u, VF) / 65536.0f * 6.28318530718f;
+  F32<N> a, s, c;
+  std::memcpy(a.v, &angle, sizeof angle);
+  sinCos(a, s, c);
+  return {c, s, F32<N>(0.0f)};
 }
 
 template <class Body>
@@ -79,11 +89,7 @@ struct FsSsao {
     const Vec3<L> P = view_position(p.inverseProjection, u, v, depth);
     const Vec4<L> n4 = textureLoad(b.texture(0, 1), f.position[0], f.position[1]);
     const Vec3<L> N = normalize(Vec3<L>(n4.x, n4.y, n4.z));
-    Vec3<L> r;
-    for (int i = 0; i < Lanes; ++i) {
-      vec3f ri = hash_rotation(uint32_t(f.position[0][i]), uint32_t(f.position[1][i]));
-      r.x[i] = ri.x, r.y[i] = ri.y, r.z[i] = ri.z;
-    }
+    const Vec3<L> r = hash_rotation(f.position[0], f.position[1]);
     const Vec3<L> T = normalize(r - N * dot(r, N) + Vec3<L>(L(1e-6f), L(0.0f), L(0.0f)));
     const Vec3<L> B = cross(N, T);
     L occlusion(0.0f);

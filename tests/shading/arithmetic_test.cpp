@@ -10,7 +10,10 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <algorithm>
+#include <cstring>
 #include <limits>
+#include <vector>
 
 using namespace tessera;
 using namespace tessera::wgsl;
@@ -133,4 +136,49 @@ TEST_CASE("fast shading stays finite and close to the reference on average",
     // RMS error stays below 1e-2 (40 dB).
     CHECK(d.rms <= 1e-2);
   }
+}
+
+// sinCos (the lane form fs_ssao's rotation uses) against double-precision libm rounded to float:
+// within 1 ulp everywhere, and equal to the correctly rounded value but for the rare arguments
+// whose sine or cosine lies within about 3e-16 of a float midpoint (stated: at most 1 in 10^5).
+// Arguments: every angle fs_ssao's hash produces, an even sweep of [-1e5, 1e5], the floats next
+// to multiples of pi/2 (where the reduction cancels), tiny values, and lanes past 1e5 and
+// non-finite ones (libm's).
+TEST_CASE("lane sinCos is within an ulp of double-precision sin and cos", "[shading][arithmetic]") {
+  std::vector<float> xs;
+  for (uint32_t k = 0; k < 65536; ++k) xs.push_back(float(k) / 65536.0f * 6.28318530718f);
+  for (int i = 0; i <= 1000000; ++i) xs.push_back(float(-1e5 + 2e5 * double(i) / 1e6));
+  for (int k = -2000; k <= 2000; ++k) {
+    const float m = float(double(k) * 1.5707963267948966);
+    xs.insert(xs.end(), {m, std::nextafter(m, 1e9f), std::nextafter(m, -1e9f)});
+  }
+  xs.insert(xs.end(), {0.0f, -0.0f, 1e-30f, -1e-30f, 1e-45f, 3e-8f, 1e5f, 1.5e5f, -3e7f, 1e30f, INFINITY, -INFINITY, NAN});
+  while (xs.size() % 16) xs.push_back(1.0f);
+  const auto ulps = [](float got, double exact) {
+    const float want = float(exact);
+    if (std::isnan(want)) return std::isnan(got) ? 0.0 : 1e9;
+    return std::fabs(double(got) - double(want)) / double(std::nextafter(std::fabs(want), INFINITY) - std::fabs(want));
+  };
+  double worst = 0;
+  size_t inexact = 0, count = 0;
+  for (size_t base = 0; base < xs.size(); base += 16) {
+    F32<16> x, s, c;
+    for (int l = 0; l < 16; ++l) x[l] = xs[base + size_t(l)];
+    sinCos(x, s, c);
+    for (int l = 0; l < 16; ++l) {
+      if (!(std::fabs(x[l]) <= 1e5f)) { // libm's, as the lanes past the reduction's range
+        const float ls = std::sin(x[l]), lc = std::cos(x[l]);
+        REQUIRE(std::memcmp(&s[l], &ls, sizeof ls) == 0);
+        REQUIRE(std::memcmp(&c[l], &lc, sizeof lc) == 0);
+        continue;
+      }
+      const double es = std::sin(double(x[l])), ec = std::cos(double(x[l]));
+      const double us = ulps(s[l], es), uc = ulps(c[l], ec);
+      worst = std::max({worst, us, uc});
+      inexact += (us != 0) + (uc != 0), count += 2;
+    }
+  }
+  INFO("worst " << worst << " ulp, " << inexact << " of " << count << " not the correctly rounded value");
+  REQUIRE(worst <= 1.0);
+  REQUIRE(double(inexact) <= double(count) * 1e-5);
 }
