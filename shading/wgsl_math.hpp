@@ -84,8 +84,8 @@ Lanes<T, N, M> cos(const Lanes<T, N, M>& x) { return Lanes<T, N, M>::map(x, [](T
 // pi/2 with fdlibm's two-part constant, Taylor series to r^15 / r^16 on |r| <= pi/4, relative
 // error about 3e-16) and rounded to float, so each result is the correctly rounded one unless the
 // exact value lies within about 3e-16 of a float midpoint. tests/shading/arithmetic_test.cpp
-// checks 2M arguments against double-precision sin and cos. Lanes with |x| > 1e5 (where the
-// reduction's k * P1 would stop being exact) or non-finite x take std::sin and std::cos.
+// checks 2M arguments against double-precision sin and cos. Lanes with |x| > 1e5 (well inside
+// |k| < 2^20, where k * P1 is exact) or non-finite x take std::sin and std::cos.
 template <int N, class M>
 void sinCos(const Lanes<float, N, M>& x, Lanes<float, N, M>& s, Lanes<float, N, M>& c) {
   constexpr int H = N < 8 ? N : 8; // 8 doubles fill a 512-bit register
