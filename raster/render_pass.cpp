@@ -706,8 +706,8 @@ template <int N>
     VF z = b[0] * t.z[0] + b[1] * t.z[1] + b[2] * t.z[2];
     z = z + t.depthBias;
     const VF lo = VF{} + vpt.minDepth, hi = VF{} + vpt.maxDepth;
-    z = z > lo || lo != lo ? z : lo; // maxNum
-    z = z < hi || hi != hi ? z : hi; // minNum
+    z = (z > lo) | (lo != lo) ? z : lo; // maxNum
+    z = (z < hi) | (hi != hi) ? z : hi; // minNum
     float zs[4], stored[4];
     std::memcpy(zs, &z, sizeof zs);
     for (int p = 0; p < 4; ++p)
