@@ -818,8 +818,8 @@ template <int N>
           uint64_t covWords = 0;
           for (int p = 0; p < 4; ++p)
             covWords |= uint64_t(pc.samples == 1 ? (covered >> p) & 1u : cov[p]) << (16 * p);
-          batch.depthTested = earlyZ; // one draw per batch, and earlyZ is the draw's
           if (mine < 0) {
+            batch.depthTested = earlyZ; // one draw per batch, and earlyZ is the draw's
             mine = batch.nTris++;
             batch.tris[mine] = &t, batch.edges[mine] = es;
           }

@@ -209,9 +209,6 @@ uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive&
                       const ScreenVertexCache& cache, std::vector<Triangle>& out, uint64_t& clippedCount,
                       uint64_t& culledCount) {
   const ClipVolume clip(d.pipeline->descriptor().primitive.unclippedDepth);
-  const bool unclipped = clip.unclipped;
-  const int nPlanes = clip.planes();
-  const auto plane = [&](int i) -> const Plane& { return clip.plane(i); };
   const auto inside = [&](uint32_t slot) {
     return slot < cache.inside.size() ? cache.inside[slot] != 0 : clip.inside(d.vertex(slot));
   };
@@ -240,8 +237,8 @@ uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive&
         webgl = webgl && p[3] > 0 && p[2] < 0 && p[2] >= -p[3] && std::fabs(p[0]) <= p[3] && std::fabs(p[1]) <= p[3];
       }
       d.webglDepthTriangles += webgl;
-      for (int i = 0; i < nPlanes; ++i) clipPolygon(d, poly, plane(i));
-      if (unclipped) clipPolygon(d, poly, Plane{0, 0, 0, 1}); // keep w >= 0 exactly
+      for (int i = 0; i < clip.planes(); ++i) clipPolygon(d, poly, clip.plane(i));
+      if (clip.unclipped) clipPolygon(d, poly, Plane{0, 0, 0, 1}); // keep w >= 0 exactly
       // Drop vertices whose w is still too small to divide by (only possible at w ~ 0).
       poly.erase(std::remove_if(poly.begin(), poly.end(), [&](uint32_t s) { return !(d.vertex(s)[3] > 0); }),
                  poly.end());
@@ -280,8 +277,8 @@ uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive&
     }
   } else if (!(inside(seg[0]) && inside(seg[1]))) {
     ++clippedCount;
-    for (int i = 0; i < nPlanes; ++i) {
-      const Plane& pl = plane(i);
+    for (int i = 0; i < clip.planes(); ++i) {
+      const Plane& pl = clip.plane(i);
       float da = pl.eval(d.vertex(seg[0])), db = pl.eval(d.vertex(seg[1]));
       if (da < 0 && db < 0) {
         ++culledCount;
