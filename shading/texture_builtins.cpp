@@ -89,6 +89,34 @@ using Ints16 = VectorOf<int32_t, 16>::type;
 [[gnu::target("avx512f")]] inline void halfsToFloats16(const uint16_t* h, float* out) {
   _mm512_storeu_ps(out, _mm512_cvtph_ps(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(h))));
 }
+// One 8-byte texel word (a plain load, for the vector builders below).
+inline int64_t word64(const std::byte* base, int64_t index) {
+  int64_t w;
+  std::memcpy(&w, base + size_t(index) * 8, 8);
+  return w;
+}
+// 16 rgba16float texels (linear indices idx) decoded into o[channel][lane] with vcvtph2ps, as
+// halfsToFloats16 decodes them. The words go from their loads into two vectors of 8 and each
+// channel is narrowed out of those (vpmovqw): GCC's own form of the per-channel split built each
+// channel's 16 halves one element at a time (about 50 instructions per channel and tap). Only
+// called where kCpuIsV4 holds.
+// The low halves of 16 words (8 in a, 8 in b) as floats.
+[[gnu::target("avx512f"), gnu::always_inline]] inline void halfChannelToFloats16(__m512i a, __m512i b, float* out) {
+  _mm512_storeu_ps(out, _mm512_cvtph_ps(_mm256_inserti128_si256(_mm256_castsi128_si256(_mm512_cvtepi64_epi16(a)),
+                                                                _mm512_cvtepi64_epi16(b), 1)));
+}
+[[gnu::target("avx512f")]] inline void rgba16fToFloats16(const std::byte* base, const int64_t* idx, float (*o)[16]) {
+  const __m512i lo = _mm512_set_epi64(word64(base, idx[7]), word64(base, idx[6]), word64(base, idx[5]),
+                                      word64(base, idx[4]), word64(base, idx[3]), word64(base, idx[2]),
+                                      word64(base, idx[1]), word64(base, idx[0]));
+  const __m512i hi = _mm512_set_epi64(word64(base, idx[15]), word64(base, idx[14]), word64(base, idx[13]),
+                                      word64(base, idx[12]), word64(base, idx[11]), word64(base, idx[10]),
+                                      word64(base, idx[9]), word64(base, idx[8]));
+  halfChannelToFloats16(lo, hi, o[0]);
+  halfChannelToFloats16(_mm512_srli_epi64(lo, 16), _mm512_srli_epi64(hi, 16), o[1]);
+  halfChannelToFloats16(_mm512_srli_epi64(lo, 32), _mm512_srli_epi64(hi, 32), o[2]);
+  halfChannelToFloats16(_mm512_srli_epi64(lo, 48), _mm512_srli_epi64(hi, 48), o[3]);
+}
 // unorm8ToFloat of 16 bytes (each in the low 8 bits of its lane) without a division: the
 // product with 1/255 is within an ulp, and one FMA step corrects it to the IEEE quotient
 // (q + (v - 255 q) / 255, the residual exact by the FMA). The test of all 256 values in every
@@ -303,19 +331,15 @@ public:
       return;
     }
     case TextureFormat::RGBA16Float: {
-      uint64_t word[K];
-      for (int l = 0; l < K; ++l) std::memcpy(&word[l], base + size_t(idx[l]) * 8, 8);
 #if defined(__GNUC__) && !defined(__clang__)
       if constexpr (K == 16)
         if (kCpuIsV4) { // x86-64-v4: the hardware conversion, 16 lanes per instruction
-          for (int c = 0; c < 4; ++c) {
-            uint16_t h[K];
-            for (int l = 0; l < K; ++l) h[l] = uint16_t(word[l] >> (16 * c));
-            halfsToFloats16(h, o[c]);
-          }
+          rgba16fToFloats16(base, idx, o);
           return;
         }
 #endif
+      uint64_t word[K];
+      for (int l = 0; l < K; ++l) std::memcpy(&word[l], base + size_t(idx[l]) * 8, 8);
       for (int c = 0; c < 4; ++c)
         for (int l = 0; l < K; ++l) o[c][l] = halfToFloat(uint16_t(word[l] >> (16 * c)));
       return;
