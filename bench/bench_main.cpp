@@ -416,7 +416,15 @@ int main(int argc, char** argv) {
   app.add_option("--only", only, "Time only this workload (fullscreen-1080p, pbr-spheres, ssao-frame); no report");
   std::string memoryOf;
   app.add_option("--memory-of", memoryOf, "Internal: run one workload in this process and print its memory as JSON");
+  // Profiling aid: the --only workload at another size, e.g. 256x256, where its textures stay in
+  // cache (the report's workloads are 1920x1080 by definition, so it needs --only).
+  std::string size;
+  app.add_option("--size", size, "With --only: frame size WxH instead of 1920x1080");
   CLI11_PARSE(app, argc, argv);
+  if (!size.empty() && (only.empty() || std::sscanf(size.c_str(), "%ux%u", &W, &H) != 2 || !W || !H)) {
+    std::fprintf(stderr, "--size wants --only and WxH, e.g. --only pbr-spheres --size 1280x720\n");
+    return 2;
+  }
   if (!memoryOf.empty()) return reportMemory(memoryOf, W, H);
   fs::create_directories(out);
 
