@@ -84,27 +84,23 @@ using Ints16 = VectorOf<int32_t, 16>::type;
   const Floats16 r = b7 ? u1 : u0;
   std::memcpy(out, &r, 64);
 }
-// 16 halves to floats with vcvtph2ps (exact, NaNs quieted as halfToFloat quiets them); only
-// called where kCpuIsV4 holds, inlined into the x86-64-v4 clones.
-[[gnu::target("avx512f")]] inline void halfsToFloats16(const uint16_t* h, float* out) {
-  _mm512_storeu_ps(out, _mm512_cvtph_ps(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(h))));
-}
-// One 8-byte texel word (a plain load, for the vector builders below).
+// One 8-byte texel word (a plain load, for the vector builder below).
 inline int64_t word64(const std::byte* base, int64_t index) {
   int64_t w;
   std::memcpy(&w, base + size_t(index) * 8, 8);
   return w;
 }
-// 16 rgba16float texels (linear indices idx) decoded into o[channel][lane] with vcvtph2ps, as
-// halfsToFloats16 decodes them. The words go from their loads into two vectors of 8 and each
-// channel is narrowed out of those (vpmovqw): GCC's own form of the per-channel split built each
-// channel's 16 halves one element at a time (about 50 instructions per channel and tap). Only
-// called where kCpuIsV4 holds.
-// The low halves of 16 words (8 in a, 8 in b) as floats.
+// The low halves of 16 words (8 in a, 8 in b) as floats, by vcvtph2ps: exact, NaNs quieted as
+// halfToFloat quiets them.
 [[gnu::target("avx512f"), gnu::always_inline]] inline void halfChannelToFloats16(__m512i a, __m512i b, float* out) {
   _mm512_storeu_ps(out, _mm512_cvtph_ps(_mm256_inserti128_si256(_mm256_castsi128_si256(_mm512_cvtepi64_epi16(a)),
                                                                 _mm512_cvtepi64_epi16(b), 1)));
 }
+// 16 rgba16float texels (linear indices idx) decoded into o[channel][lane]. The words go from
+// their loads into two vectors of 8, and each channel is narrowed out of those (vpmovqw). GCC's
+// form of the per-channel split built each channel's 16 halves one element at a time (about 50
+// instructions per channel and tap; deferred lighting measured 22.2 ms that way, 20.7 ms this
+// way). Only called where kCpuIsV4 holds, inlined into the x86-64-v4 clones.
 [[gnu::target("avx512f")]] inline void rgba16fToFloats16(const std::byte* base, const int64_t* idx, float (*o)[16]) {
   const __m512i lo = _mm512_set_epi64(word64(base, idx[7]), word64(base, idx[6]), word64(base, idx[5]),
                                       word64(base, idx[4]), word64(base, idx[3]), word64(base, idx[2]),
