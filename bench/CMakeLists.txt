@@ -1,4 +1,4 @@
-add_executable(tessera_bench bench_main.cpp)
+add_executable(tessera_bench bench_main.cpp ${PROJECT_SOURCE_DIR}/apps/tessera/cli_util.cpp)
 target_link_libraries(tessera_bench PRIVATE tessera_scenes tessera_conformance_cases CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(tessera_bench PROPERTIES OUTPUT_NAME tessera-bench RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 add_executable(tessera_accuracy accuracy_main.cpp ${PROJECT_SOURCE_DIR}/apps/tessera/render_job.cpp ${PROJECT_SOURCE_DIR}/apps/tessera/cli_util.cpp)

@@ -1,6 +1,7 @@
 // tessera-bench: the performance workloads rendered by Tessera and, from the same captured
 // traces, by Dawn on SwiftShader and on llvmpipe (tools/dawn-replay --repeat), alternating
 // between them; prints medians, min/max and ratios and writes docs/performance.md (+ SVG plots).
+#include "../apps/tessera/cli_util.hpp"
 #include "cases.hpp"
 #include "core/image_compare.hpp"
 #include "core/trace_recorder.hpp"
@@ -421,9 +422,14 @@ int main(int argc, char** argv) {
   std::string size;
   app.add_option("--size", size, "With --only: frame size WxH instead of 1920x1080");
   CLI11_PARSE(app, argc, argv);
-  if (!size.empty() && (only.empty() || std::sscanf(size.c_str(), "%ux%u", &W, &H) != 2 || !W || !H)) {
-    std::fprintf(stderr, "--size wants --only and WxH, e.g. --only pbr-spheres --size 1280x720\n");
-    return 2;
+  if (!size.empty()) {
+    try {
+      if (only.empty()) throw cli::UsageError("--size needs --only, e.g. --only pbr-spheres --size 1280x720");
+      cli::parseSize(size, W, H);
+    } catch (const cli::UsageError& e) {
+      std::fprintf(stderr, "tessera-bench: %s\n", e.what());
+      return 2;
+    }
   }
   if (!memoryOf.empty()) return reportMemory(memoryOf, W, H);
   fs::create_directories(out);

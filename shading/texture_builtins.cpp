@@ -57,6 +57,13 @@ inline double texelSpace(float u, int64_t size) {
   return x < -4.0e15 ? -4.0e15 : (x > 4.0e15 ? 4.0e15 : x);
 }
 
+// The 8-byte texel word at a linear index (rgba16float decodes read one per lane).
+inline uint64_t word64(const std::byte* base, int64_t index) {
+  uint64_t w;
+  std::memcpy(&w, base + size_t(index) * 8, 8);
+  return w;
+}
+
 vec4f lerp4(const vec4f& a, const vec4f& b, float t) {
   return {a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t, a.z + (b.z - a.z) * t, a.w + (b.w - a.w) * t};
 }
@@ -83,12 +90,6 @@ using Ints16 = VectorOf<int32_t, 16>::type;
   const Floats16 u0 = b6 ? s1 : s0, u1 = b6 ? s3 : s2;
   const Floats16 r = b7 ? u1 : u0;
   std::memcpy(out, &r, 64);
-}
-// One 8-byte texel word (a plain load, for the vector builder below).
-inline int64_t word64(const std::byte* base, int64_t index) {
-  int64_t w;
-  std::memcpy(&w, base + size_t(index) * 8, 8);
-  return w;
 }
 // The low halves of 16 words (8 in a, 8 in b) as floats, by vcvtph2ps: exact, NaNs quieted as
 // halfToFloat quiets them.
@@ -335,7 +336,7 @@ public:
         }
 #endif
       uint64_t word[K];
-      for (int l = 0; l < K; ++l) std::memcpy(&word[l], base + size_t(idx[l]) * 8, 8);
+      for (int l = 0; l < K; ++l) word[l] = word64(base, idx[l]);
       for (int c = 0; c < 4; ++c)
         for (int l = 0; l < K; ++l) o[c][l] = halfToFloat(uint16_t(word[l] >> (16 * c)));
       return;
