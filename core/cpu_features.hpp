@@ -11,8 +11,11 @@ inline bool cpuIsX86V4() {
   return __builtin_cpu_supports("x86-64-v4");
 }
 inline const bool kCpuIsV4 = cpuIsX86V4();
+// AVX-512 VBMI (byte permutes across a register), not part of x86-64-v4: Ice Lake and Zen 4 on.
+inline const bool kCpuHasVbmi = kCpuIsV4 && __builtin_cpu_supports("avx512vbmi");
 #else
 inline constexpr bool kCpuIsV4 = false;
+inline constexpr bool kCpuHasVbmi = false;
 #endif
 
 } // namespace tessera

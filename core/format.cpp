@@ -67,8 +67,11 @@ namespace {
 struct SrgbTables {
   float decode[256];
   float encodeThreshold[256]; // [k]: the smallest float l with floatToUnorm(linearToSrgb(l), 8) >= k
+  alignas(64) uint8_t decodeBytes[4][256]; // [b][i]: byte b (little-endian) of decode[i]
   SrgbTables() {
     for (int i = 0; i < 256; ++i) decode[i] = srgbToLinear(unormToFloat(uint32_t(i), 8));
+    for (int i = 0; i < 256; ++i)
+      for (int b = 0; b < 4; ++b) decodeBytes[b][i] = uint8_t(std::bit_cast<uint32_t>(decode[i]) >> (8 * b));
     encodeThreshold[0] = 0.0f;
     for (int k = 1; k < 256; ++k) {
       // Bisection over the bit patterns of positive floats, which are ordered like the values.
@@ -90,6 +93,7 @@ const SrgbTables& srgbTables() {
 
 float srgb8ToLinear(uint8_t v) { return srgbTables().decode[v]; }
 const float* srgb8DecodeTable() { return srgbTables().decode; }
+const uint8_t (*srgb8DecodeBytePlanes())[256] { return srgbTables().decodeBytes; }
 const float* unorm8DecodeTable() {
   static const auto table = [] {
     std::array<float, 256> t{};

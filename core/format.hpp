@@ -49,6 +49,9 @@ float srgb8ToLinear(uint8_t v);
 // loops that hoist the lookup of the table out of the per-texel work.
 const float* srgb8DecodeTable();
 const float* unorm8DecodeTable();
+// The sRGB decode table as four 256-byte planes, [b][v]: byte b (little-endian) of
+// srgb8DecodeTable()[v]. Byte permutes look up 64 lanes of one plane at once (AVX-512 VBMI).
+const uint8_t (*srgb8DecodeBytePlanes())[256];
 // [k]: the smallest float l that encodes to at least k (256 entries).
 const float* srgb8EncodeThresholds();
 // [b]: the code of the smallest float whose top 16 bits are b, for 0 < l < 1 (b < 0x3f80).

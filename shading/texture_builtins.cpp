@@ -126,12 +126,42 @@ using Ints16 = VectorOf<int32_t, 16>::type;
   const __m512 q = _mm512_mul_ps(v, r);
   _mm512_storeu_ps(out, _mm512_fmadd_ps(_mm512_fnmadd_ps(q, _mm512_set1_ps(255.0f), v), r, q));
 }
+// The sRGB decode of channels 0-2 of 16 rgba8 texels (words: byte 4 l + c is channel c of
+// texel l) by byte permutes, on CPUs with AVX-512 VBMI (kCpuHasVbmi). The table's floats are
+// split into four byte planes (srgb8DecodeBytePlanes); each plane is looked up for all 64 bytes
+// of the words at once (two 128-entry permutes and a select on bit 7), and each channel's floats
+// are then put together from the planes' bytes (two permutes and a select). About 22
+// instructions for the three channels, where lookup256 takes about 30 per channel. Same bits as
+// the table.
+[[gnu::target("avx512f,avx512bw,avx512vbmi")]] inline void srgb8ToFloats16(const uint8_t (*planes)[256], __m512i words,
+                                                                         float (*o)[16]) {
+  const __mmask64 upper = _mm512_movepi8_mask(words); // bit 7: the plane's upper 128 entries
+  __m512i plane[4];
+  for (int b = 0; b < 4; ++b) {
+    const __m512i* t = reinterpret_cast<const __m512i*>(planes[b]);
+    const __m512i lo = _mm512_permutex2var_epi8(_mm512_load_si512(t), words, _mm512_load_si512(t + 1));
+    const __m512i hi = _mm512_permutex2var_epi8(_mm512_load_si512(t + 2), words, _mm512_load_si512(t + 3));
+    plane[b] = _mm512_mask_blend_epi8(upper, lo, hi);
+  }
+  // Output byte 4 l + b of channel c is plane b's byte 4 l + c: planes 0 and 1 by one permute
+  // (bit 6 of the index picks plane 1), planes 2 and 3 by another, then bytes b >= 2 from the second.
+  const __mmask64 high = 0xCCCCCCCCCCCCCCCCull;
+  for (int c = 0; c < 3; ++c) {
+    alignas(64) uint8_t idx[64];
+    for (int j = 0; j < 64; ++j) idx[j] = uint8_t((j & ~3) + c + ((j & 1) << 6));
+    const __m512i ix = _mm512_load_si512(idx);
+    const __m512i a = _mm512_permutex2var_epi8(plane[0], ix, plane[1]);
+    const __m512i b = _mm512_permutex2var_epi8(plane[2], ix, plane[3]);
+    _mm512_storeu_si512(o[c], _mm512_mask_blend_epi8(high, a, b));
+  }
+}
 #endif
 
 // The sRGB decode table, fetched once: each built-in call builds a Lookup, and a call per Lookup
 // measured slower in full-screen passes (10.6 -> 11.3 ms). Lookup falls back to the call if a
 // static initializer elsewhere samples before this one has run.
 const float* const kSrgb8Decode = srgb8DecodeTable();
+const uint8_t (*const kSrgb8Planes)[256] = srgb8DecodeBytePlanes();
 
 // Mip levels a view can have: log2(16384) + 1 for the largest 2D size the device allows.
 constexpr uint32_t kMaxViewLevels = 15;
@@ -144,7 +174,8 @@ class Lookup {
 public:
   Lookup(const TextureView& t, const SamplerDescriptor* d, uint32_t layer)
       : d_(d), levelCount_(std::min(t.mipLevelCount(), kMaxViewLevels)), texelBytes_(t.texture().texelBytes()),
-        format_(t.format()), srgb8_(kSrgb8Decode ? kSrgb8Decode : srgb8DecodeTable()) {
+        format_(t.format()), srgb8_(kSrgb8Decode ? kSrgb8Decode : srgb8DecodeTable()),
+        srgbPlanes_(kSrgb8Planes ? kSrgb8Planes : srgb8DecodeBytePlanes()) {
     for (uint32_t l = 0; l < levelCount_; ++l)
       levels_[l] = {t.texture().texel(t.baseMipLevel() + l, t.baseArrayLayer() + layer, 0, 0), int64_t(t.width(l)),
                     int64_t(t.height(l))};
@@ -311,7 +342,11 @@ public:
           Ints16 words;
           std::memcpy(&words, loaded, 64);
           for (int c = srgb ? 3 : 0; c < 4; ++c) unorm8ToFloats16((words >> (8 * c)) & 0xff, o[c]);
-          if (srgb)
+          if (srgb && kCpuHasVbmi) {
+            __m512i w;
+            std::memcpy(&w, &words, 64);
+            srgb8ToFloats16(srgbPlanes_, w, o);
+          } else if (srgb)
             for (int c = 0; c < 3; ++c) lookup256(srgb8_, (words >> (8 * c)) & 0xff, o[c]);
           return;
         }
@@ -410,6 +445,7 @@ private:
   uint32_t levelCount_, texelBytes_;
   TextureFormat format_;
   const float* srgb8_;
+  const uint8_t (*srgbPlanes_)[256];
   LevelRef levels_[kMaxViewLevels];
 };
 
