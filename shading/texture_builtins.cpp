@@ -126,21 +126,31 @@ using Ints16 = VectorOf<int32_t, 16>::type;
   const __m512 q = _mm512_mul_ps(v, r);
   _mm512_storeu_ps(out, _mm512_fmadd_ps(_mm512_fnmadd_ps(q, _mm512_set1_ps(255.0f), v), r, q));
 }
-// The sRGB decode of channels 0-2 of 16 rgba8 texels (words: byte 4 l + c is channel c of
-// texel l) by byte permutes, on CPUs with AVX-512 VBMI (kCpuHasVbmi). The table's floats are
-// split into four byte planes (srgb8DecodeBytePlanes); each plane is looked up for all 64 bytes
-// of the words at once (two 128-entry permutes and a select on bit 7), and each channel's floats
-// are then put together from the planes' bytes (two permutes and a select). About 22
-// instructions for the three channels, where lookup256 takes about 30 per channel. Same bits as
-// the table.
-[[gnu::target("avx512f,avx512bw,avx512vbmi")]] inline void srgb8ToFloats16(const uint8_t (*planes)[256], __m512i words,
-                                                                         float (*o)[16]) {
+// vpermt2b (AVX-512 VBMI): byte j of the result is byte idx[j] & 127 of the 128-byte table
+// lo:hi. Written as inline assembly so that the functions using it can stay x86-64-v4 code and
+// inline into the kernels' v4 clones (a function with the VBMI target cannot inline there, and
+// the call spilled the caller's vector registers: PBR measured 1.5% slower through it). Executed
+// only where kCpuHasVbmi holds.
+[[gnu::target("avx512f,avx512bw"), gnu::always_inline]] inline __m512i permuteBytes(__m512i lo, __m512i idx, __m512i hi) {
+  __asm__("vpermt2b %[hi], %[idx], %[lo]" : [lo] "+v"(lo) : [idx] "v"(idx), [hi] "v"(hi));
+  return lo;
+}
+// The sRGB decode of channels 0-2 of 16 rgba8 texels (texel l in lane l, byte c its channel c)
+// by byte permutes, on CPUs with AVX-512 VBMI (kCpuHasVbmi). The table's floats are split into
+// four byte planes (srgb8DecodeBytePlanes); each plane is looked up for all 64 bytes of the
+// texels at once (two 128-entry permutes and a select on bit 7), and each channel's floats are
+// then put together from the planes' bytes (two permutes and a select). About 40 instructions
+// for the three channels, where lookup256 takes about 30 per channel. Same bits as the table.
+[[gnu::target("avx512f,avx512bw")]] inline void srgb8ToFloats16(const uint8_t (*planes)[256], const Ints16& texels,
+                                                              float (*o)[16]) {
+  __m512i words;
+  std::memcpy(&words, &texels, 64);
   const __mmask64 upper = _mm512_movepi8_mask(words); // bit 7: the plane's upper 128 entries
   __m512i plane[4];
   for (int b = 0; b < 4; ++b) {
     const __m512i* t = reinterpret_cast<const __m512i*>(planes[b]);
-    const __m512i lo = _mm512_permutex2var_epi8(_mm512_load_si512(t), words, _mm512_load_si512(t + 1));
-    const __m512i hi = _mm512_permutex2var_epi8(_mm512_load_si512(t + 2), words, _mm512_load_si512(t + 3));
+    const __m512i lo = permuteBytes(_mm512_load_si512(t), words, _mm512_load_si512(t + 1));
+    const __m512i hi = permuteBytes(_mm512_load_si512(t + 2), words, _mm512_load_si512(t + 3));
     plane[b] = _mm512_mask_blend_epi8(upper, lo, hi);
   }
   // Output byte 4 l + b of channel c is plane b's byte 4 l + c: planes 0 and 1 by one permute
@@ -150,8 +160,8 @@ using Ints16 = VectorOf<int32_t, 16>::type;
     alignas(64) uint8_t idx[64];
     for (int j = 0; j < 64; ++j) idx[j] = uint8_t((j & ~3) + c + ((j & 1) << 6));
     const __m512i ix = _mm512_load_si512(idx);
-    const __m512i a = _mm512_permutex2var_epi8(plane[0], ix, plane[1]);
-    const __m512i b = _mm512_permutex2var_epi8(plane[2], ix, plane[3]);
+    const __m512i a = permuteBytes(plane[0], ix, plane[1]);
+    const __m512i b = permuteBytes(plane[2], ix, plane[3]);
     _mm512_storeu_si512(o[c], _mm512_mask_blend_epi8(high, a, b));
   }
 }
@@ -342,11 +352,9 @@ public:
           Ints16 words;
           std::memcpy(&words, loaded, 64);
           for (int c = srgb ? 3 : 0; c < 4; ++c) unorm8ToFloats16((words >> (8 * c)) & 0xff, o[c]);
-          if (srgb && kCpuHasVbmi) {
-            __m512i w;
-            std::memcpy(&w, &words, 64);
-            srgb8ToFloats16(srgbPlanes_, w, o);
-          } else if (srgb)
+          if (srgb && kCpuHasVbmi)
+            srgb8ToFloats16(srgbPlanes_, words, o);
+          else if (srgb)
             for (int c = 0; c < 3; ++c) lookup256(srgb8_, (words >> (8 * c)) & 0xff, o[c]);
           return;
         }
