@@ -778,22 +778,25 @@ template <int N>
   // extreme sample positions; a block outside one edge is skipped, a block inside all three needs
   // no per-sample edge test. Blocks are quad-aligned, so no quad straddles two.
   constexpr int kBlock = 8;
+  // The block test's three edges as the lanes of one vector (lane 3 repeats edge 0): each edge's
+  // least and greatest value over a block come from the corners its A and B signs pick. Scalar,
+  // the test was about 3% of the PBR frame (int64 products and selects, edge by edge).
+  using VL4 = VectorOf<int64_t, 4>::type;
+  const VL4 eA = {es.A[0], es.A[1], es.A[2], es.A[0]}, eB = {es.B[0], es.B[1], es.B[2], es.B[0]};
+  const VL4 eC = {es.C[0] + t.edgeBias[0], es.C[1] + t.edgeBias[1], es.C[2] + t.edgeBias[2], es.C[0] + t.edgeBias[0]};
+  const VL4 aPositive = eA > 0, bPositive = eB > 0;
   for (int by = y0 & ~(kBlock - 1); by <= y1; by += kBlock)
     for (int bx = x0 & ~(kBlock - 1); bx <= x1; bx += kBlock) {
       const int bxs = std::max(bx, x0), bys = std::max(by, y0);
       const int bxe = std::min(bx + kBlock - 1, x1), bye = std::min(by + kBlock - 1, y1);
       const int64_t Xlo = bxs * S + sxMin, Xhi = bxe * S + sxMax, Ylo = bys * S + syMin,
                     Yhi = bye * S + syMax;
-      bool full = true, reject = false;
-      for (int i = 0; i < 3; ++i) {
-        int64_t lo = es.A[i] * (es.A[i] > 0 ? Xlo : Xhi) + es.B[i] * (es.B[i] > 0 ? Ylo : Yhi) +
-                     es.C[i] + t.edgeBias[i];
-        int64_t hi = es.A[i] * (es.A[i] > 0 ? Xhi : Xlo) + es.B[i] * (es.B[i] > 0 ? Yhi : Ylo) +
-                     es.C[i] + t.edgeBias[i];
-        reject |= hi < 0;
-        full &= lo >= 0;
-      }
-      if (reject) continue;
+      const VL4 xlo = VL4{} + Xlo, xhi = VL4{} + Xhi, ylo = VL4{} + Ylo, yhi = VL4{} + Yhi;
+      const VL4 lo = eA * (aPositive ? xlo : xhi) + eB * (bPositive ? ylo : yhi) + eC;
+      const VL4 hi = eA * (aPositive ? xhi : xlo) + eB * (bPositive ? yhi : ylo) + eC;
+      const VL4 out = hi < 0, in = lo >= 0; // -1 in the lanes where it holds
+      if ((out[0] | out[1] | out[2] | out[3]) != 0) continue; // outside one edge: reject
+      const bool full = (in[0] & in[1] & in[2] & in[3]) != 0;  // inside all three: trivial accept
       // One sample per pixel: the block's coverage as one mask (clipped to the bounding box,
       // scissor and tile), so empty quads cost a shift and a test.
       uint64_t cover = 0;
