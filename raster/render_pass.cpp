@@ -779,8 +779,8 @@ template <int N>
   // no per-sample edge test. Blocks are quad-aligned, so no quad straddles two.
   constexpr int kBlock = 8;
   // The block test's three edges as the lanes of one vector (lane 3 repeats edge 0): each edge's
-  // least and greatest value over a block come from the corners its A and B signs pick. Scalar,
-  // the test was about 3% of the PBR frame (int64 products and selects, edge by edge).
+  // least and greatest value over a block come from the corners its A and B signs pick. Edge by
+  // edge (int64 products and selects), the block loop's lines took about 3% of the PBR frame.
   using VL4 = VectorOf<int64_t, 4>::type;
   const VL4 eA = {es.A[0], es.A[1], es.A[2], es.A[0]}, eB = {es.B[0], es.B[1], es.B[2], es.B[0]};
   const VL4 eC = {es.C[0] + t.edgeBias[0], es.C[1] + t.edgeBias[1], es.C[2] + t.edgeBias[2], es.C[0] + t.edgeBias[0]};
