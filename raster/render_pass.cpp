@@ -785,98 +785,115 @@ template <int N>
   const VL4 eA = {es.A[0], es.A[1], es.A[2], es.A[0]}, eB = {es.B[0], es.B[1], es.B[2], es.B[0]};
   const VL4 eC = {es.C[0] + t.edgeBias[0], es.C[1] + t.edgeBias[1], es.C[2] + t.edgeBias[2], es.C[0] + t.edgeBias[0]};
   const VL4 aPositive = eA > 0, bPositive = eB > 0;
-  for (int by = y0 & ~(kBlock - 1); by <= y1; by += kBlock)
-    for (int bx = x0 & ~(kBlock - 1); bx <= x1; bx += kBlock) {
-      const int bxs = std::max(bx, x0), bys = std::max(by, y0);
-      const int bxe = std::min(bx + kBlock - 1, x1), bye = std::min(by + kBlock - 1, y1);
+  // One block at (bx, by); small: the triangle's clipped box lies inside it (see below), so the
+  // block test is skipped and the exact coverage decides.
+  const auto visitBlock = [&](int bx, int by, bool small) __attribute__((always_inline)) {
+    const int bxs = std::max(bx, x0), bys = std::max(by, y0);
+    const int bxe = std::min(bx + kBlock - 1, x1), bye = std::min(by + kBlock - 1, y1);
+    bool full = false;
+    if (!small) {
       const int64_t Xlo = bxs * S + sxMin, Xhi = bxe * S + sxMax, Ylo = bys * S + syMin,
                     Yhi = bye * S + syMax;
       const VL4 xlo = VL4{} + Xlo, xhi = VL4{} + Xhi, ylo = VL4{} + Ylo, yhi = VL4{} + Yhi;
       const VL4 lo = eA * (aPositive ? xlo : xhi) + eB * (bPositive ? ylo : yhi) + eC;
       const VL4 hi = eA * (aPositive ? xhi : xlo) + eB * (bPositive ? yhi : ylo) + eC;
-      const VL4 out = hi < 0, in = lo >= 0; // -1 in the lanes where it holds
-      if ((out[0] | out[1] | out[2] | out[3]) != 0) continue; // outside one edge: reject
-      const bool full = (in[0] & in[1] & in[2] & in[3]) != 0;  // inside all three: trivial accept
-      // One sample per pixel: the block's coverage as one mask (clipped to the bounding box,
-      // scissor and tile), so empty quads cost a shift and a test.
-      uint64_t cover = 0;
-      if (pc.samples == 1) {
-        cover = blockClip(bx, by, x0, y0, x1, y1);
-        if (!full) {
+      const VL4 out = hi < 0, in = lo >= 0;                 // -1 in the lanes where it holds
+      if ((out[0] | out[1] | out[2] | out[3]) != 0) return; // outside one edge: reject
+      full = (in[0] & in[1] & in[2] & in[3]) != 0;          // inside all three: trivial accept
+    }
+    // One sample per pixel: the block's coverage as one mask (clipped to the bounding box,
+    // scissor and tile), so empty quads cost a shift and a test.
+    uint64_t cover = 0;
+    if (pc.samples == 1) {
+      cover = blockClip(bx, by, x0, y0, x1, y1);
+      if (!full) {
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-          if (N == 16 && kCpuIsV4)
-            cover &= blockCoverage8x8(es, t, bx, by, S, pc.sampleX[0], pc.sampleY[0]);
-          else
+        if (N == 16 && kCpuIsV4)
+          cover &= blockCoverage8x8(es, t, bx, by, S, pc.sampleX[0], pc.sampleY[0]);
+        else
 #endif
-            cover &= blockCoverage(es, t, bx, by, S, pc.sampleX[0], pc.sampleY[0]);
-        }
-        if (!cover) continue;
+          cover &= blockCoverage(es, t, bx, by, S, pc.sampleX[0], pc.sampleY[0]);
       }
-      for (int qy = bys & ~1; qy <= bye; qy += 2)
-        for (int qx = bxs & ~1; qx <= bxe; qx += 2) {
-          uint16_t cov[4] = {}; // per pixel: covered-sample bits
-          uint32_t covered = 0; // bit p: pixel p has a covered sample
-          if (pc.samples == 1) {
-            const int sh = (qy - by) * 8 + (qx - bx);
-            covered = (uint32_t(cover >> sh) & 3u) | (uint32_t(cover >> (sh + 8)) & 3u) << 2;
-          } else
+      if (!cover) return;
+    }
+    for (int qy = bys & ~1; qy <= bye; qy += 2)
+      for (int qx = bxs & ~1; qx <= bxe; qx += 2) {
+        uint16_t cov[4] = {}; // per pixel: covered-sample bits
+        uint32_t covered = 0; // bit p: pixel p has a covered sample
+        if (pc.samples == 1) {
+          const int sh = (qy - by) * 8 + (qx - bx);
+          covered = (uint32_t(cover >> sh) & 3u) | (uint32_t(cover >> (sh + 8)) & 3u) << 2;
+        } else
+          for (int p = 0; p < 4; ++p) {
+            int px = qx + (p & 1), py = qy + (p >> 1);
+            if (px < x0 || px > x1 || py < y0 || py > y1) continue; // outside bbox/scissor/tile
+            cov[p] = full ? allSamples : 0;
+            if (!full)
+              for (uint32_t s = 0; s < pc.samples; ++s) {
+                int64_t X = px * S + pc.sampleX[s], Y = py * S + pc.sampleY[s];
+                bool in = true;
+                for (int i = 0; i < 3 && in; ++i)
+                  in = es.A[i] * X + es.B[i] * Y + es.C[i] + t.edgeBias[i] >= 0;
+                cov[p] |= uint16_t(in) << s;
+              }
+            covered |= uint32_t(cov[p] != 0) << p;
+          }
+        if (!covered) continue;
+        // A pixel an earlier triangle's pending quad covers: that quad is merged first (before
+        // this quad's early depth test reads the depth it may write).
+        for (int q = 0; q < ownFirst; ++q)
+          if (batch.quads[q].x == qx && batch.quads[q].y == qy &&
+              ((laneCover >> (4 * q)) & covered)) {
+            flush(false);
+            break;
+          }
+        if (earlyZ) {
+          if (pc.samples == 1)
+            covered = earlyZQuad(qx, qy, covered);
+          else
             for (int p = 0; p < 4; ++p) {
-              int px = qx + (p & 1), py = qy + (p >> 1);
-              if (px < x0 || px > x1 || py < y0 || py > y1) continue; // outside bbox/scissor/tile
-              cov[p] = full ? allSamples : 0;
-              if (!full)
-                for (uint32_t s = 0; s < pc.samples; ++s) {
-                  int64_t X = px * S + pc.sampleX[s], Y = py * S + pc.sampleY[s];
-                  bool in = true;
-                  for (int i = 0; i < 3 && in; ++i)
-                    in = es.A[i] * X + es.B[i] * Y + es.C[i] + t.edgeBias[i] >= 0;
-                  cov[p] |= uint16_t(in) << s;
-                }
-              covered |= uint32_t(cov[p] != 0) << p;
+              for (uint32_t s = 0; s < pc.samples; ++s)
+                if (((cov[p] >> s) & 1u) && !passesEarlyZ(qx + (p & 1), qy + (p >> 1), s))
+                  cov[p] &= uint16_t(~(1u << s));
+              covered = (covered & ~(1u << p)) | uint32_t(cov[p] != 0) << p;
             }
           if (!covered) continue;
-          // A pixel an earlier triangle's pending quad covers: that quad is merged first (before
-          // this quad's early depth test reads the depth it may write).
-          for (int q = 0; q < ownFirst; ++q)
-            if (batch.quads[q].x == qx && batch.quads[q].y == qy && ((laneCover >> (4 * q)) & covered)) {
-              flush(false);
-              break;
-            }
-          if (earlyZ) {
-            if (pc.samples == 1)
-              covered = earlyZQuad(qx, qy, covered);
-            else
-              for (int p = 0; p < 4; ++p) {
-                for (uint32_t s = 0; s < pc.samples; ++s)
-                  if (((cov[p] >> s) & 1u) && !passesEarlyZ(qx + (p & 1), qy + (p >> 1), s))
-                    cov[p] &= uint16_t(~(1u << s));
-                covered = (covered & ~(1u << p)) | uint32_t(cov[p] != 0) << p;
-              }
-            if (!covered) continue;
-          }
-          // The four coverage words go in as one 8-byte store (four 2-byte stores stall the
-          // 8-byte copy that follows).
-          uint64_t covWords = 0;
-          for (int p = 0; p < 4; ++p)
-            covWords |= uint64_t(pc.samples == 1 ? (covered >> p) & 1u : cov[p]) << (16 * p);
-          if (mine < 0) {
-            batch.depthTested = earlyZ; // one draw per batch, and earlyZ is the draw's
-            mine = batch.nTris++;
-            batch.tris[mine] = &t, batch.edges[mine] = es;
-          }
-          // x and y go in as one 8-byte store: shadeQuads reads them as one 8-byte load, which
-          // two 4-byte stores still in flight cannot forward to (measured: a stall on every batch).
-          QuadWork& qw = batch.quads[n];
-          const int xy[2] = {qx, qy};
-          static_assert(offsetof(QuadWork, y) == offsetof(QuadWork, x) + sizeof(int));
-          std::memcpy(&qw.x, xy, sizeof xy);
-          static_assert(sizeof qw.coverage == sizeof covWords);
-          std::memcpy(qw.coverage, &covWords, sizeof covWords);
-          batch.triOf[n] = uint8_t(mine);
-          laneCover |= covered << (4 * n);
-          if (++n == N / 4) flush(true);
         }
-    }
+        // The four coverage words go in as one 8-byte store (four 2-byte stores stall the
+        // 8-byte copy that follows).
+        uint64_t covWords = 0;
+        for (int p = 0; p < 4; ++p)
+          covWords |= uint64_t(pc.samples == 1 ? (covered >> p) & 1u : cov[p]) << (16 * p);
+        if (mine < 0) {
+          batch.depthTested = earlyZ; // one draw per batch, and earlyZ is the draw's
+          mine = batch.nTris++;
+          batch.tris[mine] = &t, batch.edges[mine] = es;
+        }
+        // x and y go in as one 8-byte store: shadeQuads reads them as one 8-byte load, which
+        // two 4-byte stores still in flight cannot forward to (measured: a stall on every batch).
+        QuadWork& qw = batch.quads[n];
+        const int xy[2] = {qx, qy};
+        static_assert(offsetof(QuadWork, y) == offsetof(QuadWork, x) + sizeof(int));
+        std::memcpy(&qw.x, xy, sizeof xy);
+        static_assert(sizeof qw.coverage == sizeof covWords);
+        std::memcpy(qw.coverage, &covWords, sizeof covWords);
+        batch.triOf[n] = uint8_t(mine);
+        laneCover |= covered << (4 * n);
+        if (++n == N / 4) flush(true);
+      }
+  };
+  // A small triangle (PBR spheres: a few pixels each) whose clipped box fits in one 8x8 block
+  // from its quad-aligned corner is visited as that one block: one exact coverage mask and no
+  // block test (which seldom accepts such a triangle), instead of up to four blocks of the
+  // 8-aligned grid. Quads stay aligned to even pixels: the same quads with the same coverage,
+  // only their order can differ, and no result depends on it (a triangle's quads are distinct
+  // pixels). A/B: forward PBR pass 64.3 -> 61.3 ms (medians of 6).
+  if (x1 - (x0 & ~1) < kBlock && y1 - (y0 & ~1) < kBlock) {
+    visitBlock(x0 & ~1, y0 & ~1, true);
+  } else {
+    for (int by = y0 & ~(kBlock - 1); by <= y1; by += kBlock)
+      for (int bx = x0 & ~(kBlock - 1); bx <= x1; bx += kBlock) visitBlock(bx, by, false);
+  }
   batch.n = n, batch.laneCover = laneCover;
 }
 
