@@ -888,12 +888,11 @@ template <int N>
   // 8-aligned grid. Quads stay aligned to even pixels: the same quads with the same coverage,
   // only their order can differ, and no result depends on it (a triangle's quads are distinct
   // pixels). A/B: forward PBR pass 64.3 -> 61.3 ms (medians of 6).
-  if (x1 - (x0 & ~1) < kBlock && y1 - (y0 & ~1) < kBlock) {
-    visitBlock(x0 & ~1, y0 & ~1, true);
-  } else {
-    for (int by = y0 & ~(kBlock - 1); by <= y1; by += kBlock)
-      for (int bx = x0 & ~(kBlock - 1); bx <= x1; bx += kBlock) visitBlock(bx, by, false);
-  }
+  // (One loop for both, so the block's code is inlined once.)
+  const bool small = x1 - (x0 & ~1) < kBlock && y1 - (y0 & ~1) < kBlock;
+  const int gridX = small ? x0 & ~1 : x0 & ~(kBlock - 1), gridY = small ? y0 & ~1 : y0 & ~(kBlock - 1);
+  for (int by = gridY; by <= y1; by += kBlock)
+    for (int bx = gridX; bx <= x1; bx += kBlock) visitBlock(bx, by, small);
   batch.n = n, batch.laneCover = laneCover;
 }
 
