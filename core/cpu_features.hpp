@@ -2,6 +2,7 @@
 // per ISA (target_clones) take their hand-written AVX-512 paths only where this holds; those
 // paths live in functions with their own target attribute, inlined into the v4 clones.
 #pragma once
+#include <cstdlib>
 
 namespace tessera {
 
@@ -12,7 +13,12 @@ inline bool cpuIsX86V4() {
 }
 inline const bool kCpuIsV4 = cpuIsX86V4();
 // AVX-512 VBMI (byte permutes across a register), not part of x86-64-v4: Ice Lake and Zen 4 on.
-inline const bool kCpuHasVbmi = kCpuIsV4 && __builtin_cpu_supports("avx512vbmi");
+// TESSERA_NO_VBMI in the environment turns it off, so the paths that x86-64-v4 CPUs without it
+// take (Skylake-X, Cascade Lake) are tested on a CPU that has it (see tests/CMakeLists.txt).
+inline bool cpuHasVbmi() {
+  return cpuIsX86V4() && __builtin_cpu_supports("avx512vbmi") && !std::getenv("TESSERA_NO_VBMI");
+}
+inline const bool kCpuHasVbmi = cpuHasVbmi();
 #else
 inline constexpr bool kCpuIsV4 = false;
 inline constexpr bool kCpuHasVbmi = false;
