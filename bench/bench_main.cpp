@@ -608,11 +608,22 @@ int main(int argc, char** argv) {
                             m.peakMiB / (m.targetsMiB + m.sceneMiB));
   // Against the targets, stated plainly.
   auto verdict = [](bool met) { return met ? "met" : "**not met**"; };
-  std::string targets = "| target | measured | |\n|---|---|---|\n";
+  // A speed ratio is met when even Tessera's slowest frame against the peer's fastest reaches
+  // it; met on the medians alone it is borderline: on this shared machine the same code's
+  // ratios vary by about 10% from run to run.
+  auto ratioVerdict = [](const Stats& peer, const Stats& own, double target) {
+    if (peer.median / own.median < target) return "**not met**";
+    return peer.min / own.max >= target ? "met" : "borderline (met on medians, not on the slowest frame)";
+  };
+  std::string targets = "| target | measured (medians; fastest peer frame / slowest Tessera frame) | |\n|---|---|---|\n";
   for (auto& m : results) {
     double rs = m.swiftshader.median / m.tessera.median, rl = m.llvmpipe.median / m.tessera.median;
-    if (!std::isnan(rs)) targets += fmt::format("| {}: >= 10x faster than Dawn + SwiftShader | {:.2f}x | {} |\n", m.name, rs, verdict(rs >= 10));
-    if (!std::isnan(rl)) targets += fmt::format("| {}: >= 3x faster than Dawn + llvmpipe | {:.2f}x | {} |\n", m.name, rl, verdict(rl >= 3));
+    if (!std::isnan(rs))
+      targets += fmt::format("| {}: >= 10x faster than Dawn + SwiftShader | {:.2f}x ({:.2f}x) | {} |\n", m.name, rs,
+                             m.swiftshader.min / m.tessera.max, ratioVerdict(m.swiftshader, m.tessera, 10));
+    if (!std::isnan(rl))
+      targets += fmt::format("| {}: >= 3x faster than Dawn + llvmpipe | {:.2f}x ({:.2f}x) | {} |\n", m.name, rl,
+                             m.llvmpipe.min / m.tessera.max, ratioVerdict(m.llvmpipe, m.tessera, 3));
     if (!m.agreement.empty()) targets += fmt::format("| {}: output within the conformance bound | {} | {} |\n", m.name, m.agreement, verdict(m.agrees));
   }
   Stats f = stats(first), ti = stats(tiny);
@@ -666,7 +677,9 @@ int main(int argc, char** argv) {
     md << "\n## Memory\n\nEach workload in a fresh process: growth of the resident set from before the device exists to "
           "its peak over setup and two frames, against what the frame must hold (the graph's peak transient targets "
           "plus its output, and every buffer and texture the scene binds).\n\n"
-       << memTable << "\n## Against the targets\n\n" << targets;
+       << memTable << "\n## Against the targets\n\nFrom this one run. The machine is shared with other work, so a "
+          "ratio near its target can land on either side of it in another run; the README gives the range over "
+          "several runs.\n\n" << targets;
   }
   return 0;
 }
