@@ -1,7 +1,7 @@
 // tessera-accuracy: what each accuracy knob buys, and what it costs. For each knob, renders a
 // sample scene at every setting and at a ground-truth setting, and reports PSNR and max error
 // against the ground truth next to the frame time; writes docs/accuracy.md and an SVG plot.
-#include "../apps/tessera/render_job.hpp"
+#include "render_job.hpp"
 
 #include "core/image_compare.hpp"
 

@@ -1,7 +1,7 @@
 // tessera-bench: the performance workloads rendered by Tessera and, from the same captured
 // traces, by Dawn on SwiftShader and on llvmpipe (tools/dawn-replay --repeat), alternating
 // between them; prints medians, min/max and ratios and writes docs/performance.md (+ SVG plots).
-#include "../apps/tessera/cli_util.hpp"
+#include "cli_util.hpp"
 #include "cases.hpp"
 #include "core/image_compare.hpp"
 #include "core/trace_recorder.hpp"

@@ -2,6 +2,7 @@
 // Dawn (tools/dawn-replay), compares each target and writes the report. Exit 1 when a case is
 // outside its tolerance (or the replay fails), 0 otherwise.
 #include "cases.hpp"
+#include "cli_util.hpp"
 
 #include "core/trace_reader.hpp"
 #include "core/trace_recorder.hpp"
@@ -58,9 +59,11 @@ int main(int argc, char** argv) {
   app.add_option("--only", only, "Run only cases whose name matches this regex");
   CLI11_PARSE(app, argc, argv);
 
-  unsigned ww = 0, wh = 0;
-  if (std::sscanf(workloadSize.c_str(), "%ux%u", &ww, &wh) != 2 || !ww || !wh) {
-    std::fprintf(stderr, "tessera-conformance: --workload-size must look like 1920x1080\n");
+  uint32_t ww = 0, wh = 0;
+  try {
+    cli::parseSize(workloadSize, ww, wh, "--workload-size");
+  } catch (const cli::UsageError& e) {
+    std::fprintf(stderr, "tessera-conformance: %s\n", e.what());
     return 2;
   }
   setWorkloadSize(ww, wh);

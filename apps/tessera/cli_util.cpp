@@ -6,12 +6,12 @@
 
 namespace tessera::cli {
 
-void parseSize(const std::string& text, uint32_t& w, uint32_t& h) {
+void parseSize(const std::string& text, uint32_t& w, uint32_t& h, const std::string& option) {
   unsigned long long a = 0, b = 0;
   char x = 0, extra = 0;
   if (std::sscanf(text.c_str(), "%llu%c%llu%c", &a, &x, &b, &extra) != 3 || (x != 'x' && x != 'X') || a == 0 || b == 0)
-    throw UsageError("--size must look like 1920x1080, got '" + text + "'");
-  if (a > 0xFFFFFFFFull || b > 0xFFFFFFFFull) throw UsageError("--size " + text + " is out of range");
+    throw UsageError(option + " must look like 1920x1080, got '" + text + "'");
+  if (a > 0xFFFFFFFFull || b > 0xFFFFFFFFull) throw UsageError(option + " " + text + " is out of range");
   w = uint32_t(a), h = uint32_t(b);
 }
 

@@ -15,8 +15,8 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Parses "WxH" (e.g. 1920x1080); throws UsageError.
-void parseSize(const std::string& text, uint32_t& width, uint32_t& height);
+// Parses "WxH" (e.g. 1920x1080); throws UsageError naming the option the text came from.
+void parseSize(const std::string& text, uint32_t& width, uint32_t& height, const std::string& option = "--size");
 // Parses "X,Y" or "X,Y,S"; throws UsageError.
 void parsePixel(const std::string& text, int& x, int& y, int& sample);
 bool stderrIsTerminal();
