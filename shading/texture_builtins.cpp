@@ -141,6 +141,15 @@ using Ints16 = VectorOf<int32_t, 16>::type;
 // texels at once (two 128-entry permutes and a select on bit 7), and each channel's floats are
 // then put together from the planes' bytes (two permutes and a select). About 40 instructions
 // for the three channels, where lookup256 takes about 30 per channel. Same bits as the table.
+// srgb8ToFloats16's permute index for channel c: output byte j is byte j & 3 of lane j / 4's
+// float, so it takes byte (j & ~3) + c of plane j & 3. Bit 6 of the index picks the odd plane of
+// a pair (j & 1); the blend on the mask `high` picks the pair (j & 2).
+alignas(64) constexpr auto kSrgbReassembly = [] {
+  std::array<std::array<uint8_t, 64>, 3> t{};
+  for (int c = 0; c < 3; ++c)
+    for (int j = 0; j < 64; ++j) t[c][j] = uint8_t((j & ~3) + c + ((j & 1) << 6));
+  return t;
+}();
 [[gnu::target("avx512f,avx512bw")]] inline void srgb8ToFloats16(const uint8_t (*planes)[256], const Ints16& texels,
                                                               float (*o)[16]) {
   __m512i words;
@@ -157,9 +166,7 @@ using Ints16 = VectorOf<int32_t, 16>::type;
   // (bit 6 of the index picks plane 1), planes 2 and 3 by another, then bytes b >= 2 from the second.
   const __mmask64 high = 0xCCCCCCCCCCCCCCCCull;
   for (int c = 0; c < 3; ++c) {
-    alignas(64) uint8_t idx[64];
-    for (int j = 0; j < 64; ++j) idx[j] = uint8_t((j & ~3) + c + ((j & 1) << 6));
-    const __m512i ix = _mm512_load_si512(idx);
+    const __m512i ix = _mm512_load_si512(kSrgbReassembly[c].data());
     const __m512i a = permuteBytes(plane[0], ix, plane[1]);
     const __m512i b = permuteBytes(plane[2], ix, plane[3]);
     _mm512_storeu_si512(o[c], _mm512_mask_blend_epi8(high, a, b));
