@@ -27,6 +27,16 @@ struct Lanes {
 
   Lanes() = default;
   constexpr Lanes(T s) { // NOLINT: broadcast, as WGSL's scalar-vector arithmetic does
+    if constexpr ((N & (N - 1)) == 0 && (std::is_same_v<T, float> || std::is_same_v<T, double>)) {
+      if (!std::is_constant_evaluated()) {
+        // One vector broadcast and one store: a broadcast left in memory was built by GCC as N
+        // scalar stores, which the vector loads that read it then waited on (store forwarding).
+        typedef T V __attribute__((vector_size(sizeof(T) * N)));
+        const V x = V{} + s;
+        std::memcpy(v, &x, sizeof x);
+        return;
+      }
+    }
     for (int i = 0; i < N; ++i) v[i] = s;
   }
   T& operator[](int i) { return v[i]; }

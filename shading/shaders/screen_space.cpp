@@ -119,8 +119,10 @@ struct FsSsao {
           qy[j][i] = li ? float(std::clamp(int(sv[j][i] * p.height), 0, int(p.height) - 1)) : 0.0f;
         }
       }
+      L loaded[kChunk];
+      textureLoadTapsX(depthTex, qx, qy, loaded, int(m)); // every sample's load_depth in one call
       for (uint32_t j = 0; j < m; ++j) {
-        const L sd = select(L(1.0f), textureLoad(depthTex, qx[j], qy[j]).x, in[j]);
+        const L sd = select(L(1.0f), loaded[j], in[j]);
         const LaneMask valid = in[j] & lessThan(sd, L(1.0f));
         const L sceneZ = view_position(p.inverseProjection, su[j], sv[j], sd).z;
         const L rangeCheck = smoothstep(L(0.0f), L(1.0f), L(p.radius) / max(abs(P.z - sceneZ), L(1e-6f)));
@@ -147,17 +149,30 @@ struct FsSsaoBlur {
     const L zc = view_position(p.inverseProjection, f.inputs[0][0], f.inputs[0][1], depth).z;
     const int r = int(p.blurRadius);
     L sum(0.0f), weight(0.0f);
+    // The WGSL's taps in chunks: each chunk's texels first, then both textures' loads of the
+    // whole chunk in one call each, then its sums, in the WGSL's order.
+    constexpr int kChunk = 16; // taps per chunk (the default 4x4 blur is one): bounds the stack
+    L qx[kChunk], qy[kChunk], dq[kChunk], aq[kChunk];
+    int n = 0;
+    const auto sumTaps = [&]() __attribute__((always_inline)) {
+      textureLoadTapsX(depthTex, qx, qy, dq, n);
+      textureLoadTapsX(aoTex, qx, qy, aq, n);
+      for (int k = 0; k < n; ++k) {
+        const L zq = view_position(p.inverseProjection, (qx[k] + L(0.5f)) / L(p.width), (qy[k] + L(0.5f)) / L(p.height), dq[k]).z;
+        const LaneMask near = lessThan(dq[k], L(1.0f)) & ~greaterThan(abs(zq - zc), L(0.1f) * abs(zc));
+        const L w = select(L(0.0f), L(1.0f), near);
+        sum += aq[k] * w;
+        weight += w;
+      }
+      n = 0;
+    };
     for (int y = -r; y < r; ++y)
       for (int x = -r; x < r; ++x) {
         // clamp(pix + vec2i(x, y), 0, size - 1), pix the pixel centre's integer part.
-        const L qx = clampedTexel(f.position[0], x, p.width), qy = clampedTexel(f.position[1], y, p.height);
-        const L dq = textureLoad(depthTex, qx, qy).x;
-        const L zq = view_position(p.inverseProjection, (qx + L(0.5f)) / L(p.width), (qy + L(0.5f)) / L(p.height), dq).z;
-        const LaneMask near = lessThan(dq, L(1.0f)) & ~greaterThan(abs(zq - zc), L(0.1f) * abs(zc));
-        const L w = select(L(0.0f), L(1.0f), near);
-        sum += textureLoad(aoTex, qx, qy).x * w;
-        weight += w;
+        qx[n] = clampedTexel(f.position[0], x, p.width), qy[n] = clampedTexel(f.position[1], y, p.height);
+        if (++n == kChunk) sumTaps();
       }
+    if (n) sumTaps();
     const L own = textureLoad(aoTex, f.position[0], f.position[1]).x;
     const L ao = select(select(own, sum / weight, greaterThan(weight, L(0.0f))), L(1.0f), sky);
     writeAo(f, ao);
