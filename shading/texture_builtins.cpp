@@ -135,12 +135,6 @@ using Ints16 = VectorOf<int32_t, 16>::type;
   __asm__("vpermt2b %[hi], %[idx], %[lo]" : [lo] "+v"(lo) : [idx] "v"(idx), [hi] "v"(hi));
   return lo;
 }
-// The sRGB decode of channels 0-2 of 16 rgba8 texels (texel l in lane l, byte c its channel c)
-// by byte permutes, on CPUs with AVX-512 VBMI (kCpuHasVbmi). The table's floats are split into
-// four byte planes (srgb8DecodeBytePlanes); each plane is looked up for all 64 bytes of the
-// texels at once (two 128-entry permutes and a select on bit 7), and each channel's floats are
-// then put together from the planes' bytes (two permutes and a select). About 40 instructions
-// for the three channels, where lookup256 takes about 30 per channel. Same bits as the table.
 // srgb8ToFloats16's permute index for channel c: output byte j is byte j & 3 of lane j / 4's
 // float, so it takes byte (j & ~3) + c of plane j & 3. Bit 6 of the index picks the odd plane of
 // a pair (j & 1); the blend on the mask `high` picks the pair (j & 2).
@@ -150,6 +144,12 @@ alignas(64) constexpr auto kSrgbReassembly = [] {
     for (int j = 0; j < 64; ++j) t[c][j] = uint8_t((j & ~3) + c + ((j & 1) << 6));
   return t;
 }();
+// The sRGB decode of channels 0-2 of 16 rgba8 texels (texel l in lane l, byte c its channel c)
+// by byte permutes, on CPUs with AVX-512 VBMI (kCpuHasVbmi). The table's floats are split into
+// four byte planes (srgb8DecodeBytePlanes); each plane is looked up for all 64 bytes of the
+// texels at once (two 128-entry permutes and a select on bit 7), and each channel's floats are
+// then put together from the planes' bytes (two permutes and a select). About 40 instructions
+// for the three channels, where lookup256 takes about 30 per channel. Same bits as the table.
 [[gnu::target("avx512f,avx512bw")]] inline void srgb8ToFloats16(const uint8_t (*planes)[256], const Ints16& texels,
                                                               float (*o)[16]) {
   __m512i words;

@@ -124,10 +124,12 @@ Vec4<F32<N>> textureLoad(const TextureView& t, const F32<N>& x, const F32<N>& y,
   loadLanes(t, 0, level, N, x.v, y.v, laneOut(r));
   return r;
 }
-// textureLoad(t, x[k], y[k]).x for K sets of lanes at once (a kernel's taps), level 0: one call
-// for all of them, so the view is resolved once, not once per tap. The same values as K loads.
+// textureLoad(t, x[k], y[k]).x for the first count (<= K) sets of lanes at once (a kernel's
+// taps), level 0: one call for all of them, so the view is resolved once, not once per tap. The
+// same values as count loads. The sets are read as one run of count * N floats.
 template <int N, int K>
 void textureLoadTapsX(const TextureView& t, const F32<N> (&x)[K], const F32<N> (&y)[K], F32<N> (&out)[K], int count = K) {
+  static_assert(sizeof(F32<N>[K]) == sizeof(float) * N * K, "lane sets must be contiguous floats");
   float rest[3][K * N]; // the channels the caller does not want
   loadLanes(t, 0, 0, N * count, x[0].v, y[0].v, LaneOut{out[0].v, rest[0], rest[1], rest[2]});
 }
