@@ -27,7 +27,7 @@ struct Lanes {
 
   Lanes() = default;
   constexpr Lanes(T s) { // NOLINT: broadcast, as WGSL's scalar-vector arithmetic does
-    if constexpr ((N & (N - 1)) == 0 && (std::is_same_v<T, float> || std::is_same_v<T, double>)) {
+    if constexpr (kNative) {
       if (!std::is_constant_evaluated()) {
         // One vector broadcast and one store: a broadcast left in memory was built by GCC as N
         // scalar stores, which the vector loads that read it then waited on (store forwarding).

@@ -207,7 +207,8 @@ EdgeSetup edgesOf(const Triangle& t) {
 // and the row's bits straight from the compare masks. GCC's form of the lane loops above
 // computed each row's sum with scalar multiplies and broadcasts, and built the bits one by one
 // (about 3% of the PBR frame). Same integer sums, so the same mask. Only called where kCpuIsV4
-// holds; inlined into the tile kernel's x86-64-v4 clone.
+// holds, from the tile kernel's x86-64-v4 clone (GCC keeps it out of line there; the call cost
+// did not show in the measurements).
 [[gnu::target("avx512f,avx512dq,avx512bw,avx512vl")]] inline uint64_t blockCoverage8x8(const EdgeSetup& es,
                                                                                      const Triangle& t, int bx,
                                                                                      int by, int64_t S, int64_t sx,

@@ -162,8 +162,7 @@ alignas(64) constexpr auto kSrgbReassembly = [] {
     const __m512i hi = permuteBytes(_mm512_load_si512(t + 2), words, _mm512_load_si512(t + 3));
     plane[b] = _mm512_mask_blend_epi8(upper, lo, hi);
   }
-  // Output byte 4 l + b of channel c is plane b's byte 4 l + c: planes 0 and 1 by one permute
-  // (bit 6 of the index picks plane 1), planes 2 and 3 by another, then bytes b >= 2 from the second.
+  // Each channel from the planes by kSrgbReassembly: two permutes and a select.
   const __mmask64 high = 0xCCCCCCCCCCCCCCCCull;
   for (int c = 0; c < 3; ++c) {
     const __m512i ix = _mm512_load_si512(kSrgbReassembly[c].data());
