@@ -107,10 +107,10 @@ const float* srgb8EncodeThresholds() { return srgbTables().encodeThreshold; }
 const uint8_t* srgb8EncodeBuckets() {
   static const auto buckets = [] {
     // 0x3f80 buckets: every float in (0, 1) has top 16 bits below 1.0f's 0x3f80.
-    std::array<uint8_t, 0x3f80> b{};
+    std::array<uint8_t, kSrgb8EncodeBuckets + kSrgb8EncodeBucketPadding> b{};
     const float* t = srgbTables().encodeThreshold;
     int k = 0;
-    for (uint32_t i = 0; i < b.size(); ++i) {
+    for (uint32_t i = 0; i < kSrgb8EncodeBuckets; ++i) {
       float first = std::bit_cast<float>(i << 16);
       while (k < 255 && t[k + 1] <= first) ++k;
       b[i] = uint8_t(k);

@@ -56,6 +56,9 @@ const uint8_t (*srgb8DecodeBytePlanes())[256];
 const float* srgb8EncodeThresholds();
 // [b]: the code of the smallest float whose top 16 bits are b, for 0 < l < 1 (b < 0x3f80).
 // Every such bucket spans less than one code step, so one threshold compare finishes the encode.
+// kSrgb8EncodeBucketPadding zero bytes follow the last bucket: a 4-byte gather at any bucket
+// stays inside the table (vector code keeps the first byte).
+constexpr uint32_t kSrgb8EncodeBuckets = 0x3f80, kSrgb8EncodeBucketPadding = 3;
 const uint8_t* srgb8EncodeBuckets();
 // linearToSrgb8 with the tables passed in, without branches (so loops of it across lanes
 // vectorize): the bucket's first code, plus one if the next code's threshold is reached. One

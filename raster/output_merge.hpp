@@ -136,6 +136,24 @@ inline void storeTexel(TextureFormat f, const float* v, std::byte* dst) {
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(out),
                       _mm256_mask_blend_epi16(_mm512_cmp_ps_mask(v, v, _CMP_UNORD_Q), h, nan));
 }
+// linearToSrgb8 of 16 floats: the bucket and the threshold are gathered (a 4-byte gather from
+// the byte table, kept to its first byte), then the same compares and selects. Only called
+// where kCpuIsV4 holds; tests/raster/output_merge_test.cpp checks it against linearToSrgb8.
+[[gnu::target("avx512f,avx512bw,avx512vl")]] inline void linearsToSrgb8x16(const float* in, const float* thresholds,
+                                                                           const uint8_t* buckets, uint32_t* out) {
+  const __m512 l = _mm512_loadu_ps(in), one = _mm512_set1_ps(1.0f);
+  const __m512i one32 = _mm512_set1_epi32(1), top = _mm512_set1_epi32(255);
+  // Ordered compares: false for NaN, as in linearToSrgb8.
+  const __mmask16 inside =
+      _mm512_cmp_ps_mask(l, _mm512_setzero_ps(), _CMP_GT_OQ) & _mm512_cmp_ps_mask(l, one, _CMP_LT_OQ);
+  const __m512i bucket = _mm512_maskz_srli_epi32(inside, _mm512_castps_si512(l), 16); // 0 outside
+  const __m512i k = _mm512_and_si512(_mm512_i32gather_epi32(bucket, buckets, 1), top);
+  const __mmask16 belowTop = _mm512_cmplt_epu32_mask(k, top);
+  const __m512 next = _mm512_i32gather_ps(_mm512_min_epu32(_mm512_add_epi32(k, one32), top), thresholds, 4);
+  const __m512i code = _mm512_mask_add_epi32(k, belowTop & _mm512_cmp_ps_mask(next, l, _CMP_LE_OQ), k, one32);
+  const __m512i outside = _mm512_maskz_mov_epi32(_mm512_cmp_ps_mask(l, one, _CMP_GE_OQ), top);
+  _mm512_storeu_si512(out, _mm512_mask_blend_epi32(inside, outside, code));
+}
 #endif
 
 // N lanes of one fragment output encoded into N consecutive texels (the bytes storeTexel writes
@@ -153,8 +171,17 @@ template <int N>
     if (srgb) {
       const float* thresholds = srgb8EncodeThresholds();
       const uint8_t* buckets = srgb8EncodeBuckets();
-      for (int c = 0; c < 3; ++c)
-        for (int l = 0; l < N; ++l) ch[c][l] = linearToSrgb8(color[c][l], thresholds, buckets);
+      bool done = false;
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+      if constexpr (N == 16)
+        if (kCpuIsV4) { // gathers: GCC leaves the loop below scalar (two table loads per lane)
+          for (int c = 0; c < 3; ++c) linearsToSrgb8x16(color[c].v, thresholds, buckets, ch[c]);
+          done = true;
+        }
+#endif
+      if (!done)
+        for (int c = 0; c < 3; ++c)
+          for (int l = 0; l < N; ++l) ch[c][l] = linearToSrgb8(color[c][l], thresholds, buckets);
     }
     uint32_t word[N];
     for (int l = 0; l < N; ++l) word[l] = ch[0][l] | ch[1][l] << 8 | ch[2][l] << 16 | ch[3][l] << 24;
