@@ -32,10 +32,14 @@ struct DrawData {
 
 // A triangle after clipping and setup, in fixed-point framebuffer coordinates with
 // `subpixelBits` fractional bits; oriented so every edge function is positive inside.
+// 104 bytes: the vertex stage writes every frame's triangles (the PBR spheres: 20 MB) and
+// binning and the tiles read them back, so narrow fields are kept narrow (at 152 bytes the
+// stores of setup stalled on memory).
 struct Triangle {
-  int64_t x[3], y[3];
+  // Fixed-point positions fit in 29 bits (the guard band, raster/options.hpp); edge functions
+  // are computed from them in int64.
+  int32_t x[3], y[3];
   double invArea2;         // 1 / twice the area (> 0, fixed-point units squared): edge * invArea2 is a weight
-  int64_t edgeBias[3];     // 0 for top-left edges, -1 otherwise (the fill rule)
   uint32_t v[3];           // vertex indices into the draw's DrawData
   uint32_t provoking;      // flat interpolation source (the first vertex of the primitive)
   float z[3];              // framebuffer depth per vertex (after the viewport transform)
@@ -44,8 +48,10 @@ struct Triangle {
   int32_t minX, minY, maxX, maxY; // pixel bounding box, inclusive, clipped to scissor
   uint32_t draw;
   uint32_t primitiveId;
+  int8_t edgeBias[3]; // 0 for top-left edges, -1 otherwise (the fill rule)
   bool front;
 };
+static_assert(sizeof(Triangle) == 104, "the size the comment above gives");
 
 // Edge function of edge a->b at point p: positive on the interior side of a triangle oriented
 // so that twice the area, edge(v0, v1, v2), is > 0 (clockwise on screen, framebuffer Y down).

@@ -122,8 +122,8 @@ EdgeSetup edgesOf(const Triangle& t) {
   EdgeSetup e;
   for (int i = 0; i < 3; ++i) {
     int a = (i + 1) % 3, b = (i + 2) % 3;
-    e.A[i] = -(t.y[b] - t.y[a]);
-    e.B[i] = t.x[b] - t.x[a];
+    e.A[i] = -(int64_t(t.y[b]) - t.y[a]);
+    e.B[i] = int64_t(t.x[b]) - t.x[a];
     e.C[i] = -(e.A[i] * t.x[a] + e.B[i] * t.y[a]);
   }
   e.invArea = t.invArea2;

@@ -43,7 +43,8 @@ void clipPolygon(DrawData& d, std::vector<uint32_t>& poly, const Plane& pl) {
 }
 
 // Whether the watched pixel's centre lies inside the (fixed-point) triangle, either winding.
-bool coversWatched(const SetupContext& ctx, const int64_t x[3], const int64_t y[3]) {
+template <typename Coordinate>
+bool coversWatched(const SetupContext& ctx, const Coordinate x[3], const Coordinate y[3]) {
   int64_t S = int64_t(1) << ctx.subpixelBits;
   int64_t px = ctx.history->x() * S + S / 2, py = ctx.history->y() * S + S / 2;
   int64_t e0 = edgeFunction(x[1], y[1], x[2], y[2], px, py), e1 = edgeFunction(x[2], y[2], x[0], y[0], px, py),
@@ -56,8 +57,8 @@ bool setupTriangle(const DrawData& d, uint32_t drawIndex, ScreenVertex v[3], uin
   const auto& desc = d.pipeline->descriptor();
   Triangle t{};
   for (int i = 0; i < 3; ++i) {
-    t.x[i] = v[i].x;
-    t.y[i] = v[i].y;
+    t.x[i] = int32_t(v[i].x); // within the guard band (see Triangle)
+    t.y[i] = int32_t(v[i].y);
     t.z[i] = v[i].z;
     t.invW[i] = v[i].invW;
     t.v[i] = v[i].slot;
@@ -89,7 +90,7 @@ bool setupTriangle(const DrawData& d, uint32_t drawIndex, ScreenVertex v[3], uin
   // edge; samples exactly on other edges belong to the neighbour.
   for (int i = 0; i < 3; ++i) {
     int a = (i + 1) % 3, b = (i + 2) % 3;
-    int64_t dx = t.x[b] - t.x[a], dy = t.y[b] - t.y[a];
+    int64_t dx = int64_t(t.x[b]) - t.x[a], dy = int64_t(t.y[b]) - t.y[a];
     bool topLeft = dy < 0 || (dy == 0 && dx > 0);
     t.edgeBias[i] = topLeft ? 0 : -1;
   }
