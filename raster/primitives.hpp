@@ -5,9 +5,33 @@
 #include "core/device.hpp"
 
 #include <cstdint>
+#include <memory>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace tessera::raster {
+
+// An allocator whose construct without a value leaves the element default-initialized (for a
+// float: unwritten), so resize() does not zero-fill. The vertex stage sizes each draw's vertex
+// array and then writes every float of it; zero-filling it first cost a pass over 8 MB per PBR
+// frame.
+template <typename T>
+struct DefaultInitAllocator : std::allocator<T> {
+  template <typename U>
+  struct rebind {
+    using other = DefaultInitAllocator<U>;
+  };
+  using std::allocator<T>::allocator;
+  template <typename U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    std::construct_at(p, std::forward<Args>(args)...);
+  }
+};
 
 // One draw after the vertex stage: its resolved state and its vertices, each `stride` floats:
 // clip position (4) then 4 floats per inter-stage location 0..locations-1.
@@ -17,7 +41,7 @@ struct DrawData {
   BindingTable bindings;
   uint32_t locations = 0;
   uint32_t stride = 4;
-  std::vector<float> vertices;
+  std::vector<float, DefaultInitAllocator<float>> vertices; // every float written by the vertex stage
   InterpolationType interpolation[kMaxInterStageLocations]{};
   uint8_t components[kMaxInterStageLocations]{}; // of each location the fragment stage reads (0: not read)
   // Triangles wholly inside the x/y frustum with -w <= z < 0: visible under WebGL's [-1, 1] clip depth,

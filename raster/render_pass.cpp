@@ -1018,7 +1018,7 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
   if (pc.draws.size() < drawCount) pc.draws.resize(drawCount);
   for (size_t i = 0; i < drawCount; ++i) {
     DrawData& d = pc.draws[i];
-    std::vector<float> keep = std::move(d.vertices);
+    auto keep = std::move(d.vertices);
     keep.clear();
     d = DrawData{};
     d.vertices = std::move(keep);

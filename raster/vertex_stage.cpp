@@ -102,7 +102,10 @@ void runVertexStage(DrawData& d, uint32_t threads, std::vector<AssembledPrimitiv
   }
   const uint32_t range = uint32_t(hi - lo + 1);
   const uint32_t total = range * cmd.instanceCount;
-  d.vertices.assign(size_t(total) * d.stride, 0.0f);
+  // Not zero-filled (see DefaultInitAllocator): shade() below writes every float of every slot,
+  // the position and each of the d.locations outputs.
+  d.vertices.clear();
+  d.vertices.resize(size_t(total) * d.stride);
 
   // One invocation per range of vertices, zeroed once: each vertex overwrites the attributes it
   // fetches and the outputs it writes (zeroing 512 bytes per vertex was 2% of the PBR frame).
@@ -136,50 +139,49 @@ void runVertexStage(DrawData& d, uint32_t threads, std::vector<AssembledPrimitiv
     for (uint32_t s = 0; s < total; ++s) shade(inv, s);
   }
 
-  // Primitive assembly.
+  // Primitive assembly. A run is a stretch of the index list between strip restarts (the whole
+  // list without them); its primitives are built straight from the list, no copy of the run.
   prims.clear();
   const auto topo = desc.primitive.topology;
   for (uint32_t inst = 0; inst < cmd.instanceCount; ++inst) {
     uint32_t primId = 0;
-    std::vector<uint32_t> run; // vertices since the last restart
-    auto emitRun = [&]() {
-      size_t n = run.size();
+    // The shaded slot of the run's i-th vertex, for the run starting at list position `first`.
+    uint32_t first = 0;
+    const auto slot = [&](size_t i) {
+      const size_t at = first + i;
+      return inst * range + (cmd.indexed ? uint32_t(int64_t(indices[at]) - lo) : uint32_t(at));
+    };
+    const auto emitRun = [&](size_t n) {
       switch (topo) {
       case PrimitiveTopology::PointList:
-        for (size_t i = 0; i < n; ++i) prims.push_back({{run[i], 0, 0}, 1, primId++});
+        for (size_t i = 0; i < n; ++i) prims.push_back({{slot(i), 0, 0}, 1, primId++});
         break;
       case PrimitiveTopology::LineList:
-        for (size_t i = 0; i + 1 < n; i += 2) prims.push_back({{run[i], run[i + 1], 0}, 2, primId++});
+        for (size_t i = 0; i + 1 < n; i += 2) prims.push_back({{slot(i), slot(i + 1), 0}, 2, primId++});
         break;
       case PrimitiveTopology::LineStrip:
-        for (size_t i = 0; i + 1 < n; ++i) prims.push_back({{run[i], run[i + 1], 0}, 2, primId++});
+        for (size_t i = 0; i + 1 < n; ++i) prims.push_back({{slot(i), slot(i + 1), 0}, 2, primId++});
         break;
       case PrimitiveTopology::TriangleList:
-        for (size_t i = 0; i + 2 < n; i += 3) prims.push_back({{run[i], run[i + 1], run[i + 2]}, 3, primId++});
+        for (size_t i = 0; i + 2 < n; i += 3) prims.push_back({{slot(i), slot(i + 1), slot(i + 2)}, 3, primId++});
         break;
       case PrimitiveTopology::TriangleStrip:
         // Vulkan's order (i, i+1+i%2, i+2-i%2) keeps the winding and vertex i as provoking.
         for (size_t i = 0; i + 2 < n; ++i) {
-          if (i % 2 == 0) prims.push_back({{run[i], run[i + 1], run[i + 2]}, 3, primId++});
-          else prims.push_back({{run[i], run[i + 2], run[i + 1]}, 3, primId++});
+          if (i % 2 == 0) prims.push_back({{slot(i), slot(i + 1), slot(i + 2)}, 3, primId++});
+          else prims.push_back({{slot(i), slot(i + 2), slot(i + 1)}, 3, primId++});
         }
         break;
       }
-      run.clear();
     };
-    for (uint32_t i = 0; i < cmd.count; ++i) {
-      if (cmd.indexed) {
-        uint32_t idx = indices[i];
-        if (restart && idx == restartValue) {
-          emitRun();
-          continue;
+    if (restart && cmd.indexed) {
+      for (uint32_t i = 0; i < cmd.count; ++i)
+        if (indices[i] == restartValue) {
+          emitRun(i - first);
+          first = i + 1;
         }
-        run.push_back(inst * range + uint32_t(int64_t(idx) - lo));
-      } else {
-        run.push_back(inst * range + i);
-      }
     }
-    emitRun();
+    emitRun(cmd.count - first);
   }
 }
 
