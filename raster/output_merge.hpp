@@ -137,11 +137,10 @@ inline void storeTexel(TextureFormat f, const float* v, std::byte* dst) {
                       _mm256_mask_blend_epi16(_mm512_cmp_ps_mask(v, v, _CMP_UNORD_Q), h, nan));
 }
 // linearToSrgb8 of 16 floats: the bucket and the threshold are gathered (a 4-byte gather from
-// the byte table, kept to its first byte), then the same compares and selects. Only called
-// where kCpuIsV4 holds; tests/raster/output_merge_test.cpp checks it against linearToSrgb8.
-[[gnu::target("avx512f,avx512bw,avx512vl")]] inline void linearsToSrgb8x16(const float* in, const float* thresholds,
-                                                                           const uint8_t* buckets, uint32_t* out) {
-  const __m512 l = _mm512_loadu_ps(in), one = _mm512_set1_ps(1.0f);
+// the byte table, kept to its first byte), then the same compares and selects.
+[[gnu::target("avx512f,avx512bw,avx512vl")]] inline __m512i linearsToSrgb8x16(__m512 l, const float* thresholds,
+                                                                              const uint8_t* buckets) {
+  const __m512 one = _mm512_set1_ps(1.0f);
   const __m512i one32 = _mm512_set1_epi32(1), top = _mm512_set1_epi32(255);
   // Ordered compares: false for NaN, as in linearToSrgb8.
   const __mmask16 inside =
@@ -152,7 +151,36 @@ inline void storeTexel(TextureFormat f, const float* v, std::byte* dst) {
   const __m512 next = _mm512_i32gather_ps(_mm512_min_epu32(_mm512_add_epi32(k, one32), top), thresholds, 4);
   const __m512i code = _mm512_mask_add_epi32(k, belowTop & _mm512_cmp_ps_mask(next, l, _CMP_LE_OQ), k, one32);
   const __m512i outside = _mm512_maskz_mov_epi32(_mm512_cmp_ps_mask(l, one, _CMP_GE_OQ), top);
-  _mm512_storeu_si512(out, _mm512_mask_blend_epi32(inside, outside, code));
+  return _mm512_mask_blend_epi32(inside, outside, code);
+}
+// floatToUnorm(v, 8) of 16 floats in integer arithmetic, exactly: after the clamp (maxps gives
+// its second operand, 0, for NaN), c = m 2^(e - 150) with m the significand and its implicit
+// bit, so c 255 = (256 m - m) 2^-s for s = 150 - e (>= 23), an integer below 2^32 scaled.
+// Rounding half up, floor(x 2^-s + 1/2), is ((x >> (s - 1)) + 1) >> 1; shifts of 32 or more give
+// 0, which is right there (c < 2^-9: c 255 < 1/2). c = 0 and subnormals shift out to 0 too. The
+// double product it replaces converted 8 lanes at a time and was a tenth of the full-screen
+// kernel's time.
+[[gnu::target("avx512f")]] inline __m512i floatsToUnorm8x16(__m512 v) {
+  const __m512 c = _mm512_min_ps(_mm512_max_ps(v, _mm512_setzero_ps()), _mm512_set1_ps(1.0f));
+  const __m512i bits = _mm512_castps_si512(c), one = _mm512_set1_epi32(1);
+  const __m512i m = _mm512_or_si512(_mm512_and_si512(bits, _mm512_set1_epi32(0x7fffff)), _mm512_set1_epi32(0x800000));
+  const __m512i shift = _mm512_sub_epi32(_mm512_set1_epi32(150 - 1), _mm512_srli_epi32(bits, 23)); // s - 1
+  const __m512i x = _mm512_sub_epi32(_mm512_slli_epi32(m, 8), m);
+  return _mm512_srli_epi32(_mm512_add_epi32(_mm512_srlv_epi32(x, shift), one), 1);
+}
+// The 16 packed rgba8unorm(-srgb) texels of encodeLanes, built in registers and stored once.
+// Only called where kCpuIsV4 holds; tests/raster/output_merge_test.cpp checks both formats
+// against floatToUnorm and linearToSrgb8 lane by lane.
+[[gnu::target("avx512f,avx512bw,avx512vl")]] inline void rgba8x16(const F32<16>* color, bool srgb, std::byte* out) {
+  const float* thresholds = srgb ? srgb8EncodeThresholds() : nullptr;
+  const uint8_t* buckets = srgb ? srgb8EncodeBuckets() : nullptr;
+  __m512i word = _mm512_slli_epi32(floatsToUnorm8x16(_mm512_loadu_ps(color[3].v)), 24);
+  for (int c = 0; c < 3; ++c) {
+    const __m512 v = _mm512_loadu_ps(color[c].v);
+    const __m512i code = srgb ? linearsToSrgb8x16(v, thresholds, buckets) : floatsToUnorm8x16(v);
+    word = _mm512_or_si512(word, _mm512_slli_epi32(code, 8 * c));
+  }
+  _mm512_storeu_si512(out, word); // little-endian: byte c is channel c
 }
 #endif
 
@@ -164,24 +192,22 @@ template <int N>
   switch (f) {
   case TextureFormat::RGBA8Unorm:
   case TextureFormat::RGBA8UnormSrgb: {
-    uint32_t ch[4][N];
     const bool srgb = f == TextureFormat::RGBA8UnormSrgb;
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+    if constexpr (N == 16)
+      if (kCpuIsV4) { // GCC left the sRGB loop scalar and the unorm one 8 lanes wide, via memory
+        rgba8x16(color, srgb, out);
+        return;
+      }
+#endif
+    uint32_t ch[4][N];
     for (int c = srgb ? 3 : 0; c < 4; ++c)
       for (int l = 0; l < N; ++l) ch[c][l] = floatToUnorm(color[c][l], 8);
     if (srgb) {
       const float* thresholds = srgb8EncodeThresholds();
       const uint8_t* buckets = srgb8EncodeBuckets();
-      bool done = false;
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-      if constexpr (N == 16)
-        if (kCpuIsV4) { // gathers: GCC leaves the loop below scalar (two table loads per lane)
-          for (int c = 0; c < 3; ++c) linearsToSrgb8x16(color[c].v, thresholds, buckets, ch[c]);
-          done = true;
-        }
-#endif
-      if (!done)
-        for (int c = 0; c < 3; ++c)
-          for (int l = 0; l < N; ++l) ch[c][l] = linearToSrgb8(color[c][l], thresholds, buckets);
+      for (int c = 0; c < 3; ++c)
+        for (int l = 0; l < N; ++l) ch[c][l] = linearToSrgb8(color[c][l], thresholds, buckets);
     }
     uint32_t word[N];
     for (int l = 0; l < N; ++l) word[l] = ch[0][l] | ch[1][l] << 8 | ch[2][l] << 16 | ch[3][l] << 24;

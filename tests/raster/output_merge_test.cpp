@@ -387,36 +387,43 @@ TEST_CASE("16-lane rgba16float encode equals floatToHalf lane by lane", "[raster
   REQUIRE(mismatches == 0);
 }
 
-// The SIMD path encodes rgba8unorm-srgb targets 16 lanes at a time (by gathers on x86-64-v4
-// CPUs): every value must encode as linearToSrgb8 encodes it (which tests/core/format_test.cpp
-// checks against the sRGB formula). Values: every top-16-bit pattern (so every bucket, of both
-// signs, the NaNs and infinities among them) with low halves at both ends and in between, every
-// encode threshold and its neighbours, and the ends of the range.
-TEST_CASE("16-lane rgba8unorm-srgb encode equals linearToSrgb8 lane by lane", "[raster][srgb]") {
+// The SIMD path encodes rgba8unorm and rgba8unorm-srgb targets 16 lanes at a time (in integer
+// arithmetic and by gathers on x86-64-v4 CPUs): every value must encode as floatToUnorm (the
+// exact double product) and linearToSrgb8 encode it (tests/core/format_test.cpp checks the
+// latter against the sRGB formula). Values: every top-16-bit pattern (so every bucket and
+// exponent, of both signs, the NaNs and infinities among them) with low halves at both ends and
+// in between; every sRGB threshold and every unorm rounding midpoint (2k + 1) / 510, each with
+// its neighbours; the ends of the range.
+TEST_CASE("16-lane rgba8unorm(-srgb) encode equals floatToUnorm and linearToSrgb8 lane by lane", "[raster][srgb]") {
   std::vector<float> values;
   for (uint32_t top = 0; top <= 0xffffu; ++top)
     for (uint32_t low : {0x0000u, 0x0001u, 0x7fffu, 0x8000u, 0xa5a5u, 0xffffu})
       values.push_back(std::bit_cast<float>(top << 16 | low));
-  for (int k = 0; k < 256; ++k) {
-    const float t = srgb8EncodeThresholds()[k];
-    values.insert(values.end(), {std::nextafter(t, -1.0f), t, std::nextafter(t, 2.0f)});
-  }
-  values.insert(values.end(), {0.0f, -0.0f, 1.0f, std::nextafter(1.0f, 0.0f), std::nextafter(1.0f, 2.0f),
-                               0x1p-149f, INFINITY, -INFINITY, std::nanf("")});
+  const auto around = [&](float t) {
+    values.insert(values.end(), {std::nextafter(std::nextafter(t, -1.0f), -1.0f), std::nextafter(t, -1.0f), t,
+                                 std::nextafter(t, 2.0f), std::nextafter(std::nextafter(t, 2.0f), 2.0f)});
+  };
+  for (int k = 0; k < 256; ++k) around(srgb8EncodeThresholds()[k]);
+  for (int k = 0; k < 255; ++k) around(float((2.0 * k + 1.0) / 510.0));
+  values.insert(values.end(), {0.0f, -0.0f, 1.0f, 0x1p-149f, 0x1p-9f, 0x1p-8f, INFINITY, -INFINITY, std::nanf("")});
   while (values.size() % 16) values.push_back(0.5f);
-  size_t mismatches = 0;
-  for (size_t base = 0; base < values.size(); base += 16) {
-    F32<16> color[4];
-    for (int c = 0; c < 4; ++c)
-      for (int l = 0; l < 16; ++l) color[c][l] = values[base + (size_t(l) + 5 * size_t(c)) % 16]; // channels differ
-    std::byte packed[16 * 4];
-    raster::encodeLanes<16>(TextureFormat::RGBA8UnormSrgb, color, packed);
-    for (int l = 0; l < 16; ++l)
-      for (int c = 0; c < 4; ++c) {
-        const uint8_t want = c < 3 ? linearToSrgb8(color[c][l]) : uint8_t(floatToUnorm(color[c][l], 8));
-        if (uint8_t(packed[4 * l + c]) != want) ++mismatches;
-      }
+  for (const TextureFormat format : {TextureFormat::RGBA8Unorm, TextureFormat::RGBA8UnormSrgb}) {
+    const bool srgb = format == TextureFormat::RGBA8UnormSrgb;
+    size_t mismatches = 0;
+    for (size_t base = 0; base < values.size(); base += 16) {
+      F32<16> color[4];
+      for (int c = 0; c < 4; ++c)
+        for (int l = 0; l < 16; ++l) color[c][l] = values[base + (size_t(l) + 5 * size_t(c)) % 16]; // channels differ
+      std::byte packed[16 * 4];
+      raster::encodeLanes<16>(format, color, packed);
+      for (int l = 0; l < 16; ++l)
+        for (int c = 0; c < 4; ++c) {
+          const uint8_t want = srgb && c < 3 ? linearToSrgb8(color[c][l]) : uint8_t(floatToUnorm(color[c][l], 8));
+          if (uint8_t(packed[4 * l + c]) != want) ++mismatches;
+        }
+    }
+    INFO(toString(format));
+    REQUIRE(values.size() > 395000);
+    REQUIRE(mismatches == 0);
   }
-  REQUIRE(values.size() > 390000);
-  REQUIRE(mismatches == 0);
 }
