@@ -168,6 +168,11 @@ inline void storeTexel(TextureFormat f, const float* v, std::byte* dst) {
   const __m512i x = _mm512_sub_epi32(_mm512_slli_epi32(m, 8), m);
   return _mm512_srli_epi32(_mm512_add_epi32(_mm512_srlv_epi32(x, shift), one), 1);
 }
+// The 16 r8unorm texels of encodeLanes (the same conversion, narrowed to bytes). Only called
+// where kCpuIsV4 holds.
+[[gnu::target("avx512f")]] inline void r8x16(const F32<16>& red, std::byte* out) {
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(out), _mm512_cvtepi32_epi8(floatsToUnorm8x16(_mm512_loadu_ps(red.v))));
+}
 // The 16 packed rgba8unorm(-srgb) texels of encodeLanes, built in registers and stored once.
 // Only called where kCpuIsV4 holds; tests/raster/output_merge_test.cpp checks both formats
 // against floatToUnorm and linearToSrgb8 lane by lane.
@@ -231,6 +236,19 @@ template <int N>
     for (int l = 0; l < N; ++l)
       word[l] = uint64_t(h[0][l]) | uint64_t(h[1][l]) << 16 | uint64_t(h[2][l]) << 32 | uint64_t(h[3][l]) << 48;
     std::memcpy(out, word, sizeof word);
+    return;
+  }
+  case TextureFormat::R8Unorm: { // SSAO and its blur
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+    if constexpr (N == 16)
+      if (kCpuIsV4) {
+        r8x16(color[0], out);
+        return;
+      }
+#endif
+    uint8_t bytes[N];
+    for (int l = 0; l < N; ++l) bytes[l] = uint8_t(floatToUnorm(color[0][l], 8));
+    std::memcpy(out, bytes, sizeof bytes);
     return;
   }
   case TextureFormat::R32Float: std::memcpy(out, color[0].v, sizeof color[0].v); return;

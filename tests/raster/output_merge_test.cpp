@@ -387,14 +387,14 @@ TEST_CASE("16-lane rgba16float encode equals floatToHalf lane by lane", "[raster
   REQUIRE(mismatches == 0);
 }
 
-// The SIMD path encodes rgba8unorm and rgba8unorm-srgb targets 16 lanes at a time (in integer
-// arithmetic and by gathers on x86-64-v4 CPUs): every value must encode as floatToUnorm (the
-// exact double product) and linearToSrgb8 encode it (tests/core/format_test.cpp checks the
+// The SIMD path encodes rgba8unorm, rgba8unorm-srgb and r8unorm targets 16 lanes at a time (in
+// integer arithmetic and by gathers on x86-64-v4 CPUs): every value must encode as floatToUnorm
+// (the exact double product) and linearToSrgb8 encode it (tests/core/format_test.cpp checks the
 // latter against the sRGB formula). Values: every top-16-bit pattern (so every bucket and
 // exponent, of both signs, the NaNs and infinities among them) with low halves at both ends and
 // in between; every sRGB threshold and every unorm rounding midpoint (2k + 1) / 510, each with
 // its neighbours; the ends of the range.
-TEST_CASE("16-lane rgba8unorm(-srgb) encode equals floatToUnorm and linearToSrgb8 lane by lane", "[raster][srgb]") {
+TEST_CASE("16-lane 8-bit unorm and sRGB encodes equal floatToUnorm and linearToSrgb8 lane by lane", "[raster][srgb]") {
   std::vector<float> values;
   for (uint32_t top = 0; top <= 0xffffu; ++top)
     for (uint32_t low : {0x0000u, 0x0001u, 0x7fffu, 0x8000u, 0xa5a5u, 0xffffu})
@@ -407,8 +407,9 @@ TEST_CASE("16-lane rgba8unorm(-srgb) encode equals floatToUnorm and linearToSrgb
   for (int k = 0; k < 255; ++k) around(float((2.0 * k + 1.0) / 510.0));
   values.insert(values.end(), {0.0f, -0.0f, 1.0f, 0x1p-149f, 0x1p-9f, 0x1p-8f, INFINITY, -INFINITY, std::nanf("")});
   while (values.size() % 16) values.push_back(0.5f);
-  for (const TextureFormat format : {TextureFormat::RGBA8Unorm, TextureFormat::RGBA8UnormSrgb}) {
+  for (const TextureFormat format : {TextureFormat::RGBA8Unorm, TextureFormat::RGBA8UnormSrgb, TextureFormat::R8Unorm}) {
     const bool srgb = format == TextureFormat::RGBA8UnormSrgb;
+    const int channels = format == TextureFormat::R8Unorm ? 1 : 4;
     size_t mismatches = 0;
     for (size_t base = 0; base < values.size(); base += 16) {
       F32<16> color[4];
@@ -417,9 +418,9 @@ TEST_CASE("16-lane rgba8unorm(-srgb) encode equals floatToUnorm and linearToSrgb
       std::byte packed[16 * 4];
       raster::encodeLanes<16>(format, color, packed);
       for (int l = 0; l < 16; ++l)
-        for (int c = 0; c < 4; ++c) {
+        for (int c = 0; c < channels; ++c) {
           const uint8_t want = srgb && c < 3 ? linearToSrgb8(color[c][l]) : uint8_t(floatToUnorm(color[c][l], 8));
-          if (uint8_t(packed[4 * l + c]) != want) ++mismatches;
+          if (uint8_t(packed[channels * l + c]) != want) ++mismatches;
         }
     }
     INFO(toString(format));
