@@ -817,6 +817,26 @@ template <int N>
       }
       if (!cover) return;
     }
+    // A whole block inside the triangle and the box, reached with an empty batch, with no early
+    // depth test, at one sample per pixel (full-screen passes): each quad row is a full batch of
+    // four quads side by side, built directly. The same batches, in the same order, as the loop
+    // below would build.
+    if (N == 16 && full && n == 0 && !earlyZ && pc.samples == 1 && cover == ~uint64_t(0)) {
+      constexpr uint64_t kEveryPixel = 0x0001000100010001; // sample 0 of each of the four pixels
+      for (int r = 0; r < kBlock; r += 2) {
+        batch.depthTested = false, batch.nTris = 1, batch.tris[0] = &t, batch.edges[0] = es;
+        for (int j = 0; j < N / 4; ++j) {
+          QuadWork& qw = batch.quads[j];
+          const int xy[2] = {bx + 2 * j, by + r};
+          std::memcpy(&qw.x, xy, sizeof xy);
+          std::memcpy(qw.coverage, &kEveryPixel, sizeof kEveryPixel);
+          batch.triOf[j] = 0;
+        }
+        n = N / 4, laneCover = 0xFFFFu, mine = 0;
+        flush(true);
+      }
+      return;
+    }
     for (int qy = bys & ~1; qy <= bye; qy += 2)
       for (int qx = bxs & ~1; qx <= bxe; qx += 2) {
         uint16_t cov[4] = {}; // per pixel: covered-sample bits
