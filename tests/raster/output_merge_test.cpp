@@ -351,6 +351,15 @@ TEST_CASE("the early depth test drops exactly the fragments the merge's depth te
   }
 }
 
+namespace {
+// Values base..base+15 as the 16 lanes of four channels, rotated per channel so that the
+// channels of a lane differ.
+void lanesOf(const std::vector<float>& values, size_t base, F32<16> (&color)[4]) {
+  for (int c = 0; c < 4; ++c)
+    for (int l = 0; l < 16; ++l) color[c][l] = values[base + (size_t(l) + 5 * size_t(c)) % 16];
+}
+} // namespace
+
 // The SIMD path encodes rgba16float targets 16 lanes at a time (by vcvtps2ph on x86-64-v4 CPUs,
 // with NaNs made floatToHalf's quiet NaN): every value must encode as floatToHalf encodes it
 // (which tests/core/half_test.cpp checks against an independent decode). Values: a sweep of bit
@@ -372,8 +381,7 @@ TEST_CASE("16-lane rgba16float encode equals floatToHalf lane by lane", "[raster
   size_t mismatches = 0;
   for (size_t base = 0; base < values.size(); base += 16) {
     F32<16> color[4];
-    for (int c = 0; c < 4; ++c)
-      for (int l = 0; l < 16; ++l) color[c][l] = values[base + (size_t(l) + 5 * size_t(c)) % 16]; // channels differ
+    lanesOf(values, base, color);
     std::byte packed[16 * 8];
     raster::encodeLanes<16>(TextureFormat::RGBA16Float, color, packed);
     for (int l = 0; l < 16; ++l)
@@ -413,9 +421,8 @@ TEST_CASE("16-lane 8-bit unorm and sRGB encodes equal floatToUnorm and linearToS
     size_t mismatches = 0;
     for (size_t base = 0; base < values.size(); base += 16) {
       F32<16> color[4];
-      for (int c = 0; c < 4; ++c)
-        for (int l = 0; l < 16; ++l) color[c][l] = values[base + (size_t(l) + 5 * size_t(c)) % 16]; // channels differ
-      std::byte packed[16 * 4];
+      lanesOf(values, base, color);
+      std::byte packed[16 * 16]; // room for any format's 16 texels (the format is not a constant here)
       raster::encodeLanes<16>(format, color, packed);
       for (int l = 0; l < 16; ++l)
         for (int c = 0; c < channels; ++c) {
