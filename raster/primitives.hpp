@@ -56,9 +56,9 @@ struct DrawData {
 
 // A triangle after clipping and setup, in fixed-point framebuffer coordinates with
 // `subpixelBits` fractional bits; oriented so every edge function is positive inside.
-// 104 bytes: the vertex stage writes every frame's triangles (the PBR spheres: 20 MB) and
-// binning and the tiles read them back, so narrow fields are kept narrow (at 152 bytes the
-// stores of setup stalled on memory).
+// 104 bytes: setup writes every frame's triangles (the PBR spheres: 92k, 9.6 MB) and binning
+// and the tiles read them back, so narrow fields are kept narrow (at 152 bytes the stores of
+// setup stalled on memory).
 struct Triangle {
   // Fixed-point positions fit in 29 bits (the guard band, raster/options.hpp); edge functions
   // are computed from them in int64.
