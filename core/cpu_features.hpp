@@ -7,9 +7,12 @@
 namespace tessera {
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+// TESSERA_NO_V4 in the environment turns the hand-written paths off (the v4 clones then run the
+// generic lane loops that other CPUs' clones run), so those loops are tested on this machine's
+// CPU too (see tests/CMakeLists.txt).
 inline bool cpuIsX86V4() {
   __builtin_cpu_init(); // this may run in a static initializer, before libgcc's own
-  return __builtin_cpu_supports("x86-64-v4");
+  return __builtin_cpu_supports("x86-64-v4") && !std::getenv("TESSERA_NO_V4");
 }
 inline const bool kCpuIsV4 = cpuIsX86V4();
 // AVX-512 VBMI (byte permutes across a register), not part of x86-64-v4: Ice Lake and Zen 4 on.

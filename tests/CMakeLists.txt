@@ -36,3 +36,11 @@ target_compile_definitions(test_apps PRIVATE TESSERA_CLI="$<TARGET_FILE:tessera_
 add_dependencies(test_apps tessera_cli)
 tessera_test(test_conformance conformance/golden_test.cpp)
 target_link_libraries(test_conformance PRIVATE tessera_conformance_cases nlohmann_json::nlohmann_json)
+# The rasterizer's tests, the sampling tests and the Dawn goldens again with the hand-written
+# x86-64-v4 paths turned off (core/cpu_features.hpp): the generic 16-lane loops that CPUs without
+# AVX-512 run, which this machine's CPU would otherwise never run.
+add_test(NAME raster.without_v4 COMMAND test_raster)
+add_test(NAME shading.sampling_without_v4 COMMAND test_shading "[sampling]")
+add_test(NAME conformance.goldens_without_v4 COMMAND test_conformance)
+set_tests_properties(raster.without_v4 shading.sampling_without_v4 conformance.goldens_without_v4
+  PROPERTIES ENVIRONMENT "TESSERA_NO_V4=1;TESSERA_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
