@@ -19,7 +19,7 @@ inline const bool kCpuIsV4 = cpuIsX86V4();
 // TESSERA_NO_VBMI in the environment turns it off, so the paths that x86-64-v4 CPUs without it
 // take (Skylake-X, Cascade Lake) are tested on a CPU that has it (see tests/CMakeLists.txt).
 inline bool cpuHasVbmi() {
-  return cpuIsX86V4() && __builtin_cpu_supports("avx512vbmi") && !std::getenv("TESSERA_NO_VBMI");
+  return kCpuIsV4 && __builtin_cpu_supports("avx512vbmi") && !std::getenv("TESSERA_NO_VBMI");
 }
 inline const bool kCpuHasVbmi = cpuHasVbmi();
 #else

@@ -823,8 +823,10 @@ template <int N>
     // below would build.
     if (N == 16 && full && n == 0 && !earlyZ && pc.samples == 1 && cover == ~uint64_t(0)) {
       constexpr uint64_t kEveryPixel = 0x0001000100010001; // sample 0 of each of the four pixels
+      // A flush resets only the counts, so the triangle is entered once for the four batches.
+      batch.depthTested = false, batch.tris[0] = &t, batch.edges[0] = es;
       for (int r = 0; r < kBlock; r += 2) {
-        batch.depthTested = false, batch.nTris = 1, batch.tris[0] = &t, batch.edges[0] = es;
+        batch.nTris = 1;
         for (int j = 0; j < N / 4; ++j) {
           QuadWork& qw = batch.quads[j];
           const int xy[2] = {bx + 2 * j, by + r};
@@ -832,7 +834,7 @@ template <int N>
           std::memcpy(qw.coverage, &kEveryPixel, sizeof kEveryPixel);
           batch.triOf[j] = 0;
         }
-        n = N / 4, laneCover = 0xFFFFu, mine = 0;
+        n = N / 4, laneCover = 0xFFFFu;
         flush(true);
       }
       return;
