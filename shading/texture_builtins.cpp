@@ -114,6 +114,24 @@ using Ints16 = VectorOf<int32_t, 16>::type;
   halfChannelToFloats16(_mm512_srli_epi64(lo, 32), _mm512_srli_epi64(hi, 32), o[2]);
   halfChannelToFloats16(_mm512_srli_epi64(lo, 48), _mm512_srli_epi64(hi, 48), o[3]);
 }
+// 16 pairs of adjacent 4-byte texels, pair l at linear index idx[l] (its first texel) and
+// idx[l] + 1: the first texels' words into first, the second ones' into second (lane l each).
+// The 8-byte words go from their loads into two vectors of 8; two permutes take the even and the
+// odd halves. Only called where kCpuIsV4 holds.
+[[gnu::target("avx512f")]] inline void pairsToWords16(const std::byte* base, const int64_t* idx, Ints16& first,
+                                                      Ints16& second) {
+  const auto pair = [&](int l) {
+    int64_t w;
+    std::memcpy(&w, base + size_t(idx[l]) * 4, 8);
+    return w;
+  };
+  const __m512i lo = _mm512_set_epi64(pair(7), pair(6), pair(5), pair(4), pair(3), pair(2), pair(1), pair(0));
+  const __m512i hi = _mm512_set_epi64(pair(15), pair(14), pair(13), pair(12), pair(11), pair(10), pair(9), pair(8));
+  const __m512i even = _mm512_set_epi32(30, 28, 26, 24, 22, 20, 18, 16, 14, 12, 10, 8, 6, 4, 2, 0);
+  const __m512i a = _mm512_permutex2var_epi32(lo, even, hi);
+  const __m512i b = _mm512_permutex2var_epi32(lo, _mm512_add_epi32(even, _mm512_set1_epi32(1)), hi);
+  std::memcpy(&first, &a, 64), std::memcpy(&second, &b, 64);
+}
 // unorm8ToFloat of 16 bytes (each in the low 8 bits of its lane) without a division: the
 // product with 1/255 is within an ulp, and one FMA step corrects it to the IEEE quotient
 // (q + (v - 255 q) / 255, the residual exact by the FMA). The test of all 256 values in every
@@ -325,13 +343,43 @@ public:
       idx[2][l] = y1[l] * w + x0[l], idx[3][l] = y1[l] * w + x1[l];
     }
     LaneBlock t[4];
-    for (int k = 0; k < 4; ++k) decodeLanes<K>(level, idx[k], t[k]);
+    if (!decodePairs<K>(level, idx[0], idx[2], x0, x1, t))
+      for (int k = 0; k < 4; ++k) decodeLanes<K>(level, idx[k], t[k]);
     for (int c = 0; c < 4; ++c)
       for (int l = 0; l < K; ++l) {
         const float top = t[0][c][l] + (t[1][c][l] - t[0][c][l]) * ax[l];
         const float bottom = t[2][c][l] + (t[3][c][l] - t[2][c][l]) * ax[l];
         o[c][l] = top + (bottom - top) * ay[l];
       }
+  }
+
+  // A bilinear footprint's four taps (t: x0y0, x1y0, x0y1, x1y1) of 16 rgba8 lanes whose x1 is
+  // x0 + 1 on every lane (nearly always: not at a clamped right edge or a repeat seam): each
+  // row's two taps are one 8-byte load, split into the two texels' words by two permutes, half
+  // the loads of one 4-byte load per tap. False, having decoded nothing, where that does not
+  // hold (other formats, lane counts or CPUs). row0 / row1: each lane's index of x0 in row y0 /
+  // y1. The words decode as decodeLanes decodes them: the same values.
+  template <int K>
+  bool decodePairs(uint32_t level, const int64_t* row0, const int64_t* row1, const int64_t* x0, const int64_t* x1,
+                   LaneBlock* t) const {
+#if defined(__GNUC__) && !defined(__clang__)
+    if constexpr (K == 16) {
+      if (!kCpuIsV4 || (format_ != TextureFormat::RGBA8Unorm && format_ != TextureFormat::RGBA8UnormSrgb)) return false;
+      bool adjacent = true;
+      for (int l = 0; l < K; ++l) adjacent &= x1[l] == x0[l] + 1;
+      if (!adjacent) return false;
+      const std::byte* base = levels_[level].base;
+      const int64_t* rows[2] = {row0, row1};
+      for (int r = 0; r < 2; ++r) {
+        Ints16 first, second;
+        pairsToWords16(base, rows[r], first, second);
+        rgba8ToFloats16(first, t[2 * r]), rgba8ToFloats16(second, t[2 * r + 1]);
+      }
+      return true;
+    }
+#endif
+    (void)level, (void)row0, (void)row1, (void)x0, (void)x1, (void)t;
+    return false;
   }
 
   // Texels at linear indices of one level (K lanes), decoded into o: the same values as
@@ -357,11 +405,7 @@ public:
           for (int l = 0; l < K; ++l) std::memcpy(&loaded[l], base + size_t(idx[l]) * 4, 4);
           Ints16 words;
           std::memcpy(&words, loaded, 64);
-          for (int c = srgb ? 3 : 0; c < 4; ++c) unorm8ToFloats16((words >> (8 * c)) & 0xff, o[c]);
-          if (srgb && kCpuHasVbmi)
-            srgb8ToFloats16(srgbPlanes_, words, o);
-          else if (srgb)
-            for (int c = 0; c < 3; ++c) lookup256(srgb8_, (words >> (8 * c)) & 0xff, o[c]);
+          rgba8ToFloats16(words, o);
           return;
         }
 #endif
@@ -422,6 +466,18 @@ public:
   }
 
 private:
+#if defined(__GNUC__) && !defined(__clang__)
+  // 16 rgba8 texels (texel l in word l) decoded into o, in the view's format (rgba8unorm or its
+  // sRGB form). Only called where kCpuIsV4 holds.
+  [[gnu::always_inline]] void rgba8ToFloats16(const Ints16& words, LaneBlock& o) const {
+    const bool srgb = format_ == TextureFormat::RGBA8UnormSrgb;
+    for (int c = srgb ? 3 : 0; c < 4; ++c) unorm8ToFloats16((words >> (8 * c)) & 0xff, o[c]);
+    if (srgb && kCpuHasVbmi)
+      srgb8ToFloats16(srgbPlanes_, words, o);
+    else if (srgb)
+      for (int c = 0; c < 3; ++c) lookup256(srgb8_, (words >> (8 * c)) & 0xff, o[c]);
+  }
+#endif
   // Wraps K indices in place, as wrapIndex does. Clamping, and repeat or mirror on power-of-two
   // sizes (a mask: two's complement makes it the non-negative modulo), run across the lanes
   // without branches; other sizes check the range across the lanes and take the modulo only for
