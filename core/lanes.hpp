@@ -207,22 +207,35 @@ template <int N, class VI>
   }
 }
 
-template <class T, int N, class M>
-LaneMask lessThan(const Lanes<T, N, M>& a, const Lanes<T, N, M>& b) {
+// The mask of the lanes where a < b (Strict) or a <= b holds.
+template <bool Strict, class T, int N, class M>
+[[gnu::always_inline]] inline LaneMask compareLanes(const Lanes<T, N, M>& a, const Lanes<T, N, M>& b) {
   LaneMask m = 0;
   if constexpr (Lanes<T, N, M>::kNative) {
     using LV = LaneVectors<T, N>;
     typename LV::V x, y;
     typename LV::VI bits;
     LV::load(x, y, bits, a.v, b.v);
-    m = orOfLanes<N>(typename LV::VI((x < y) & bits));
+    if constexpr (Strict)
+      m = orOfLanes<N>(typename LV::VI((x < y) & bits));
+    else
+      m = orOfLanes<N>(typename LV::VI((x <= y) & bits));
   } else {
-    for (int i = 0; i < N; ++i) m |= LaneMask(a.v[i] < b.v[i]) << i;
+    for (int i = 0; i < N; ++i) m |= LaneMask(Strict ? a.v[i] < b.v[i] : a.v[i] <= b.v[i]) << i;
   }
   return m;
 }
 template <class T, int N, class M>
+LaneMask lessThan(const Lanes<T, N, M>& a, const Lanes<T, N, M>& b) {
+  return compareLanes<true>(a, b);
+}
+template <class T, int N, class M>
 LaneMask greaterThan(const Lanes<T, N, M>& a, const Lanes<T, N, M>& b) { return lessThan(b, a); }
+// a <= b per lane (false where either is NaN, so not the complement of greaterThan).
+template <class T, int N, class M>
+LaneMask lessEqual(const Lanes<T, N, M>& a, const Lanes<T, N, M>& b) {
+  return compareLanes<false>(a, b);
+}
 
 // select(f, t, cond) per lane with WGSL's argument order.
 template <class T, int N, class M>

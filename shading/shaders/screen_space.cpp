@@ -68,6 +68,25 @@ F32<N> clampedTexel(const F32<N>& t, int offset, float size) {
   return r;
 }
 
+} // namespace
+
+template <int N>
+LaneMask ssaoSampleTexels(const F32<N>& w, const F32<N>& su, const F32<N>& sv, float width, float height, F32<N>& qx,
+                          F32<N>& qy) {
+  using L = F32<N>;
+  // Off screen: any(suv < 0) or any(suv >= 1) (so a NaN coordinate is on screen, as in the WGSL).
+  const LaneMask off = lessThan(su, L(0.0f)) | lessThan(sv, L(0.0f)) | lessEqual(L(1.0f), su) | lessEqual(L(1.0f), sv);
+  const LaneMask in = lessThan(L(0.0f), w) & ~off;
+  qx = select(L(0.0f), clampedTexel(su * L(width), 0, width), in);
+  qy = select(L(0.0f), clampedTexel(sv * L(height), 0, height), in);
+  return in;
+}
+template LaneMask ssaoSampleTexels<4>(const F32<4>&, const F32<4>&, const F32<4>&, float, float, F32<4>&, F32<4>&);
+template LaneMask ssaoSampleTexels<16>(const F32<16>&, const F32<16>&, const F32<16>&, float, float, F32<16>&,
+                                       F32<16>&);
+
+namespace {
+
 template <int N>
 void writeAo(FragmentInvocation<N>& f, const F32<N>& ao) {
   f.color[0][0] = ao, f.color[0][1] = ao, f.color[0][2] = ao, f.color[0][3] = F32<N>(1.0f);
@@ -111,13 +130,7 @@ struct FsSsao {
         su[j] = c.x / c.w * L(0.5f) + L(0.5f), sv[j] = L(0.5f) - c.y / c.w * L(0.5f);
         // load_depth across lanes: the clamped texel of each on-screen lane, one textureLoad for
         // all of them (off-screen lanes load texel 0 and take depth 1, as if they had continued).
-        in[j] = 0;
-        for (int i = 0; i < Lanes; ++i) {
-          const bool li = c.w[i] > 0.0f && !(su[j][i] < 0.0f || sv[j][i] < 0.0f || su[j][i] >= 1.0f || sv[j][i] >= 1.0f);
-          in[j] |= LaneMask(li) << i;
-          qx[j][i] = li ? float(std::clamp(int(su[j][i] * p.width), 0, int(p.width) - 1)) : 0.0f;
-          qy[j][i] = li ? float(std::clamp(int(sv[j][i] * p.height), 0, int(p.height) - 1)) : 0.0f;
-        }
+        in[j] = ssaoSampleTexels(c.w, su[j], sv[j], p.width, p.height, qx[j], qy[j]);
       }
       L loaded[kChunk];
       textureLoadTapsX(depthTex, qx, qy, loaded, int(m)); // every sample's load_depth in one call

@@ -29,6 +29,14 @@ static_assert(sizeof(SsrUniforms) == 160);
 // A deterministic hemisphere kernel (z >= 0), denser near the origin (scale lerp(0.1, 1, t^2)).
 std::vector<wgsl::vec4f> ssaoKernel(uint32_t count);
 
+// fs_ssao's test and texel for one kernel sample, across lanes: the lanes whose sample is in
+// front of the camera (clip w > 0) and on screen (suv in [0, 1)^2), and for those lanes the
+// texel load_depth reads, clamp(vec2i(suv * size), 0, size - 1), as floats (0 elsewhere).
+// Exposed for tests/shading/ssao_test.cpp.
+template <int N>
+LaneMask ssaoSampleTexels(const F32<N>& w, const F32<N>& su, const F32<N>& sv, float width, float height, F32<N>& qx,
+                          F32<N>& qy);
+
 ShaderModuleDescriptor ssaoShaderModule();
 ShaderModuleDescriptor ssrShaderModule();
 
