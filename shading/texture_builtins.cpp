@@ -653,12 +653,13 @@ vec4f sampleGradScalar(const TextureView& t, const Sampler& s, SampleCoord c, co
 namespace {
 // A run's results into the output components: one copy per component (a whole batch is a fixed
 // 64-byte move).
-void scatter(const Lookup::LaneBlock& b, int first, int n, LaneOut out) {
+// Lanes [first, first + n) of the first `channels` components of b into out.
+void scatter(const Lookup::LaneBlock& b, int first, int n, LaneOut out, int channels = 4) {
   float* dst[4] = {out.x + first, out.y + first, out.z + first, out.w + first};
   if (n == Lookup::kMaxLanes)
-    for (int c = 0; c < 4; ++c) std::memcpy(dst[c], b[c], sizeof(float) * Lookup::kMaxLanes);
+    for (int c = 0; c < channels; ++c) std::memcpy(dst[c], b[c], sizeof(float) * Lookup::kMaxLanes);
   else
-    for (int c = 0; c < 4; ++c) std::memcpy(dst[c], b[c], sizeof(float) * size_t(n));
+    for (int c = 0; c < channels; ++c) std::memcpy(dst[c], b[c], sizeof(float) * size_t(n));
 }
 } // namespace
 
@@ -820,12 +821,13 @@ void sampleLevelLanes(const TextureView& t, const Sampler& s, uint32_t layer, in
 #endif
 void loadLanes(const TextureView& t, uint32_t layer, uint32_t level, int n, const float* x, const float* y, LaneOut out) {
   if (level >= t.mipLevelCount() || level >= kMaxViewLevels || layer >= t.arrayLayerCount()) {
-    for (int i = 0; i < n; ++i) out.store(i, {0, 0, 0, 0});
+    for (int i = 0; i < n; ++i) out.y ? out.store(i, {0, 0, 0, 0}) : void(out.x[i] = 0.0f);
     return;
   }
   const Lookup lk(t, nullptr, layer);
   const float w = float(lk.width(level)), h = float(lk.height(level)); // exact: sizes are far below 2^24
   const int64_t rowTexels = lk.width(level);
+  const int channels = out.y ? 4 : 1; // LaneOut's x-only form (see there)
   constexpr int K = Lookup::kMaxLanes;
   for (int base = 0; base < n; base += K) {
     const int m = std::min(n - base, K);
@@ -843,9 +845,9 @@ void loadLanes(const TextureView& t, uint32_t layer, uint32_t level, int n, cons
     }
     Lookup::LaneBlock b;
     lk.decodeLanes<K>(level, idx, b);
-    for (int c = 0; c < 4; ++c)
+    for (int c = 0; c < channels; ++c)
       for (int l = 0; l < K; ++l) b[c][l] = in[l] ? b[c][l] : 0.0f;
-    scatter(b, base, m, out);
+    scatter(b, base, m, out, channels);
   }
 }
 

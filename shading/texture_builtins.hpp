@@ -64,7 +64,8 @@ float sampleCompareLevel(const TextureView& t, const Sampler& s, SampleCoord c, 
 SampleCoord cubeCoord(float x, float y, float z);
 
 // --- lane batches ------------------------------------------------------------------------------
-// Where a batch writes its results: one array per component.
+// Where a batch writes its results: one array per component. loadLanes also takes an x-only
+// form (y, z and w null) and then writes only x.
 struct LaneOut {
   float *x, *y, *z, *w;
   void store(int i, const vec4f& v) const { x[i] = v.x, y[i] = v.y, z[i] = v.z, w[i] = v.w; }
@@ -130,8 +131,7 @@ Vec4<F32<N>> textureLoad(const TextureView& t, const F32<N>& x, const F32<N>& y,
 template <int N, int K>
 void textureLoadTapsX(const TextureView& t, const F32<N> (&x)[K], const F32<N> (&y)[K], F32<N> (&out)[K], int count = K) {
   static_assert(sizeof(F32<N>[K]) == sizeof(float) * N * K, "lane sets must be contiguous floats");
-  float rest[3][K * N]; // the channels the caller does not want
-  loadLanes(t, 0, 0, N * count, x[0].v, y[0].v, LaneOut{out[0].v, rest[0], rest[1], rest[2]});
+  loadLanes(t, 0, 0, N * count, x[0].v, y[0].v, LaneOut{out[0].v, nullptr, nullptr, nullptr});
 }
 // texture_2d_array<f32>: textureSample(t, s, uv, arrayIndex).
 template <int N>
