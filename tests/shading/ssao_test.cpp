@@ -20,7 +20,9 @@ struct Lane {
 
 // The WGSL, lane by lane. A NaN suv passes the off-screen test (every comparison with it is
 // false); its texel is then whatever i32() of NaN gives, so only its range is checked.
-bool onScreen(const Lane& l) { return l.w > 0.0f && !(l.u < 0.0f || l.v < 0.0f || l.u >= 1.0f || l.v >= 1.0f); }
+bool onScreen(const Lane& l) {
+  return l.w > 0.0f && !(l.u < 0.0f || l.v < 0.0f || l.u >= 1.0f || l.v >= 1.0f);
+}
 float texelOf(float s, float size) {
   const float p = s * size; // vec2f * vec2f, in f32
   const double t = std::trunc(double(p));
@@ -38,7 +40,8 @@ void check(const std::vector<Lane>& lanes, float width, float height) {
     const LaneMask in = shaders::ssaoSampleTexels<N>(w, u, v, width, height, qx, qy);
     for (int i = 0; i < N; ++i) {
       const Lane l{w[i], u[i], v[i]};
-      INFO("N " << N << " w " << l.w << " u " << l.u << " v " << l.v << " size " << width << "x" << height);
+      INFO("N " << N << " w " << l.w << " u " << l.u << " v " << l.v << " size " << width << "x"
+                << height);
       const bool expected = onScreen(l);
       CHECK(bool((in >> i) & 1u) == expected);
       if (!expected) {
@@ -62,17 +65,21 @@ void check(const std::vector<Lane>& lanes, float width, float height) {
 
 } // namespace
 
-TEST_CASE("SSAO samples: in front, on screen and their texels, as the WGSL decides", "[shading][ssao]") {
-  const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+TEST_CASE("SSAO samples: in front, on screen and their texels, as the WGSL decides",
+          "[shading][ssao]") {
+  const float inf = std::numeric_limits<float>::infinity(),
+              nan = std::numeric_limits<float>::quiet_NaN();
   const float below1 = std::nextafter(1.0f, 0.0f), tiny = std::numeric_limits<float>::denorm_min();
-  const std::vector<float> coords = {0.0f, -0.0f, -tiny, tiny, 0.25f, 0.5f, below1, 1.0f, 1.5f, -0.5f, inf, -inf, nan};
+  const std::vector<float> coords = {0.0f, -0.0f, -tiny, tiny, 0.25f, 0.5f, below1,
+                                     1.0f, 1.5f,  -0.5f, inf,  -inf,  nan};
   const std::vector<float> ws = {1.0f, 2.5f, tiny, 0.0f, -0.0f, -1.0f, inf, nan};
   std::vector<Lane> lanes;
   for (float w : ws)
     for (float u : coords)
       for (float v : coords) lanes.push_back({w, u, v});
   // 1920x1080 and odd sizes (the last texel of a row where suv * size rounds up to the size).
-  for (auto [width, height] : {std::pair{1920.0f, 1080.0f}, std::pair{7.0f, 3.0f}, std::pair{1.0f, 1.0f}}) {
+  for (auto [width, height] :
+       {std::pair{1920.0f, 1080.0f}, std::pair{7.0f, 3.0f}, std::pair{1.0f, 1.0f}}) {
     check<4>(lanes, width, height);
     check<16>(lanes, width, height);
   }
