@@ -207,6 +207,23 @@ template <int N, class VI>
   }
 }
 
+// The mask of a comparison's result (each lane all ones or zero), one bit per lane. For 16 int32
+// lanes: narrowed to bytes and the bytes' sign bits taken by pmovmskb (SSE2, so every x86-64
+// clone has it; AVX-512 clones narrow with one vpmovdb). Elsewhere each lane's own bit is ORed
+// across the lanes (orOfLanes), which took 4 shuffles and 4 ORs per compare for 16 lanes and about
+// a quarter of the SSAO shader's time.
+template <int N, class VI>
+[[gnu::always_inline]] inline LaneMask maskOfLanes(VI cmp, VI bits) {
+#if defined(__x86_64__) && defined(__GNUC__)
+  if constexpr (N == 16 && sizeof(cmp[0]) == 4) {
+    typedef char V16QI __attribute__((vector_size(16)));
+    const V16QI b = __builtin_convertvector(cmp, V16QI);
+    return LaneMask(__builtin_ia32_pmovmskb128(b));
+  }
+#endif
+  return orOfLanes<N>(VI(cmp & bits));
+}
+
 // The mask of the lanes where a < b (Strict) or a <= b holds.
 template <bool Strict, class T, int N, class M>
 [[gnu::always_inline]] inline LaneMask compareLanes(const Lanes<T, N, M>& a, const Lanes<T, N, M>& b) {
@@ -217,9 +234,9 @@ template <bool Strict, class T, int N, class M>
     typename LV::VI bits;
     LV::load(x, y, bits, a.v, b.v);
     if constexpr (Strict)
-      m = orOfLanes<N>(typename LV::VI((x < y) & bits));
+      m = maskOfLanes<N>(typename LV::VI(x < y), bits);
     else
-      m = orOfLanes<N>(typename LV::VI((x <= y) & bits));
+      m = maskOfLanes<N>(typename LV::VI(x <= y), bits);
   } else {
     for (int i = 0; i < N; ++i) m |= LaneMask(Strict ? a.v[i] < b.v[i] : a.v[i] <= b.v[i]) << i;
   }
