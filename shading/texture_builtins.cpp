@@ -651,9 +651,8 @@ vec4f sampleGradScalar(const TextureView& t, const Sampler& s, SampleCoord c, co
 
 
 namespace {
-// A run's results into the output components: one copy per component (a whole batch is a fixed
-// 64-byte move).
-// Lanes [first, first + n) of the first `channels` components of b into out.
+// A run's results (lanes [first, first + n)) into the first `channels` output components: one
+// copy per component (a whole batch is a fixed 64-byte move).
 void scatter(const Lookup::LaneBlock& b, int first, int n, LaneOut out, int channels = 4) {
   float* dst[4] = {out.x + first, out.y + first, out.z + first, out.w + first};
   if (n == Lookup::kMaxLanes)
