@@ -209,17 +209,13 @@ public:
   Lookup(const TextureView& t, const SamplerDescriptor* d, uint32_t layer)
       : d_(d), levelCount_(std::min(t.mipLevelCount(), kMaxViewLevels)), texelBytes_(t.texture().texelBytes()),
         format_(t.format()), srgb8_(kSrgb8Decode ? kSrgb8Decode : srgb8DecodeTable()),
-        srgbPlanes_(kSrgb8Planes ? kSrgb8Planes : srgb8DecodeBytePlanes()) {
-    for (uint32_t l = 0; l < levelCount_; ++l)
-      levels_[l] = {t.texture().texel(t.baseMipLevel() + l, t.baseArrayLayer() + layer, 0, 0), int64_t(t.width(l)),
-                    int64_t(t.height(l))};
-  }
+        srgbPlanes_(kSrgb8Planes ? kSrgb8Planes : srgb8DecodeBytePlanes()), view_(&t), layer_(layer) {}
   uint32_t levelCount() const { return levelCount_; }
-  int64_t width(uint32_t level) const { return levels_[level].w; }
-  int64_t height(uint32_t level) const { return levels_[level].h; }
+  int64_t width(uint32_t level) const { return levelRef(level).w; }
+  int64_t height(uint32_t level) const { return levelRef(level).h; }
 
   vec4f texel(uint32_t level, int64_t x, int64_t y) const {
-    const LevelRef& lv = levels_[level];
+    const LevelRef& lv = levelRef(level);
     return decodeTexelInline(format_, lv.base + (size_t(y) * size_t(lv.w) + size_t(x)) * texelBytes_);
   }
 
@@ -368,7 +364,7 @@ public:
       bool adjacent = true;
       for (int l = 0; l < K; ++l) adjacent &= x1[l] == x0[l] + 1;
       if (!adjacent) return false;
-      const std::byte* base = levels_[level].base;
+      const std::byte* base = levelRef(level).base;
       const int64_t* rows[2] = {row0, row1};
       for (int r = 0; r < 2; ++r) {
         Ints16 first, second;
@@ -390,7 +386,7 @@ public:
   // vectorizer's emulated gathers were slower than plain loads here).
   template <int K>
   void decodeLanes(uint32_t level, const int64_t* idx, LaneBlock& o) const {
-    const std::byte* base = levels_[level].base;
+    const std::byte* base = levelRef(level).base;
     switch (format_) {
     case TextureFormat::RGBA8Unorm:
     case TextureFormat::RGBA8UnormSrgb: {
@@ -511,12 +507,27 @@ private:
   static int64_t wrap(int64_t i, int64_t size, AddressMode mode) {
     return uint64_t(i) < uint64_t(size) ? i : wrapIndex(i, size, mode);
   }
+  // A level's base and size, resolved on first use: a call usually touches one or two of a
+  // mipmapped view's levels, and resolving all of them in the constructor (11 for a 1080p view)
+  // was a measurable part of each call.
+  const LevelRef& levelRef(uint32_t level) const {
+    if (!((resolved_ >> level) & 1u)) {
+      const TextureView& t = *view_;
+      levels_[level] = {t.texture().texel(t.baseMipLevel() + level, t.baseArrayLayer() + layer_, 0, 0),
+                        int64_t(t.width(level)), int64_t(t.height(level))};
+      resolved_ |= 1u << level;
+    }
+    return levels_[level];
+  }
   const SamplerDescriptor* d_;
   uint32_t levelCount_, texelBytes_;
   TextureFormat format_;
   const float* srgb8_;
   const uint8_t (*srgbPlanes_)[256];
-  LevelRef levels_[kMaxViewLevels];
+  const TextureView* view_;
+  uint32_t layer_;
+  mutable uint32_t resolved_ = 0; // bit l: levels_[l] is set (kMaxViewLevels <= 32)
+  mutable LevelRef levels_[kMaxViewLevels];
 };
 
 // One level's filter for a run of lanes, each lane count its own function compiled per ISA. Not
