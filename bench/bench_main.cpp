@@ -1,8 +1,8 @@
 // tessera-bench: the performance workloads rendered by Tessera and, from the same captured
 // traces, by Dawn on SwiftShader and on llvmpipe (tools/dawn-replay --repeat), alternating
 // between them; prints medians, min/max and ratios and writes docs/performance.md (+ SVG plots).
-#include "cli_util.hpp"
 #include "cases.hpp"
+#include "cli_util.hpp"
 #include "core/image_compare.hpp"
 #include "core/trace_recorder.hpp"
 #include "raster/pixel_history.hpp"
@@ -22,12 +22,12 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <glm/gtc/matrix_transform.hpp>
-#include <nlohmann/json.hpp>
-#include <sys/resource.h>
-#include <unistd.h>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
+#include <sys/resource.h>
 #include <thread>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 using namespace tessera;
@@ -35,7 +35,9 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+double ms(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
 
 struct Stats {
   double median = NAN, min = NAN, max = NAN;
@@ -104,8 +106,9 @@ struct Workload {
   std::string name, description;
   std::function<void(Device&)> frame; // one frame (after setup)
   std::function<void(Device&)> setup;
-  std::function<std::shared_ptr<Texture>()> output; // the frame's final image (compared with Dawn's)
-  std::function<Footprint()> footprint;            // after a frame
+  std::function<std::shared_ptr<Texture>()>
+      output;                           // the frame's final image (compared with Dawn's)
+  std::function<Footprint()> footprint; // after a frame
   // Wall time of each pass of the last frame (scene workloads; empty for a single pass).
   std::function<std::vector<std::pair<std::string, double>>()> passTimes = [] {
     return std::vector<std::pair<std::string, double>>{};
@@ -122,7 +125,8 @@ struct SceneRun {
 };
 
 // Renders a scene workload: setup uploads, frame renders the graph once.
-void sceneWorkload(Workload& w, std::shared_ptr<SceneRun> run, Scene scene, uint32_t width, uint32_t height) {
+void sceneWorkload(Workload& w, std::shared_ptr<SceneRun> run, Scene scene, uint32_t width,
+                   uint32_t height) {
   auto sc = std::make_shared<Scene>(std::move(scene));
   w.setup = [run, sc, width, height](Device& d) {
     run->renderer = std::make_unique<SceneRenderer>(d);
@@ -136,11 +140,14 @@ void sceneWorkload(Workload& w, std::shared_ptr<SceneRun> run, Scene scene, uint
     // renderer then reuses its output texture, as Dawn's side renders into one target.
     run->last.reset();
     FrameOutput out = run->renderer->render(run->gpu, run->settings);
-    run->last = out.color, run->transientBytes = out.peakTransientBytes, run->passTimes = out.passTimesMs;
+    run->last = out.color, run->transientBytes = out.peakTransientBytes,
+    run->passTimes = out.passTimesMs;
   };
   w.passTimes = [run] { return run->passTimes; };
   w.output = [run] { return run->last; };
-  w.footprint = [run] { return Footprint{run->transientBytes + textureBytes(*run->last), sceneBytes(run->gpu)}; };
+  w.footprint = [run] {
+    return Footprint{run->transientBytes + textureBytes(*run->last), sceneBytes(run->gpu)};
+  };
 }
 
 // A full-screen pass sampling a 1080p rgba8unorm-srgb texture into rgba8unorm.
@@ -155,7 +162,8 @@ void fullscreenWorkload(Workload& w, std::shared_ptr<FullscreenRun> run, uint32_
     for (uint32_t y = 0; y < H; ++y)
       for (uint32_t x = 0; x < W; ++x) {
         uint8_t* p = &px[(size_t(y) * W + x) * 4];
-        p[0] = uint8_t(x * 255 / W), p[1] = uint8_t(y * 255 / H), p[2] = uint8_t((x ^ y) & 255), p[3] = 255;
+        p[0] = uint8_t(x * 255 / W), p[1] = uint8_t(y * 255 / H), p[2] = uint8_t((x ^ y) & 255),
+        p[3] = 255;
       }
     auto tex = createTextureWithMips(d, "1080p source", px.data(), W, H, true, false);
     run->source = tex;
@@ -212,13 +220,15 @@ std::string agreementWith(const Texture& ours, const fs::path& readback, bool& a
   ImageDiff d = compareImages(readTexture(ours), dawn);
   bool ok = conformance::wholeFrameTolerance().accepts(d);
   agrees &= ok;
-  return fmt::format("{:.1f} dB, {:.3f}% > 0.05{}", d.psnr, 100.0 * d.fractionOver0p05(), ok ? "" : " **outside**");
+  return fmt::format("{:.1f} dB, {:.3f}% > 0.05{}", d.psnr, 100.0 * d.fractionOver0p05(),
+                     ok ? "" : " **outside**");
 }
 
-Stats dawnTimes(const std::string& replay, const std::string& backend, const fs::path& trace, const fs::path& out, int frames,
-                const std::string& wgsl) {
-  std::string cmd = fmt::format("{} --backend {} --wgsl '{}' --out '{}' --repeat {} '{}' > /dev/null 2>&1", replay, backend, wgsl,
-                                out.string(), frames, trace.string());
+Stats dawnTimes(const std::string& replay, const std::string& backend, const fs::path& trace,
+                const fs::path& out, int frames, const std::string& wgsl) {
+  std::string cmd =
+      fmt::format("{} --backend {} --wgsl '{}' --out '{}' --repeat {} '{}' > /dev/null 2>&1",
+                  replay, backend, wgsl, out.string(), frames, trace.string());
   if (std::system(cmd.c_str()) != 0) return {};
   auto j = nlohmann::json::parse(slurp(out / trace.stem() / "timing.json"));
   std::vector<double> v = j["ms"].get<std::vector<double>>();
@@ -243,10 +253,13 @@ void writeSvg(const fs::path& path, const std::vector<Measured>& m) {
     for (const Stats* s : {&x.tessera, &x.swiftshader, &x.llvmpipe})
       if (!std::isnan(s->median)) maxV = std::max(maxV, s->median);
   double lmax = std::log10(maxV * 2), lmin = -1;
-  auto xOf = [&](double v) { return left + (std::log10(std::max(v, 0.1)) - lmin) / (lmax - lmin) * (width - left - 20); };
+  auto xOf = [&](double v) {
+    return left + (std::log10(std::max(v, 0.1)) - lmin) / (lmax - lmin) * (width - left - 20);
+  };
   int h = int(m.size()) * rowH * 4 + 40;
   std::ofstream o(path);
-  o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << width << "' height='" << h << "' font-family='sans-serif' font-size='11'>\n";
+  o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << width << "' height='" << h
+    << "' font-family='sans-serif' font-size='11'>\n";
   o << "<rect width='100%' height='100%' fill='white'/>\n";
   const char* colors[3] = {"#2b7bba", "#e08a2c", "#5a9e4b"};
   const char* names[3] = {"Tessera", "Dawn + SwiftShader", "Dawn + llvmpipe"};
@@ -257,9 +270,10 @@ void writeSvg(const fs::path& path, const std::vector<Measured>& m) {
     for (int i = 0; i < 3; ++i) {
       int yy = y + rowH * (i + 1) - 4;
       if (!std::isnan(s[i]->median)) {
-        o << "<rect x='" << left << "' y='" << yy << "' width='" << xOf(s[i]->median) - left << "' height='" << rowH - 6
-          << "' fill='" << colors[i] << "'/>\n";
-        o << "<text x='" << xOf(s[i]->median) + 4 << "' y='" << yy + 12 << "'>" << fmt::format("{:.1f} ms", s[i]->median) << "</text>\n";
+        o << "<rect x='" << left << "' y='" << yy << "' width='" << xOf(s[i]->median) - left
+          << "' height='" << rowH - 6 << "' fill='" << colors[i] << "'/>\n";
+        o << "<text x='" << xOf(s[i]->median) + 4 << "' y='" << yy + 12 << "'>"
+          << fmt::format("{:.1f} ms", s[i]->median) << "</text>\n";
       }
       o << "<text x='20' y='" << yy + 12 << "'>" << names[i] << "</text>\n";
     }
@@ -268,24 +282,30 @@ void writeSvg(const fs::path& path, const std::vector<Measured>& m) {
   o << "<text x='" << left << "' y='" << h - 6 << "'>median frame time, log scale</text>\n</svg>\n";
 }
 
-void writeLineSvg(const fs::path& path, const std::string& title, const std::vector<std::pair<double, double>>& pts,
-                  const std::string& xLabel) {
+void writeLineSvg(const fs::path& path, const std::string& title,
+                  const std::vector<std::pair<double, double>>& pts, const std::string& xLabel) {
   const int W = 520, H = 300, l = 60, b = 40;
   double mx = 0, my = 0;
   for (auto& p : pts) mx = std::max(mx, p.first), my = std::max(my, p.second);
   auto X = [&](double v) { return l + v / mx * (W - l - 20); };
   auto Y = [&](double v) { return H - b - v / my * (H - b - 30); };
   std::ofstream o(path);
-  o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H << "' font-family='sans-serif' font-size='11'>\n"
-    << "<rect width='100%' height='100%' fill='white'/>\n<text x='" << l << "' y='16' font-weight='bold'>" << title << "</text>\n"
-    << "<line x1='" << l << "' y1='" << H - b << "' x2='" << W - 20 << "' y2='" << H - b << "' stroke='black'/>\n"
+  o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
+    << "' font-family='sans-serif' font-size='11'>\n"
+    << "<rect width='100%' height='100%' fill='white'/>\n<text x='" << l
+    << "' y='16' font-weight='bold'>" << title << "</text>\n"
+    << "<line x1='" << l << "' y1='" << H - b << "' x2='" << W - 20 << "' y2='" << H - b
+    << "' stroke='black'/>\n"
     << "<line x1='" << l << "' y1='" << H - b << "' x2='" << l << "' y2='30' stroke='black'/>\n"
-    << "<text x='" << (W / 2) << "' y='" << H - 8 << "'>" << xLabel << "</text>\n<text x='4' y='30'>ms</text>\n<polyline fill='none' stroke='#2b7bba' stroke-width='2' points='";
+    << "<text x='" << (W / 2) << "' y='" << H - 8 << "'>" << xLabel
+    << "</text>\n<text x='4' y='30'>ms</text>\n<polyline fill='none' stroke='#2b7bba' "
+       "stroke-width='2' points='";
   for (auto& p : pts) o << X(p.first) << "," << Y(p.second) << " ";
   o << "'/>\n";
   for (auto& p : pts)
-    o << "<circle cx='" << X(p.first) << "' cy='" << Y(p.second) << "' r='3' fill='#2b7bba'/><text x='" << X(p.first) + 4 << "' y='"
-      << Y(p.second) - 4 << "'>" << fmt::format("{:.0f}", p.second) << "</text>\n";
+    o << "<circle cx='" << X(p.first) << "' cy='" << Y(p.second)
+      << "' r='3' fill='#2b7bba'/><text x='" << X(p.first) + 4 << "' y='" << Y(p.second) - 4 << "'>"
+      << fmt::format("{:.0f}", p.second) << "</text>\n";
   o << "</svg>\n";
 }
 
@@ -340,12 +360,15 @@ Workload makeWorkload(const std::string& name, uint32_t W, uint32_t H) {
     return w;
   }
   if (name == "pbr-spheres") {
-    Workload w{name, "7x7 UV spheres (64x32) + ground, 3-texture PBR with mipmaps, depth32float, rgba16float, tone map"};
+    Workload w{name, "7x7 UV spheres (64x32) + ground, 3-texture PBR with mipmaps, depth32float, "
+                     "rgba16float, tone map"};
     sceneWorkload(w, std::make_shared<SceneRun>(), pbrWorkload(), W, H);
     return w;
   }
   if (name == "ssao-frame") {
-    Workload w{name, "G-buffer (normals + depth32float), SSAO 16 samples, 4x4 blur, PBR lighting, tone map"};
+    Workload w{
+        name,
+        "G-buffer (normals + depth32float), SSAO 16 samples, 4x4 blur, PBR lighting, tone map"};
     sceneWorkload(w, std::make_shared<SceneRun>(), ssaoWorkload(), W, H);
     return w;
   }
@@ -377,7 +400,9 @@ int reportMemory(const std::string& name, uint32_t W, uint32_t H) {
   w.frame(*device);
   w.frame(*device);
   Footprint fp = w.footprint();
-  nlohmann::json j = {{"peakKiB", peakRssKiB() - base}, {"targetBytes", fp.targetBytes}, {"sceneBytes", fp.sceneBytes}};
+  nlohmann::json j = {{"peakKiB", peakRssKiB() - base},
+                      {"targetBytes", fp.targetBytes},
+                      {"sceneBytes", fp.sceneBytes}};
   std::printf("%s\n", j.dump().c_str());
   return 0;
 }
@@ -401,7 +426,8 @@ MemoryResult measureMemory(const std::string& self, const std::string& name) {
 } // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Tessera's performance workloads, side by side with Dawn on CPU backends", "tessera-bench"};
+  CLI::App app{"Tessera's performance workloads, side by side with Dawn on CPU backends",
+               "tessera-bench"};
   std::string out = "build/bench", replay, wgsl = "shading/wgsl", report;
   int frames = 5;
   bool skipDawn = false, scaling = true;
@@ -411,12 +437,15 @@ int main(int argc, char** argv) {
   app.add_option("--replay", replay, "Command that runs the Dawn replay (node .../replay.mjs)");
   app.add_option("--wgsl", wgsl)->capture_default_str();
   app.add_option("--report", report, "Markdown report to write (docs/performance.md)");
-  app.add_option("--frames", frames, "Timed frames per backend (after one warm-up)")->capture_default_str();
+  app.add_option("--frames", frames, "Timed frames per backend (after one warm-up)")
+      ->capture_default_str();
   app.add_flag("--no-dawn", skipDawn, "Time Tessera only");
   app.add_flag("!--no-scaling", scaling, "Skip the scaling curves");
-  app.add_option("--only", only, "Time only this workload (fullscreen-1080p, pbr-spheres, ssao-frame); no report");
+  app.add_option("--only", only,
+                 "Time only this workload (fullscreen-1080p, pbr-spheres, ssao-frame); no report");
   std::string memoryOf;
-  app.add_option("--memory-of", memoryOf, "Internal: run one workload in this process and print its memory as JSON");
+  app.add_option("--memory-of", memoryOf,
+                 "Internal: run one workload in this process and print its memory as JSON");
   // Profiling aid: the --only workload at another size, e.g. 256x256, where its textures stay in
   // cache (the report's workloads are 1920x1080 by definition, so it needs --only).
   std::string size;
@@ -424,7 +453,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   if (!size.empty()) {
     try {
-      if (only.empty()) throw cli::UsageError("--size needs --only, e.g. --only pbr-spheres --size 1280x720");
+      if (only.empty())
+        throw cli::UsageError("--size needs --only, e.g. --only pbr-spheres --size 1280x720");
       cli::parseSize(size, W, H);
     } catch (const cli::UsageError& e) {
       std::fprintf(stderr, "tessera-bench: %s\n", e.what());
@@ -455,11 +485,14 @@ int main(int argc, char** argv) {
       for (const auto& [pass, pms] : w.passTimes()) perPass[pass].push_back(pms);
     }
     if (!only.empty()) {
-      for (auto& [pass, times] : perPass) std::fprintf(stderr, "  pass %-20s %s ms\n", pass.c_str(), fmtMs(stats(times)).c_str());
+      for (auto& [pass, times] : perPass)
+        std::fprintf(stderr, "  pass %-20s %s ms\n", pass.c_str(), fmtMs(stats(times)).c_str());
       // Stage times are summed over the frames: print their mean per frame.
       const RasterStats& st = rasterizerOf(*device)->stats();
       const double f = frames;
-      std::fprintf(stderr, "  stages per frame: vertex %.2f, clip/setup %.2f, binning %.2f, raster+shade+merge %.2f ms\n",
+      std::fprintf(stderr,
+                   "  stages per frame: vertex %.2f, clip/setup %.2f, binning %.2f, "
+                   "raster+shade+merge %.2f ms\n",
                    st.vertexMs / f, st.setupMs / f, st.binMs / f, st.rasterMs / f);
     }
     Measured m{w.name, w.description, stats(t), {}, {}, ""};
@@ -467,12 +500,18 @@ int main(int argc, char** argv) {
     fs::create_directories(trace.parent_path());
     if (!replay.empty() && !skipDawn) {
       rec.write(trace.string());
-      m.swiftshader = dawnTimes(replay, "swiftshader", trace.string() + ".json", fs::path(out) / "swiftshader", frames + 1, wgsl);
-      m.llvmpipe = dawnTimes(replay, "llvmpipe", trace.string() + ".json", fs::path(out) / "llvmpipe", frames + 1, wgsl);
+      m.swiftshader = dawnTimes(replay, "swiftshader", trace.string() + ".json",
+                                fs::path(out) / "swiftshader", frames + 1, wgsl);
+      m.llvmpipe = dawnTimes(replay, "llvmpipe", trace.string() + ".json",
+                             fs::path(out) / "llvmpipe", frames + 1, wgsl);
       // The same frame, so the same image within the conformance bound: nobody wins by skipping work.
-      m.agreement = "SwiftShader " + agreementWith(*w.output(), fs::path(out) / "swiftshader" / w.name / "output.bin", m.agrees);
+      m.agreement = "SwiftShader " +
+                    agreementWith(*w.output(),
+                                  fs::path(out) / "swiftshader" / w.name / "output.bin", m.agrees);
       if (!std::isnan(m.llvmpipe.median))
-        m.agreement += "; llvmpipe " + agreementWith(*w.output(), fs::path(out) / "llvmpipe" / w.name / "output.bin", m.agrees);
+        m.agreement += "; llvmpipe " +
+                       agreementWith(*w.output(),
+                                     fs::path(out) / "llvmpipe" / w.name / "output.bin", m.agrees);
       // Alternate: Tessera again after the peers, so a noisy neighbour affects both.
       for (int i = 0; i < frames; ++i) {
         auto a = Clock::now();
@@ -481,8 +520,9 @@ int main(int argc, char** argv) {
       }
       m.tessera = stats(t);
     }
-    std::fprintf(stderr, "%-22s tessera %s ms | swiftshader %s | llvmpipe %s | %s\n", w.name.c_str(), fmtMs(m.tessera).c_str(),
-                 fmtMs(m.swiftshader).c_str(), fmtMs(m.llvmpipe).c_str(), m.agreement.c_str());
+    std::fprintf(stderr, "%-22s tessera %s ms | swiftshader %s | llvmpipe %s | %s\n",
+                 w.name.c_str(), fmtMs(m.tessera).c_str(), fmtMs(m.swiftshader).c_str(),
+                 fmtMs(m.llvmpipe).c_str(), m.agreement.c_str());
     results.push_back(m);
   };
 
@@ -555,7 +595,8 @@ int main(int argc, char** argv) {
     return medianFrameMs(r, gpu, fs);
   };
   if (scaling) {
-    for (const char* e : {"none", "tonemap", "bloom,tonemap", "tonemap,grade,fxaa", "ssao,tonemap", "ssr,tonemap", "ssao,ssr,bloom,tonemap,grade,fxaa"})
+    for (const char* e : {"none", "tonemap", "bloom,tonemap", "tonemap,grade,fxaa", "ssao,tonemap",
+                          "ssr,tonemap", "ssao,ssr,bloom,tonemap,grade,fxaa"})
       effectCosts.push_back({e, timeEffects(e, false)});
     effectCosts.push_back({"tonemap + pixel history of one pixel", timeEffects("tonemap", true)});
   }
@@ -587,8 +628,10 @@ int main(int argc, char** argv) {
         for (int k = 0; k < 2; ++k) times[k].push_back(runs[k].frameMs());
       for (uint32_t th = 1; th <= 2; ++th) byThreads.push_back({th, stats(times[th - 1]).median});
     }
-    writeLineSvg(fs::path(out) / "scaling-pixels.svg", "PBR spheres: time vs pixels (Tessera)", byPixels, "megapixels");
-    writeLineSvg(fs::path(out) / "scaling-triangles.svg", "Spheres at 960x540: time vs triangles (Tessera)", byTriangles,
+    writeLineSvg(fs::path(out) / "scaling-pixels.svg", "PBR spheres: time vs pixels (Tessera)",
+                 byPixels, "megapixels");
+    writeLineSvg(fs::path(out) / "scaling-triangles.svg",
+                 "Spheres at 960x540: time vs triangles (Tessera)", byTriangles,
                  "million triangles");
   }
   writeSvg(fs::path(out) / "workloads.svg", results);
@@ -596,16 +639,19 @@ int main(int argc, char** argv) {
   const std::string self = fs::read_symlink("/proc/self/exe").string();
   for (const std::string& name : kWorkloads) memory.push_back(measureMemory(self, name));
 
-  std::string table = "| workload | Tessera ms | Dawn + SwiftShader ms | Dawn + llvmpipe ms | SwiftShader / Tessera | llvmpipe / Tessera "
+  std::string table = "| workload | Tessera ms | Dawn + SwiftShader ms | Dawn + llvmpipe ms | "
+                      "SwiftShader / Tessera | llvmpipe / Tessera "
                       "| output vs Dawn (PSNR, pixels > 0.05) |\n|---|---|---|---|---|---|---|\n";
   for (auto& m : results)
-    table += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", m.name, fmtMs(m.tessera), fmtMs(m.swiftshader), fmtMs(m.llvmpipe),
-                         ratio(m.swiftshader, m.tessera), ratio(m.llvmpipe, m.tessera), m.agreement.empty() ? "-" : m.agreement);
-  std::string memTable = "| workload | peak memory (MiB) | render targets (MiB) | scene data (MiB) | peak / (targets + scene) |\n"
+    table += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", m.name, fmtMs(m.tessera),
+                         fmtMs(m.swiftshader), fmtMs(m.llvmpipe), ratio(m.swiftshader, m.tessera),
+                         ratio(m.llvmpipe, m.tessera), m.agreement.empty() ? "-" : m.agreement);
+  std::string memTable = "| workload | peak memory (MiB) | render targets (MiB) | scene data (MiB) "
+                         "| peak / (targets + scene) |\n"
                          "|---|---|---|---|---|\n";
   for (auto& m : memory)
-    memTable += fmt::format("| {} | {:.1f} | {:.1f} | {:.1f} | {:.2f} |\n", m.name, m.peakMiB, m.targetsMiB, m.sceneMiB,
-                            m.peakMiB / (m.targetsMiB + m.sceneMiB));
+    memTable += fmt::format("| {} | {:.1f} | {:.1f} | {:.1f} | {:.2f} |\n", m.name, m.peakMiB,
+                            m.targetsMiB, m.sceneMiB, m.peakMiB / (m.targetsMiB + m.sceneMiB));
   // Against the targets, stated plainly.
   auto verdict = [](bool met) { return met ? "met" : "**not met**"; };
   // A speed ratio is met when even Tessera's slowest frame against the peer's fastest reaches
@@ -613,73 +659,108 @@ int main(int argc, char** argv) {
   // ratios vary by about 10% from run to run.
   auto ratioVerdict = [](const Stats& peer, const Stats& own, double target) {
     if (peer.median / own.median < target) return "**not met**";
-    return peer.min / own.max >= target ? "met" : "borderline (met on medians, not on the slowest frame)";
+    return peer.min / own.max >= target ? "met"
+                                        : "borderline (met on medians, not on the slowest frame)";
   };
-  std::string targets = "| target | measured (medians; fastest peer frame / slowest Tessera frame) | |\n|---|---|---|\n";
+  std::string targets = "| target | measured (medians; fastest peer frame / slowest Tessera frame) "
+                        "| |\n|---|---|---|\n";
   for (auto& m : results) {
     double rs = m.swiftshader.median / m.tessera.median, rl = m.llvmpipe.median / m.tessera.median;
     if (!std::isnan(rs))
-      targets += fmt::format("| {}: >= 10x faster than Dawn + SwiftShader | {:.2f}x ({:.2f}x) | {} |\n", m.name, rs,
-                             m.swiftshader.min / m.tessera.max, ratioVerdict(m.swiftshader, m.tessera, 10));
+      targets += fmt::format(
+          "| {}: >= 10x faster than Dawn + SwiftShader | {:.2f}x ({:.2f}x) | {} |\n", m.name, rs,
+          m.swiftshader.min / m.tessera.max, ratioVerdict(m.swiftshader, m.tessera, 10));
     if (!std::isnan(rl))
-      targets += fmt::format("| {}: >= 3x faster than Dawn + llvmpipe | {:.2f}x ({:.2f}x) | {} |\n", m.name, rl,
-                             m.llvmpipe.min / m.tessera.max, ratioVerdict(m.llvmpipe, m.tessera, 3));
-    if (!m.agreement.empty()) targets += fmt::format("| {}: output within the conformance bound | {} | {} |\n", m.name, m.agreement, verdict(m.agrees));
+      targets += fmt::format("| {}: >= 3x faster than Dawn + llvmpipe | {:.2f}x ({:.2f}x) | {} |\n",
+                             m.name, rl, m.llvmpipe.min / m.tessera.max,
+                             ratioVerdict(m.llvmpipe, m.tessera, 3));
+    if (!m.agreement.empty())
+      targets += fmt::format("| {}: output within the conformance bound | {} | {} |\n", m.name,
+                             m.agreement, verdict(m.agrees));
   }
   Stats f = stats(first), ti = stats(tiny);
-  targets += fmt::format("| tiny render under 1 ms in-process | {} ms | {} |\n", fmtMs(ti), verdict(ti.median < 1.0));
+  targets += fmt::format("| tiny render under 1 ms in-process | {} ms | {} |\n", fmtMs(ti),
+                         verdict(ti.median < 1.0));
   if (byThreads.size() == 2) {
     double sp = byThreads[0].second / byThreads[1].second;
-    targets += fmt::format("| 2 threads >= 1.8x faster than 1 (PBR) | {:.2f}x | {} |\n", sp, verdict(sp >= 1.8));
+    targets += fmt::format("| 2 threads >= 1.8x faster than 1 (PBR) | {:.2f}x | {} |\n", sp,
+                           verdict(sp >= 1.8));
   }
   for (auto& m : memory) {
     double r = m.peakMiB / (m.targetsMiB + m.sceneMiB);
-    targets += fmt::format("| {}: peak memory <= 2 x (render targets + scene data) | {:.2f}x | {} |\n", m.name, r, verdict(r <= 2.0));
+    targets +=
+        fmt::format("| {}: peak memory <= 2 x (render targets + scene data) | {:.2f}x | {} |\n",
+                    m.name, r, verdict(r <= 2.0));
   }
   // Linearity: the marginal cost per unit between successive points of each curve.
   auto marginal = [](const std::vector<std::pair<double, double>>& c) {
     std::string r;
     for (size_t i = 1; i < c.size(); ++i)
-      r += fmt::format("{}{:.1f}", i > 1 ? ", " : "", (c[i].second - c[i - 1].second) / (c[i].first - c[i - 1].first));
+      r += fmt::format("{}{:.1f}", i > 1 ? ", " : "",
+                       (c[i].second - c[i - 1].second) / (c[i].first - c[i - 1].first));
     return r;
   };
-  std::printf("%s\nfirst frame (pipelines included): %s ms\ntiny 64x64 render in-process: %s ms\npeak RSS %ld MiB\n", table.c_str(),
-              fmtMs(f).c_str(), fmtMs(ti).c_str(), peakRssKiB() / 1024);
+  std::printf("%s\nfirst frame (pipelines included): %s ms\ntiny 64x64 render in-process: %s "
+              "ms\npeak RSS %ld MiB\n",
+              table.c_str(), fmtMs(f).c_str(), fmtMs(ti).c_str(), peakRssKiB() / 1024);
   if (!report.empty()) {
     std::ofstream md(report);
-    md << "# Performance\n\nGenerated by `tools/bench` (do not edit by hand) on this machine: " << std::thread::hardware_concurrency()
-       << " hardware threads, SIMD path `" << simdIsaName() << "`. 1920x1080, median of " << frames
-       << " frames after a warm-up (min–max in brackets), each frame submitted and awaited; Dawn replays the traces Tessera "
+    md << "# Performance\n\nGenerated by `tools/bench` (do not edit by hand) on this machine: "
+       << std::thread::hardware_concurrency() << " hardware threads, SIMD path `" << simdIsaName()
+       << "`. 1920x1080, median of " << frames
+       << " frames after a warm-up (min–max in brackets), each frame submitted and awaited; Dawn "
+          "replays the traces Tessera "
           "captured, with the same WGSL, so both render the same frame.\n\n"
        << table << "\n![workloads](performance/workloads.svg)\n\n"
-       << "The output column compares Tessera's final image with each Dawn backend's readback of the same frame under the "
-          "conformance suite's whole-frame bound (PSNR >= 46.7 dB, <= 0.028% of pixels off by more than 0.05), so no "
+       << "The output column compares Tessera's final image with each Dawn backend's readback of "
+          "the same frame under the "
+          "conformance suite's whole-frame bound (PSNR >= 46.7 dB, <= 0.028% of pixels off by more "
+          "than 0.05), so no "
           "backend is timed on less work than the others.\n\n"
-       << fmt::format("- First frame of the PBR workload with device and pipeline creation: {} ms\n", fmtMs(f))
-       << fmt::format("- Tiny render (64x64, new device + pipeline, one draw, readback, in-process): {} ms\n", fmtMs(ti));
+       << fmt::format(
+              "- First frame of the PBR workload with device and pipeline creation: {} ms\n",
+              fmtMs(f))
+       << fmt::format("- Tiny render (64x64, new device + pipeline, one draw, readback, "
+                      "in-process): {} ms\n",
+                      fmtMs(ti));
     if (scaling) {
-      md << "\n## What each effect costs\n\nThe PBR workload at 1920x1080 with each effect list (the graph contains only the passes "
-            "the list asks for; `none` is one forward pass writing the output):\n\n| effects | ms |\n|---|---|\n";
+      md << "\n## What each effect costs\n\nThe PBR workload at 1920x1080 with each effect list "
+            "(the graph contains only the passes "
+            "the list asks for; `none` is one forward pass writing the output):\n\n| effects | ms "
+            "|\n|---|---|\n";
       for (auto& [e, t] : effectCosts) md << fmt::format("| {} | {:.1f} |\n", e, t);
-      md << "\nWithout a pixel-history recorder the rasterizer pays one pointer test per covered pixel; with one, tiles run "
-            "on one thread (events then come in primitive order), which is what the last row measures.\n";
+      md << "\nWithout a pixel-history recorder the rasterizer pays one pointer test per covered "
+            "pixel; with one, tiles run "
+            "on one thread (events then come in primitive order), which is what the last row "
+            "measures.\n";
       md << "\n## Scaling\n\n| megapixels | ms |\n|---|---|\n";
       for (auto& p : byPixels) md << fmt::format("| {:.2f} | {:.1f} |\n", p.first, p.second);
       md << "\n| million triangles | ms |\n|---|---|\n";
       for (auto& p : byTriangles) md << fmt::format("| {:.3f} | {:.1f} |\n", p.first, p.second);
-      md << "\n| threads | ms (PBR, 1080p; 1 and 2 threads alternate frame by frame, median of 7) |\n|---|---|\n";
+      md << "\n| threads | ms (PBR, 1080p; 1 and 2 threads alternate frame by frame, median of 7) "
+            "|\n|---|---|\n";
       for (auto& p : byThreads) md << fmt::format("| {} | {:.1f} |\n", p.first, p.second);
-      if (byThreads.size() == 2) md << fmt::format("\n2 threads vs 1: {:.2f}x faster.\n", byThreads[0].second / byThreads[1].second);
-      md << "\n![pixels](performance/scaling-pixels.svg) ![triangles](performance/scaling-triangles.svg)\n";
-      md << "\nMarginal cost between successive points (linear growth keeps it flat): " << marginal(byPixels)
-         << " ms per megapixel; " << marginal(byTriangles) << " ms per million triangles.\n";
+      if (byThreads.size() == 2)
+        md << fmt::format("\n2 threads vs 1: {:.2f}x faster.\n",
+                          byThreads[0].second / byThreads[1].second);
+      md << "\n![pixels](performance/scaling-pixels.svg) "
+            "![triangles](performance/scaling-triangles.svg)\n";
+      md << "\nMarginal cost between successive points (linear growth keeps it flat): "
+         << marginal(byPixels) << " ms per megapixel; " << marginal(byTriangles)
+         << " ms per million triangles.\n";
     }
-    md << "\n## Memory\n\nEach workload in a fresh process: growth of the resident set from before the device exists to "
-          "its peak over setup and two frames, against what the frame must hold (the graph's peak transient targets "
+    md << "\n## Memory\n\nEach workload in a fresh process: growth of the resident set from before "
+          "the device exists to "
+          "its peak over setup and two frames, against what the frame must hold (the graph's peak "
+          "transient targets "
           "plus its output, and every buffer and texture the scene binds).\n\n"
-       << memTable << "\n## Against the targets\n\nFrom this one run. The machine is shared with other work, so a "
-          "ratio near its target can land on either side of it in another run; the README gives the range over "
-          "several runs.\n\n" << targets;
+       << memTable
+       << "\n## Against the targets\n\nFrom this one run. The machine is shared with other work, "
+          "so a "
+          "ratio near its target can land on either side of it in another run; the README gives "
+          "the range over "
+          "several runs.\n\n"
+       << targets;
   }
   return 0;
 }

@@ -10,7 +10,9 @@
 namespace tessera {
 
 namespace {
-bool sameTexture(const TextureView& a, const TextureView& b) { return &a.texture() == &b.texture(); }
+bool sameTexture(const TextureView& a, const TextureView& b) {
+  return &a.texture() == &b.texture();
+}
 // The WebGPU copy rule: bytesPerRow must be a multiple of 256 for buffer<->texture copies.
 constexpr uint32_t kBytesPerRowAlignment = 256;
 } // namespace
@@ -19,9 +21,12 @@ void CommandEncoder::fail(const std::string& message) {
   if (!error_) error_ = message;
 }
 
-void RenderPassEncoder::fail(const std::string& message) { encoder_->fail(message); }
+void RenderPassEncoder::fail(const std::string& message) {
+  encoder_->fail(message);
+}
 
-std::unique_ptr<RenderPassEncoder> CommandEncoder::beginRenderPass(const RenderPassDescriptor& desc) {
+std::unique_ptr<RenderPassEncoder>
+CommandEncoder::beginRenderPass(const RenderPassDescriptor& desc) {
   auto enc = std::unique_ptr<RenderPassEncoder>(new RenderPassEncoder());
   enc->encoder_ = this;
   enc->pass_.descriptor = desc;
@@ -31,7 +36,8 @@ std::unique_ptr<RenderPassEncoder> CommandEncoder::beginRenderPass(const RenderP
   };
   if (passOpen_) return bad("begins while another pass is open");
   passOpen_ = true;
-  if (desc.colorAttachments.size() > kMaxColorAttachments) return bad("has more than 8 colour attachments");
+  if (desc.colorAttachments.size() > kMaxColorAttachments)
+    return bad("has more than 8 colour attachments");
   bool any = false;
   uint32_t w = 0, h = 0, samples = 0;
   auto checkSize = [&](const TextureView& v, const char* what) -> std::string {
@@ -51,7 +57,8 @@ std::unique_ptr<RenderPassEncoder> CommandEncoder::beginRenderPass(const RenderP
   for (size_t i = 0; i < desc.colorAttachments.size(); ++i) {
     const auto& ca = desc.colorAttachments[i];
     if (!ca) continue;
-    if (!ca->view || !ca->view->valid()) return bad(fmt::format("colour attachment {} has an invalid view", i));
+    if (!ca->view || !ca->view->valid())
+      return bad(fmt::format("colour attachment {} has an invalid view", i));
     const TextureView& v = *ca->view;
     const FormatInfo& fi = formatInfo(v.format());
     if (!(v.texture().usage() & TextureUsage::RenderAttachment))
@@ -61,19 +68,25 @@ std::unique_ptr<RenderPassEncoder> CommandEncoder::beginRenderPass(const RenderP
       return bad(fmt::format("colour attachment {}: format {} is not a renderable colour format", i,
                              toString(v.format())));
     if (v.mipLevelCount() != 1 || v.arrayLayerCount() != 1)
-      return bad(fmt::format("colour attachment {}: the view has more than one mip level or layer", i));
+      return bad(
+          fmt::format("colour attachment {}: the view has more than one mip level or layer", i));
     if (ca->loadOp == LoadOp::Undefined || ca->storeOp == StoreOp::Undefined)
       return bad(fmt::format("colour attachment {}: loadOp and storeOp are required", i));
     if (auto e = checkSize(v, "colour attachment"); !e.empty()) return bad(e);
     if (ca->resolveTarget) {
       const TextureView& r = *ca->resolveTarget;
-      if (v.texture().sampleCount() == 1) return bad(fmt::format("colour attachment {} has a resolveTarget but is not multisampled", i));
-      if (r.texture().sampleCount() != 1) return bad(fmt::format("colour attachment {}: resolveTarget is multisampled", i));
-      if (r.format() != v.format()) return bad(fmt::format("colour attachment {}: resolveTarget format differs", i));
+      if (v.texture().sampleCount() == 1)
+        return bad(
+            fmt::format("colour attachment {} has a resolveTarget but is not multisampled", i));
+      if (r.texture().sampleCount() != 1)
+        return bad(fmt::format("colour attachment {}: resolveTarget is multisampled", i));
+      if (r.format() != v.format())
+        return bad(fmt::format("colour attachment {}: resolveTarget format differs", i));
       if (r.width() != v.width() || r.height() != v.height())
         return bad(fmt::format("colour attachment {}: resolveTarget size differs", i));
       if (!(r.texture().usage() & TextureUsage::RenderAttachment))
-        return bad(fmt::format("colour attachment {}: resolveTarget lacks RENDER_ATTACHMENT usage", i));
+        return bad(
+            fmt::format("colour attachment {}: resolveTarget lacks RENDER_ATTACHMENT usage", i));
     }
   }
   if (desc.depthStencilAttachment) {
@@ -82,7 +95,8 @@ std::unique_ptr<RenderPassEncoder> CommandEncoder::beginRenderPass(const RenderP
     const TextureView& v = *da.view;
     const FormatInfo& fi = formatInfo(v.format());
     if (!isDepthStencilFormat(v.format()))
-      return bad(fmt::format("depthStencilAttachment format {} is not depth/stencil", toString(v.format())));
+      return bad(fmt::format("depthStencilAttachment format {} is not depth/stencil",
+                             toString(v.format())));
     if (!(v.texture().usage() & TextureUsage::RenderAttachment))
       return bad(fmt::format("depthStencilAttachment texture {} lacks RENDER_ATTACHMENT usage",
                              describe(v.texture().label())));
@@ -92,7 +106,8 @@ std::unique_ptr<RenderPassEncoder> CommandEncoder::beginRenderPass(const RenderP
     if (fi.hasStencil && !da.stencilReadOnly &&
         (da.stencilLoadOp == LoadOp::Undefined || da.stencilStoreOp == StoreOp::Undefined))
       return bad("depthStencilAttachment needs stencilLoadOp and stencilStoreOp");
-    if (da.depthLoadOp == LoadOp::Clear && !(da.depthClearValue >= 0.0f && da.depthClearValue <= 1.0f))
+    if (da.depthLoadOp == LoadOp::Clear &&
+        !(da.depthClearValue >= 0.0f && da.depthClearValue <= 1.0f))
       return bad("depthClearValue is outside [0, 1]");
     if (auto e = checkSize(v, "depthStencilAttachment"); !e.empty()) return bad(e);
   }
@@ -112,58 +127,70 @@ void RenderPassEncoder::setPipeline(std::shared_ptr<RenderPipeline> pipeline) {
 
 void RenderPassEncoder::setBindGroup(uint32_t index, std::shared_ptr<BindGroup> group,
                                      std::vector<uint32_t> dynamicOffsets) {
-  if (index >= kMaxBindGroups) return fail(fmt::format("setBindGroup: index {} is over maxBindGroups", index));
-  if (!group || !group->valid()) return fail(fmt::format("setBindGroup({}): the bind group is invalid", index));
+  if (index >= kMaxBindGroups)
+    return fail(fmt::format("setBindGroup: index {} is over maxBindGroups", index));
+  if (!group || !group->valid())
+    return fail(fmt::format("setBindGroup({}): the bind group is invalid", index));
   // Usage scope: a texture bound for sampling must not be an attachment of this pass.
   for (auto& e : group->entries()) {
     if (!e.textureView) continue;
-    auto clash = [&](const std::shared_ptr<TextureView>& att) { return att && sameTexture(*att, *e.textureView); };
+    auto clash = [&](const std::shared_ptr<TextureView>& att) {
+      return att && sameTexture(*att, *e.textureView);
+    };
     for (auto& ca : pass_.descriptor.colorAttachments)
       if (ca && (clash(ca->view) || clash(ca->resolveTarget)))
-        return fail(fmt::format("setBindGroup({}): bind group {} samples texture {} in the pass that "
-                                "has it as an attachment",
-                                index, describe(group->label()), describe(e.textureView->texture().label())));
-    if (auto& ds = pass_.descriptor.depthStencilAttachment; ds && clash(ds->view) &&
-        !(ds->depthReadOnly && ds->stencilReadOnly))
-      return fail(fmt::format("setBindGroup({}): bind group {} samples depth texture {} in the pass "
-                              "that writes it as its depth attachment",
-                              index, describe(group->label()), describe(e.textureView->texture().label())));
+        return fail(fmt::format(
+            "setBindGroup({}): bind group {} samples texture {} in the pass that "
+            "has it as an attachment",
+            index, describe(group->label()), describe(e.textureView->texture().label())));
+    if (auto& ds = pass_.descriptor.depthStencilAttachment;
+        ds && clash(ds->view) && !(ds->depthReadOnly && ds->stencilReadOnly))
+      return fail(
+          fmt::format("setBindGroup({}): bind group {} samples depth texture {} in the pass "
+                      "that writes it as its depth attachment",
+                      index, describe(group->label()), describe(e.textureView->texture().label())));
   }
   state_.bindGroups[index] = std::move(group);
   state_.dynamicOffsets[index] = std::move(dynamicOffsets);
 }
 
-void RenderPassEncoder::setVertexBuffer(uint32_t slot, std::shared_ptr<Buffer> buffer, uint64_t offset,
-                                        std::optional<uint64_t> size) {
-  if (slot >= kMaxVertexBuffers) return fail(fmt::format("setVertexBuffer: slot {} is over maxVertexBuffers", slot));
+void RenderPassEncoder::setVertexBuffer(uint32_t slot, std::shared_ptr<Buffer> buffer,
+                                        uint64_t offset, std::optional<uint64_t> size) {
+  if (slot >= kMaxVertexBuffers)
+    return fail(fmt::format("setVertexBuffer: slot {} is over maxVertexBuffers", slot));
   if (!buffer) {
     state_.vertexBuffers[slot] = {};
     return;
   }
   if (!(buffer->usage() & BufferUsage::Vertex))
-    return fail(fmt::format("setVertexBuffer: buffer {} lacks VERTEX usage", describe(buffer->label())));
+    return fail(
+        fmt::format("setVertexBuffer: buffer {} lacks VERTEX usage", describe(buffer->label())));
   if (offset % 4 != 0) return fail("setVertexBuffer: offset is not a multiple of 4");
   uint64_t s = size.value_or(buffer->size() > offset ? buffer->size() - offset : 0);
   if (offset + s > buffer->size())
-    return fail(fmt::format("setVertexBuffer: range is outside buffer {}", describe(buffer->label())));
+    return fail(
+        fmt::format("setVertexBuffer: range is outside buffer {}", describe(buffer->label())));
   state_.vertexBuffers[slot] = {std::move(buffer), offset, s};
 }
 
-void RenderPassEncoder::setIndexBuffer(std::shared_ptr<Buffer> buffer, IndexFormat format, uint64_t offset,
-                                       std::optional<uint64_t> size) {
+void RenderPassEncoder::setIndexBuffer(std::shared_ptr<Buffer> buffer, IndexFormat format,
+                                       uint64_t offset, std::optional<uint64_t> size) {
   if (!buffer) return fail("setIndexBuffer: no buffer");
   if (!(buffer->usage() & BufferUsage::Index))
-    return fail(fmt::format("setIndexBuffer: buffer {} lacks INDEX usage", describe(buffer->label())));
+    return fail(
+        fmt::format("setIndexBuffer: buffer {} lacks INDEX usage", describe(buffer->label())));
   if (format == IndexFormat::Undefined) return fail("setIndexBuffer: format is undefined");
   uint32_t isz = format == IndexFormat::Uint16 ? 2 : 4;
   if (offset % isz != 0) return fail("setIndexBuffer: offset is not a multiple of the index size");
   uint64_t s = size.value_or(buffer->size() > offset ? buffer->size() - offset : 0);
   if (offset + s > buffer->size())
-    return fail(fmt::format("setIndexBuffer: range is outside buffer {}", describe(buffer->label())));
+    return fail(
+        fmt::format("setIndexBuffer: range is outside buffer {}", describe(buffer->label())));
   state_.indexBuffer = {std::move(buffer), format, offset, s};
 }
 
-void RenderPassEncoder::setViewport(float x, float y, float w, float h, float minDepth, float maxDepth) {
+void RenderPassEncoder::setViewport(float x, float y, float w, float h, float minDepth,
+                                    float maxDepth) {
   if (!(w >= 0 && h >= 0)) return fail("setViewport: negative width or height");
   if (!(x >= 0 && y >= 0 && x + w <= float(pass_.width) && y + h <= float(pass_.height)))
     return fail("setViewport: the viewport is outside the render targets");
@@ -178,8 +205,12 @@ void RenderPassEncoder::setScissorRect(uint32_t x, uint32_t y, uint32_t w, uint3
   state_.scissor = {x, y, w, h};
 }
 
-void RenderPassEncoder::setBlendConstant(const Color& c) { state_.blendConstant = c; }
-void RenderPassEncoder::setStencilReference(uint32_t r) { state_.stencilReference = r; }
+void RenderPassEncoder::setBlendConstant(const Color& c) {
+  state_.blendConstant = c;
+}
+void RenderPassEncoder::setStencilReference(uint32_t r) {
+  state_.stencilReference = r;
+}
 
 void RenderPassEncoder::popDebugGroup() {
   if (debugGroups_.empty()) return fail("popDebugGroup: no debug group is open");
@@ -197,8 +228,8 @@ bool RenderPassEncoder::validateDraw(const char* call) {
   const auto& desc = p.descriptor();
   // Attachment state: formats and sample count must match the pass.
   if (desc.multisample.count != pass_.sampleCount)
-    return bad(fmt::format("pipeline {} has sampleCount {} but the pass has {}", describe(p.label()),
-                           desc.multisample.count, pass_.sampleCount));
+    return bad(fmt::format("pipeline {} has sampleCount {} but the pass has {}",
+                           describe(p.label()), desc.multisample.count, pass_.sampleCount));
   size_t nTargets = desc.fragment ? desc.fragment->targets.size() : 0;
   size_t nAtt = pass_.descriptor.colorAttachments.size();
   for (size_t i = 0; i < std::max(nTargets, nAtt); ++i) {
@@ -207,12 +238,13 @@ bool RenderPassEncoder::validateDraw(const char* call) {
                            ? pass_.descriptor.colorAttachments[i]->view->format()
                            : TextureFormat::Undefined;
     if (tf != af)
-      return bad(fmt::format("pipeline {} target {} is {} but the pass attachment is {}", describe(p.label()),
-                             i, toString(tf), toString(af)));
+      return bad(fmt::format("pipeline {} target {} is {} but the pass attachment is {}",
+                             describe(p.label()), i, toString(tf), toString(af)));
   }
   TextureFormat pdf = desc.depthStencil ? desc.depthStencil->format : TextureFormat::Undefined;
-  TextureFormat adf = pass_.descriptor.depthStencilAttachment ? pass_.descriptor.depthStencilAttachment->view->format()
-                                                              : TextureFormat::Undefined;
+  TextureFormat adf = pass_.descriptor.depthStencilAttachment
+                          ? pass_.descriptor.depthStencilAttachment->view->format()
+                          : TextureFormat::Undefined;
   if (pdf != adf)
     return bad(fmt::format("pipeline {} depthStencil format {} does not match the pass's {}",
                            describe(p.label()), toString(pdf), toString(adf)));
@@ -225,14 +257,16 @@ bool RenderPassEncoder::validateDraw(const char* call) {
   const auto& bgls = p.layout().bindGroupLayouts();
   for (size_t g = 0; g < bgls.size(); ++g) {
     const auto& bg = state_.bindGroups[g];
-    if (!bg) return bad(fmt::format("pipeline {} needs a bind group at index {}", describe(p.label()), g));
+    if (!bg)
+      return bad(fmt::format("pipeline {} needs a bind group at index {}", describe(p.label()), g));
     if (!bg->layout().equivalent(*bgls[g]))
-      return bad(fmt::format("bind group {} at index {} does not match layout {} of pipeline {}{}",
-                             describe(bg->label()), g, describe(bgls[g]->label()), describe(p.label()),
-                             bgls[g]->derivedFromAutoLayout() || bg->layout().derivedFromAutoLayout()
-                                 ? " (a layout \"auto\" pipeline accepts only bind groups made with its own "
-                                   "getBindGroupLayout)"
-                                 : ""));
+      return bad(fmt::format(
+          "bind group {} at index {} does not match layout {} of pipeline {}{}",
+          describe(bg->label()), g, describe(bgls[g]->label()), describe(p.label()),
+          bgls[g]->derivedFromAutoLayout() || bg->layout().derivedFromAutoLayout()
+              ? " (a layout \"auto\" pipeline accepts only bind groups made with its own "
+                "getBindGroupLayout)"
+              : ""));
   }
   return true;
 }
@@ -250,10 +284,13 @@ void RenderPassEncoder::draw(uint32_t vertexCount, uint32_t instanceCount, uint3
       return fail(fmt::format("draw: pipeline {} needs a vertex buffer in slot {}",
                               describe(state_.pipeline->label()), i));
     uint64_t lastStride = 0;
-    for (auto& a : layout.attributes) lastStride = std::max(lastStride, a.offset + vertexFormatInfo(a.format).byteSize);
-    uint64_t n = layout.stepMode == VertexStepMode::Vertex ? uint64_t(firstVertex) + vertexCount
-                                                           : uint64_t(firstInstance) + instanceCount;
-    if (n == 0 || (layout.stepMode == VertexStepMode::Vertex ? vertexCount : instanceCount) == 0) continue;
+    for (auto& a : layout.attributes)
+      lastStride = std::max(lastStride, a.offset + vertexFormatInfo(a.format).byteSize);
+    uint64_t n = layout.stepMode == VertexStepMode::Vertex
+                     ? uint64_t(firstVertex) + vertexCount
+                     : uint64_t(firstInstance) + instanceCount;
+    if (n == 0 || (layout.stepMode == VertexStepMode::Vertex ? vertexCount : instanceCount) == 0)
+      continue;
     uint64_t need = (n - 1) * layout.arrayStride + lastStride;
     if (need > vb.size)
       return fail(fmt::format("draw: vertex buffer {} in slot {} holds {} bytes, the draw needs {}",
@@ -271,21 +308,25 @@ void RenderPassEncoder::draw(uint32_t vertexCount, uint32_t instanceCount, uint3
   }
   DrawCommand d = state_;
   d.indexed = false;
-  d.count = vertexCount, d.instanceCount = instanceCount, d.first = firstVertex, d.firstInstance = firstInstance;
-  d.label = !marker_.empty() ? marker_ : (debugGroups_.empty() ? std::string() : debugGroups_.back());
+  d.count = vertexCount, d.instanceCount = instanceCount, d.first = firstVertex,
+  d.firstInstance = firstInstance;
+  d.label =
+      !marker_.empty() ? marker_ : (debugGroups_.empty() ? std::string() : debugGroups_.back());
   pass_.draws.push_back(std::move(d));
 }
 
-void RenderPassEncoder::drawIndexed(uint32_t indexCount, uint32_t instanceCount, uint32_t firstIndex,
-                                    int32_t baseVertex, uint32_t firstInstance) {
+void RenderPassEncoder::drawIndexed(uint32_t indexCount, uint32_t instanceCount,
+                                    uint32_t firstIndex, int32_t baseVertex,
+                                    uint32_t firstInstance) {
   if (!validateDraw("drawIndexed")) return;
   const auto& desc = state_.pipeline->descriptor();
   const auto& ib = state_.indexBuffer;
   if (!ib.buffer) return fail("drawIndexed: no index buffer is set");
   uint32_t isz = ib.format == IndexFormat::Uint16 ? 2 : 4;
   if ((uint64_t(firstIndex) + indexCount) * isz > ib.size)
-    return fail(fmt::format("drawIndexed: index buffer {} holds {} indices, the draw reads up to {}",
-                            describe(ib.buffer->label()), ib.size / isz, uint64_t(firstIndex) + indexCount));
+    return fail(fmt::format(
+        "drawIndexed: index buffer {} holds {} indices, the draw reads up to {}",
+        describe(ib.buffer->label()), ib.size / isz, uint64_t(firstIndex) + indexCount));
   bool strip = desc.primitive.topology == PrimitiveTopology::LineStrip ||
                desc.primitive.topology == PrimitiveTopology::TriangleStrip;
   if (strip && desc.primitive.stripIndexFormat != ib.format)
@@ -299,8 +340,10 @@ void RenderPassEncoder::drawIndexed(uint32_t indexCount, uint32_t instanceCount,
                               describe(state_.pipeline->label()), i));
     if (layout.stepMode == VertexStepMode::Instance && instanceCount > 0) {
       uint64_t lastStride = 0;
-      for (auto& a : layout.attributes) lastStride = std::max(lastStride, a.offset + vertexFormatInfo(a.format).byteSize);
-      uint64_t need = (uint64_t(firstInstance) + instanceCount - 1) * layout.arrayStride + lastStride;
+      for (auto& a : layout.attributes)
+        lastStride = std::max(lastStride, a.offset + vertexFormatInfo(a.format).byteSize);
+      uint64_t need =
+          (uint64_t(firstInstance) + instanceCount - 1) * layout.arrayStride + lastStride;
       if (need > vb.size)
         return fail(fmt::format("drawIndexed: instance buffer {} holds {} bytes, the draw needs {}",
                                 describe(vb.buffer->label()), vb.size, need));
@@ -308,9 +351,10 @@ void RenderPassEncoder::drawIndexed(uint32_t indexCount, uint32_t instanceCount,
   }
   DrawCommand d = state_;
   d.indexed = true;
-  d.count = indexCount, d.instanceCount = instanceCount, d.first = firstIndex, d.baseVertex = baseVertex,
-  d.firstInstance = firstInstance;
-  d.label = !marker_.empty() ? marker_ : (debugGroups_.empty() ? std::string() : debugGroups_.back());
+  d.count = indexCount, d.instanceCount = instanceCount, d.first = firstIndex,
+  d.baseVertex = baseVertex, d.firstInstance = firstInstance;
+  d.label =
+      !marker_.empty() ? marker_ : (debugGroups_.empty() ? std::string() : debugGroups_.back());
   pass_.draws.push_back(std::move(d));
 }
 
@@ -322,16 +366,18 @@ void RenderPassEncoder::end() {
 }
 
 // ---------------------------------------------------------------------------------------------
-bool CommandEncoder::validateTextureCopy(const ImageCopyTexture& t, const Extent3D& size, const char* call,
-                                         uint32_t needUsage) {
+bool CommandEncoder::validateTextureCopy(const ImageCopyTexture& t, const Extent3D& size,
+                                         const char* call, uint32_t needUsage) {
   auto bad = [&](const std::string& rule) {
-    fail(fmt::format("{}: texture {} {}", call, t.texture ? describe(t.texture->label()) : "(null)", rule));
+    fail(fmt::format("{}: texture {} {}", call, t.texture ? describe(t.texture->label()) : "(null)",
+                     rule));
     return false;
   };
   if (!t.texture || !t.texture->valid()) return bad("is invalid");
   const Texture& tex = *t.texture;
   if (!(tex.usage() & needUsage))
-    return bad(needUsage == TextureUsage::CopySrc ? "lacks COPY_SRC usage" : "lacks COPY_DST usage");
+    return bad(needUsage == TextureUsage::CopySrc ? "lacks COPY_SRC usage"
+                                                  : "lacks COPY_DST usage");
   if (t.mipLevel >= tex.mipLevelCount()) return bad("mipLevel is out of range");
   if (uint64_t(t.origin.x) + size.width > tex.mipWidth(t.mipLevel) ||
       uint64_t(t.origin.y) + size.height > tex.mipHeight(t.mipLevel) ||
@@ -347,10 +393,12 @@ bool CommandEncoder::validateTextureCopy(const ImageCopyTexture& t, const Extent
   return true;
 }
 
-bool CommandEncoder::validateBufferLayout(const ImageCopyBuffer& b, const ImageCopyTexture& t, const Extent3D& size,
-                                          const char* call, uint32_t needUsage) {
+bool CommandEncoder::validateBufferLayout(const ImageCopyBuffer& b, const ImageCopyTexture& t,
+                                          const Extent3D& size, const char* call,
+                                          uint32_t needUsage) {
   auto bad = [&](const std::string& rule) {
-    fail(fmt::format("{}: buffer {} {}", call, b.buffer ? describe(b.buffer->label()) : "(null)", rule));
+    fail(fmt::format("{}: buffer {} {}", call, b.buffer ? describe(b.buffer->label()) : "(null)",
+                     rule));
     return false;
   };
   if (!b.buffer || !b.buffer->valid()) return bad("is invalid");
@@ -369,9 +417,11 @@ bool CommandEncoder::validateBufferLayout(const ImageCopyBuffer& b, const ImageC
   uint64_t rowBytes = uint64_t(size.width) * texel;
   bool multiRow = size.height > 1 || size.depthOrArrayLayers > 1;
   if (b.bytesPerRow % kBytesPerRowAlignment != 0 && (multiRow || b.bytesPerRow != 0))
-    return bad(fmt::format("bytesPerRow {} is not a multiple of {}", b.bytesPerRow, kBytesPerRowAlignment));
+    return bad(fmt::format("bytesPerRow {} is not a multiple of {}", b.bytesPerRow,
+                           kBytesPerRowAlignment));
   if (multiRow && b.bytesPerRow < rowBytes)
-    return bad(fmt::format("bytesPerRow {} is less than a row's {} bytes", b.bytesPerRow, rowBytes));
+    return bad(
+        fmt::format("bytesPerRow {} is less than a row's {} bytes", b.bytesPerRow, rowBytes));
   uint32_t rows = b.rowsPerImage.value_or(size.height);
   if (rows < size.height) return bad("rowsPerImage is less than the copy height");
   if (b.offset % texel != 0) return bad("offset is not a multiple of the texel size");
@@ -384,30 +434,41 @@ bool CommandEncoder::validateBufferLayout(const ImageCopyBuffer& b, const ImageC
   return true;
 }
 
-void CommandEncoder::copyBufferToBuffer(std::shared_ptr<Buffer> src, uint64_t srcOffset, std::shared_ptr<Buffer> dst,
-                                        uint64_t dstOffset, uint64_t size) {
+void CommandEncoder::copyBufferToBuffer(std::shared_ptr<Buffer> src, uint64_t srcOffset,
+                                        std::shared_ptr<Buffer> dst, uint64_t dstOffset,
+                                        uint64_t size) {
   if (!src || !dst) return fail("copyBufferToBuffer: null buffer");
-  if (!(src->usage() & BufferUsage::CopySrc)) return fail(fmt::format("copyBufferToBuffer: source {} lacks COPY_SRC usage", describe(src->label())));
-  if (!(dst->usage() & BufferUsage::CopyDst)) return fail(fmt::format("copyBufferToBuffer: destination {} lacks COPY_DST usage", describe(dst->label())));
-  if (size % 4 || srcOffset % 4 || dstOffset % 4) return fail("copyBufferToBuffer: offsets and size must be multiples of 4");
-  if (srcOffset + size > src->size() || dstOffset + size > dst->size()) return fail("copyBufferToBuffer: range is outside a buffer");
+  if (!(src->usage() & BufferUsage::CopySrc))
+    return fail(
+        fmt::format("copyBufferToBuffer: source {} lacks COPY_SRC usage", describe(src->label())));
+  if (!(dst->usage() & BufferUsage::CopyDst))
+    return fail(fmt::format("copyBufferToBuffer: destination {} lacks COPY_DST usage",
+                            describe(dst->label())));
+  if (size % 4 || srcOffset % 4 || dstOffset % 4)
+    return fail("copyBufferToBuffer: offsets and size must be multiples of 4");
+  if (srcOffset + size > src->size() || dstOffset + size > dst->size())
+    return fail("copyBufferToBuffer: range is outside a buffer");
   if (src == dst) return fail("copyBufferToBuffer: source and destination are the same buffer");
-  commands_.push_back(CopyBufferToBufferCommand{std::move(src), std::move(dst), srcOffset, dstOffset, size});
+  commands_.push_back(
+      CopyBufferToBufferCommand{std::move(src), std::move(dst), srcOffset, dstOffset, size});
 }
 
-void CommandEncoder::copyBufferToTexture(const ImageCopyBuffer& src, const ImageCopyTexture& dst, const Extent3D& size) {
+void CommandEncoder::copyBufferToTexture(const ImageCopyBuffer& src, const ImageCopyTexture& dst,
+                                         const Extent3D& size) {
   if (!validateTextureCopy(dst, size, "copyBufferToTexture", TextureUsage::CopyDst)) return;
   if (!validateBufferLayout(src, dst, size, "copyBufferToTexture", BufferUsage::CopySrc)) return;
   commands_.push_back(CopyBufferToTextureCommand{src, dst, size});
 }
 
-void CommandEncoder::copyTextureToBuffer(const ImageCopyTexture& src, const ImageCopyBuffer& dst, const Extent3D& size) {
+void CommandEncoder::copyTextureToBuffer(const ImageCopyTexture& src, const ImageCopyBuffer& dst,
+                                         const Extent3D& size) {
   if (!validateTextureCopy(src, size, "copyTextureToBuffer", TextureUsage::CopySrc)) return;
   if (!validateBufferLayout(dst, src, size, "copyTextureToBuffer", BufferUsage::CopyDst)) return;
   commands_.push_back(CopyTextureToBufferCommand{src, dst, size});
 }
 
-void CommandEncoder::copyTextureToTexture(const ImageCopyTexture& src, const ImageCopyTexture& dst, const Extent3D& size) {
+void CommandEncoder::copyTextureToTexture(const ImageCopyTexture& src, const ImageCopyTexture& dst,
+                                          const Extent3D& size) {
   if (!validateTextureCopy(src, size, "copyTextureToTexture", TextureUsage::CopySrc)) return;
   if (!validateTextureCopy(dst, size, "copyTextureToTexture", TextureUsage::CopyDst)) return;
   auto strip = [](TextureFormat f) {
@@ -427,8 +488,10 @@ void CommandEncoder::copyTextureToTexture(const ImageCopyTexture& src, const Ima
 std::shared_ptr<CommandBuffer> CommandEncoder::finish(const CommandBufferDescriptor& desc) {
   auto cb = std::make_shared<CommandBuffer>();
   cb->label_ = desc.label;
-  if (finished_) fail("finish: the encoder has already finished");
-  else if (passOpen_) fail("finish: a render pass is still open");
+  if (finished_)
+    fail("finish: the encoder has already finished");
+  else if (passOpen_)
+    fail("finish: a render pass is still open");
   finished_ = true;
   if (error_) {
     device_->validationError("CommandEncoder.finish", label_, "is invalid: " + *error_);

@@ -116,9 +116,9 @@ struct CopyTextureToTextureCommand {
   Extent3D size;
 };
 
-using Command = std::variant<RenderPassCommand, CopyBufferToBufferCommand,
-                             CopyBufferToTextureCommand, CopyTextureToBufferCommand,
-                             CopyTextureToTextureCommand>;
+using Command =
+    std::variant<RenderPassCommand, CopyBufferToBufferCommand, CopyBufferToTextureCommand,
+                 CopyTextureToBufferCommand, CopyTextureToTextureCommand>;
 
 class CommandBuffer {
 public:

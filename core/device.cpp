@@ -81,7 +81,8 @@ std::shared_ptr<Texture> Device::createTexture(const TextureDescriptor& desc) {
   const auto& s = desc.size;
   if (desc.format == TextureFormat::Undefined) return bad("has format 'undefined'");
   if (desc.usage == 0) return bad("has no usage flags");
-  if (desc.dimension != TextureDimension::D2) return bad("is not 2D (only 2D textures are supported)");
+  if (desc.dimension != TextureDimension::D2)
+    return bad("is not 2D (only 2D textures are supported)");
   if (s.width == 0 || s.height == 0 || s.depthOrArrayLayers == 0) return bad("has a zero size");
   if (s.width > limits_.maxTextureDimension2D || s.height > limits_.maxTextureDimension2D)
     return bad(fmt::format("is {}x{}, over maxTextureDimension2D ({})", s.width, s.height,
@@ -92,17 +93,20 @@ std::shared_ptr<Texture> Device::createTexture(const TextureDescriptor& desc) {
   if (desc.mipLevelCount == 0 || desc.mipLevelCount > maxMips)
     return bad(fmt::format("has mipLevelCount {} (1..{} allowed for its size)", desc.mipLevelCount,
                            maxMips));
-  if (desc.sampleCount != 1 && desc.sampleCount != 4) return bad("has a sampleCount other than 1 or 4");
+  if (desc.sampleCount != 1 && desc.sampleCount != 4)
+    return bad("has a sampleCount other than 1 or 4");
   if ((desc.usage & TextureUsage::RenderAttachment) && !fi.renderable)
     return bad(fmt::format("has RENDER_ATTACHMENT usage but format {} is not renderable",
                            toString(desc.format)));
   if (desc.sampleCount == 4) {
     if (desc.mipLevelCount != 1 || s.depthOrArrayLayers != 1)
       return bad("is multisampled with more than one mip level or layer");
-    if (!fi.multisample) return bad(fmt::format("format {} does not support multisampling", toString(desc.format)));
+    if (!fi.multisample)
+      return bad(fmt::format("format {} does not support multisampling", toString(desc.format)));
     if (!(desc.usage & TextureUsage::RenderAttachment))
       return bad("is multisampled without RENDER_ATTACHMENT usage");
-    if (desc.usage & TextureUsage::StorageBinding) return bad("is multisampled with STORAGE_BINDING usage");
+    if (desc.usage & TextureUsage::StorageBinding)
+      return bad("is multisampled with STORAGE_BINDING usage");
   }
   uint64_t bytes = 0;
   for (uint32_t l = 0; l < desc.mipLevelCount; ++l)
@@ -156,9 +160,11 @@ static bool sameEntry(const BindGroupLayoutEntry& a, const BindGroupLayoutEntry&
   if (a.binding != b.binding || a.visibility != b.visibility || a.kind != b.kind) return false;
   switch (a.kind) {
   case BindGroupLayoutEntry::Kind::Buffer:
-    return a.buffer.type == b.buffer.type && a.buffer.hasDynamicOffset == b.buffer.hasDynamicOffset &&
+    return a.buffer.type == b.buffer.type &&
+           a.buffer.hasDynamicOffset == b.buffer.hasDynamicOffset &&
            a.buffer.minBindingSize == b.buffer.minBindingSize;
-  case BindGroupLayoutEntry::Kind::Sampler: return a.sampler.type == b.sampler.type;
+  case BindGroupLayoutEntry::Kind::Sampler:
+    return a.sampler.type == b.sampler.type;
   case BindGroupLayoutEntry::Kind::Texture:
     return a.texture.sampleType == b.texture.sampleType &&
            a.texture.viewDimension == b.texture.viewDimension &&
@@ -178,15 +184,18 @@ bool BindGroupLayout::equivalent(const BindGroupLayout& o) const {
   return true;
 }
 
-std::shared_ptr<BindGroupLayout> Device::createBindGroupLayout(const BindGroupLayoutDescriptor& desc) {
+std::shared_ptr<BindGroupLayout>
+Device::createBindGroupLayout(const BindGroupLayoutDescriptor& desc) {
   auto l = std::make_shared<BindGroupLayout>();
   l->desc_ = desc;
   std::set<uint32_t> seen;
   for (auto& e : desc.entries) {
     std::string rule;
-    if (!seen.insert(e.binding).second) rule = fmt::format("uses binding {} twice", e.binding);
+    if (!seen.insert(e.binding).second)
+      rule = fmt::format("uses binding {} twice", e.binding);
     else if (e.binding >= kMaxBindingSlots)
-      rule = fmt::format("uses binding {} (Tessera supports 0..{})", e.binding, kMaxBindingSlots - 1);
+      rule =
+          fmt::format("uses binding {} (Tessera supports 0..{})", e.binding, kMaxBindingSlots - 1);
     else if (e.kind == BindGroupLayoutEntry::Kind::Texture && e.texture.multisampled &&
              e.texture.sampleType == TextureSampleType::Float)
       rule = fmt::format("binding {} is multisampled with sampleType 'float'", e.binding);
@@ -228,11 +237,13 @@ std::shared_ptr<BindGroup> Device::createBindGroup(const BindGroupDescriptor& de
   for (auto& e : desc.entries) {
     const BindGroupLayoutEntry* le = layout.find(e.binding);
     if (!le) return bad(fmt::format("binding {} is not in its layout", e.binding));
-    if (!seen.insert(e.binding).second) return bad(fmt::format("binding {} appears twice", e.binding));
+    if (!seen.insert(e.binding).second)
+      return bad(fmt::format("binding {} appears twice", e.binding));
     switch (le->kind) {
     case BindGroupLayoutEntry::Kind::Buffer: {
       if (!e.buffer) return bad(fmt::format("binding {} needs a buffer", e.binding));
-      if (!e.buffer->valid()) return bad(fmt::format("binding {} has an invalid buffer", e.binding));
+      if (!e.buffer->valid())
+        return bad(fmt::format("binding {} has an invalid buffer", e.binding));
       bool uniform = le->buffer.type == BufferBindingType::Uniform;
       uint32_t need = uniform ? BufferUsage::Uniform : BufferUsage::Storage;
       if (!(e.buffer->usage() & need))
@@ -260,7 +271,9 @@ std::shared_ptr<BindGroup> Device::createBindGroup(const BindGroupDescriptor& de
       bool cmp = e.sampler->isComparison();
       switch (le->sampler.type) {
       case SamplerBindingType::Filtering:
-        if (cmp) return bad(fmt::format("binding {}: a comparison sampler in a 'filtering' slot", e.binding));
+        if (cmp)
+          return bad(
+              fmt::format("binding {}: a comparison sampler in a 'filtering' slot", e.binding));
         break;
       case SamplerBindingType::NonFiltering:
         if (cmp || e.sampler->isFiltering())
@@ -268,7 +281,8 @@ std::shared_ptr<BindGroup> Device::createBindGroup(const BindGroupDescriptor& de
                                  e.binding, describe(e.sampler->label())));
         break;
       case SamplerBindingType::Comparison:
-        if (!cmp) return bad(fmt::format("binding {}: the slot needs a comparison sampler", e.binding));
+        if (!cmp)
+          return bad(fmt::format("binding {}: the slot needs a comparison sampler", e.binding));
         break;
       }
       break;
@@ -300,7 +314,8 @@ std::shared_ptr<PipelineLayout> Device::createPipelineLayout(const PipelineLayou
   auto p = std::make_shared<PipelineLayout>();
   p->desc_ = desc;
   if (desc.bindGroupLayouts.size() > limits_.maxBindGroups) {
-    validationError("createPipelineLayout", desc.label, "has more bind group layouts than maxBindGroups");
+    validationError("createPipelineLayout", desc.label,
+                    "has more bind group layouts than maxBindGroups");
     p->valid_ = false;
   }
   for (auto& l : desc.bindGroupLayouts)
@@ -318,12 +333,14 @@ std::shared_ptr<ShaderModule> Device::createShaderModule(const ShaderModuleDescr
   m->desc_ = desc;
   for (auto& e : desc.entryPoints) {
     std::string rule;
-    if (e.stage == ShaderStageKind::Vertex && !e.vertex) rule = "has a vertex entry point without code";
+    if (e.stage == ShaderStageKind::Vertex && !e.vertex)
+      rule = "has a vertex entry point without code";
     if (e.stage == ShaderStageKind::Fragment && (!e.fragmentRef || !e.fragmentSimd))
       rule = "has a fragment entry point without code";
     for (auto& b : e.bindings)
       if (b.group >= kMaxBindGroups || b.binding >= kMaxBindingSlots)
-        rule = fmt::format("uses @group({}) @binding({}), outside Tessera's table", b.group, b.binding);
+        rule = fmt::format("uses @group({}) @binding({}), outside Tessera's table", b.group,
+                           b.binding);
     for (auto& v : e.outputs)
       if (v.location >= kMaxInterStageLocations) rule = "uses an output @location above the limit";
     if (!rule.empty()) {

@@ -34,8 +34,10 @@ void ErrorSink::warnOnce(const std::string& code, const std::string& subject,
   warned_.push_back(key);
   Warning w{code, message};
   warnings_.push_back(w);
-  if (warning_) warning_(w);
-  else std::fprintf(stderr, "tessera warning [%s]: %s\n", code.c_str(), message.c_str());
+  if (warning_)
+    warning_(w);
+  else
+    std::fprintf(stderr, "tessera warning [%s]: %s\n", code.c_str(), message.c_str());
 }
 
 } // namespace tessera

@@ -44,7 +44,9 @@ public:
   // Returns the first error captured by the innermost scope; throws if no scope is open (the
   // spec rejects the promise with OperationError).
   std::optional<Error> popErrorScope();
-  void setUncapturedErrorCallback(std::function<void(const Error&)> cb) { uncaptured_ = std::move(cb); }
+  void setUncapturedErrorCallback(std::function<void(const Error&)> cb) {
+    uncaptured_ = std::move(cb);
+  }
   void report(ErrorType type, std::string message);
 
   void setWarningCallback(std::function<void(const Warning&)> cb) { warning_ = std::move(cb); }

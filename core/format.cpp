@@ -52,7 +52,9 @@ void store(std::byte* p, T v) {
 }
 } // namespace
 
-const FormatInfo& formatInfo(TextureFormat f) { return kFormats[size_t(f)]; }
+const FormatInfo& formatInfo(TextureFormat f) {
+  return kFormats[size_t(f)];
+}
 
 float srgbToLinear(float c) {
   return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
@@ -66,20 +68,24 @@ float linearToSrgb(float l) {
 namespace {
 struct SrgbTables {
   float decode[256];
-  float encodeThreshold[256]; // [k]: the smallest float l with floatToUnorm(linearToSrgb(l), 8) >= k
+  float
+      encodeThreshold[256]; // [k]: the smallest float l with floatToUnorm(linearToSrgb(l), 8) >= k
   alignas(64) uint8_t decodeBytes[4][256]; // [b][i]: byte b (little-endian) of decode[i]
   SrgbTables() {
     for (int i = 0; i < 256; ++i) decode[i] = srgbToLinear(unormToFloat(uint32_t(i), 8));
     for (int i = 0; i < 256; ++i)
-      for (int b = 0; b < 4; ++b) decodeBytes[b][i] = uint8_t(std::bit_cast<uint32_t>(decode[i]) >> (8 * b));
+      for (int b = 0; b < 4; ++b)
+        decodeBytes[b][i] = uint8_t(std::bit_cast<uint32_t>(decode[i]) >> (8 * b));
     encodeThreshold[0] = 0.0f;
     for (int k = 1; k < 256; ++k) {
       // Bisection over the bit patterns of positive floats, which are ordered like the values.
       uint32_t lo = 0, hi = std::bit_cast<uint32_t>(1.0f);
       while (lo < hi) {
         uint32_t mid = lo + (hi - lo) / 2;
-        if (floatToUnorm(linearToSrgb(std::bit_cast<float>(mid)), 8) >= uint32_t(k)) hi = mid;
-        else lo = mid + 1;
+        if (floatToUnorm(linearToSrgb(std::bit_cast<float>(mid)), 8) >= uint32_t(k))
+          hi = mid;
+        else
+          lo = mid + 1;
       }
       encodeThreshold[k] = std::bit_cast<float>(lo);
     }
@@ -91,9 +97,15 @@ const SrgbTables& srgbTables() {
 }
 } // namespace
 
-float srgb8ToLinear(uint8_t v) { return srgbTables().decode[v]; }
-const float* srgb8DecodeTable() { return srgbTables().decode; }
-const uint8_t (*srgb8DecodeBytePlanes())[256] { return srgbTables().decodeBytes; }
+float srgb8ToLinear(uint8_t v) {
+  return srgbTables().decode[v];
+}
+const float* srgb8DecodeTable() {
+  return srgbTables().decode;
+}
+const uint8_t (*srgb8DecodeBytePlanes())[256] {
+  return srgbTables().decodeBytes;
+}
 const float* unorm8DecodeTable() {
   static const auto table = [] {
     std::array<float, 256> t{};
@@ -103,7 +115,9 @@ const float* unorm8DecodeTable() {
   return table.data();
 }
 
-const float* srgb8EncodeThresholds() { return srgbTables().encodeThreshold; }
+const float* srgb8EncodeThresholds() {
+  return srgbTables().encodeThreshold;
+}
 const uint8_t* srgb8EncodeBuckets() {
   static const auto buckets = [] {
     // 0x3f80 buckets: every float in (0, 1) has top 16 bits below 1.0f's 0x3f80.
@@ -124,8 +138,12 @@ void encodeTexel(TextureFormat f, const float rgba[4], std::byte* dst) {
   auto u8 = [&](int c) { return uint8_t(floatToUnorm(rgba[c], 8)); };
   auto s8 = [&](int c) { return linearToSrgb8(rgba[c]); };
   switch (f) {
-  case TextureFormat::R8Unorm: store(dst, u8(0)); break;
-  case TextureFormat::RG8Unorm: store(dst, u8(0)), store(dst + 1, u8(1)); break;
+  case TextureFormat::R8Unorm:
+    store(dst, u8(0));
+    break;
+  case TextureFormat::RG8Unorm:
+    store(dst, u8(0)), store(dst + 1, u8(1));
+    break;
   case TextureFormat::RGBA8Unorm:
     for (int c = 0; c < 4; ++c) store(dst + c, u8(c));
     break;
@@ -143,29 +161,44 @@ void encodeTexel(TextureFormat f, const float rgba[4], std::byte* dst) {
     store<uint32_t>(dst, floatToUnorm(rgba[0], 10) | floatToUnorm(rgba[1], 10) << 10 |
                              floatToUnorm(rgba[2], 10) << 20 | floatToUnorm(rgba[3], 2) << 30);
     break;
-  case TextureFormat::R16Float: store(dst, floatToHalf(rgba[0])); break;
+  case TextureFormat::R16Float:
+    store(dst, floatToHalf(rgba[0]));
+    break;
   case TextureFormat::RG16Float:
     for (int c = 0; c < 2; ++c) store(dst + 2 * c, floatToHalf(rgba[c]));
     break;
   case TextureFormat::RGBA16Float:
     for (int c = 0; c < 4; ++c) store(dst + 2 * c, floatToHalf(rgba[c]));
     break;
-  case TextureFormat::R32Float: store(dst, rgba[0]); break;
-  case TextureFormat::RG32Float: std::memcpy(dst, rgba, 8); break;
-  case TextureFormat::RGBA32Float: std::memcpy(dst, rgba, 16); break;
+  case TextureFormat::R32Float:
+    store(dst, rgba[0]);
+    break;
+  case TextureFormat::RG32Float:
+    std::memcpy(dst, rgba, 8);
+    break;
+  case TextureFormat::RGBA32Float:
+    std::memcpy(dst, rgba, 16);
+    break;
   case TextureFormat::RG11B10Ufloat:
     store<uint32_t>(dst, floatToUfloat(rgba[0], 6) | floatToUfloat(rgba[1], 6) << 11 |
                              floatToUfloat(rgba[2], 5) << 22);
     break;
-  case TextureFormat::Depth16Unorm: store(dst, uint16_t(floatToUnorm(rgba[0], 16))); break;
-  case TextureFormat::Depth24Plus: store<uint32_t>(dst, floatToUnorm(rgba[0], 24)); break;
+  case TextureFormat::Depth16Unorm:
+    store(dst, uint16_t(floatToUnorm(rgba[0], 16)));
+    break;
+  case TextureFormat::Depth24Plus:
+    store<uint32_t>(dst, floatToUnorm(rgba[0], 24));
+    break;
   case TextureFormat::Depth24PlusStencil8: {
     uint32_t old = load<uint32_t>(dst);
     store<uint32_t>(dst, (old & ~kDepth24Mask) | floatToUnorm(rgba[0], 24));
     break;
   }
-  case TextureFormat::Depth32Float: store(dst, rgba[0]); break;
-  case TextureFormat::Undefined: break;
+  case TextureFormat::Depth32Float:
+    store(dst, rgba[0]);
+    break;
+  case TextureFormat::Undefined:
+    break;
   }
 }
 
@@ -175,8 +208,12 @@ void decodeTexel(TextureFormat f, const std::byte* src, float rgba[4]) {
   auto u8 = [&](int i) { return unormToFloat(uint8_t(src[i]), 8); };
   auto s8 = [&](int i) { return srgb8ToLinear(uint8_t(src[i])); };
   switch (f) {
-  case TextureFormat::R8Unorm: rgba[0] = u8(0); break;
-  case TextureFormat::RG8Unorm: rgba[0] = u8(0), rgba[1] = u8(1); break;
+  case TextureFormat::R8Unorm:
+    rgba[0] = u8(0);
+    break;
+  case TextureFormat::RG8Unorm:
+    rgba[0] = u8(0), rgba[1] = u8(1);
+    break;
   case TextureFormat::RGBA8Unorm:
     for (int c = 0; c < 4; ++c) rgba[c] = u8(c);
     break;
@@ -196,29 +233,42 @@ void decodeTexel(TextureFormat f, const std::byte* src, float rgba[4]) {
     rgba[2] = unormToFloat((v >> 20) & 1023u, 10), rgba[3] = unormToFloat(v >> 30, 2);
     break;
   }
-  case TextureFormat::R16Float: rgba[0] = halfToFloat(load<uint16_t>(src)); break;
+  case TextureFormat::R16Float:
+    rgba[0] = halfToFloat(load<uint16_t>(src));
+    break;
   case TextureFormat::RG16Float:
     for (int c = 0; c < 2; ++c) rgba[c] = halfToFloat(load<uint16_t>(src + 2 * c));
     break;
   case TextureFormat::RGBA16Float:
     for (int c = 0; c < 4; ++c) rgba[c] = halfToFloat(load<uint16_t>(src + 2 * c));
     break;
-  case TextureFormat::R32Float: rgba[0] = load<float>(src); break;
-  case TextureFormat::RG32Float: std::memcpy(rgba, src, 8); break;
-  case TextureFormat::RGBA32Float: std::memcpy(rgba, src, 16); break;
+  case TextureFormat::R32Float:
+    rgba[0] = load<float>(src);
+    break;
+  case TextureFormat::RG32Float:
+    std::memcpy(rgba, src, 8);
+    break;
+  case TextureFormat::RGBA32Float:
+    std::memcpy(rgba, src, 16);
+    break;
   case TextureFormat::RG11B10Ufloat: {
     uint32_t v = load<uint32_t>(src);
     rgba[0] = ufloatToFloat(v & 0x7ffu, 6), rgba[1] = ufloatToFloat((v >> 11) & 0x7ffu, 6);
     rgba[2] = ufloatToFloat(v >> 22, 5);
     break;
   }
-  case TextureFormat::Depth16Unorm: rgba[0] = unormToFloat(load<uint16_t>(src), 16); break;
+  case TextureFormat::Depth16Unorm:
+    rgba[0] = unormToFloat(load<uint16_t>(src), 16);
+    break;
   case TextureFormat::Depth24Plus:
   case TextureFormat::Depth24PlusStencil8:
     rgba[0] = unormToFloat(load<uint32_t>(src) & kDepth24Mask, 24);
     break;
-  case TextureFormat::Depth32Float: rgba[0] = load<float>(src); break;
-  case TextureFormat::Undefined: break;
+  case TextureFormat::Depth32Float:
+    rgba[0] = load<float>(src);
+    break;
+  case TextureFormat::Undefined:
+    break;
   }
 }
 
@@ -233,17 +283,20 @@ void encodeStencil(TextureFormat f, uint8_t stencil, std::byte* dst) {
 
 std::string_view toString(TextureFormat f) {
   constexpr std::string_view names[] = {
-      "undefined",    "r8unorm",      "rg8unorm",     "rgba8unorm",        "rgba8unorm-srgb",
-      "bgra8unorm",   "bgra8unorm-srgb", "rgb10a2unorm", "r16float",       "rg16float",
-      "rgba16float",  "r32float",     "rg32float",    "rgba32float",       "rg11b10ufloat",
-      "depth16unorm", "depth24plus",  "depth24plus-stencil8", "depth32float"};
+      "undefined",       "r8unorm",         "rg8unorm",
+      "rgba8unorm",      "rgba8unorm-srgb", "bgra8unorm",
+      "bgra8unorm-srgb", "rgb10a2unorm",    "r16float",
+      "rg16float",       "rgba16float",     "r32float",
+      "rg32float",       "rgba32float",     "rg11b10ufloat",
+      "depth16unorm",    "depth24plus",     "depth24plus-stencil8",
+      "depth32float"};
   return names[size_t(f)];
 }
 
 std::string_view toString(CompareFunction f) {
-  constexpr std::string_view names[] = {"undefined", "never",     "less",   "equal",
-                                        "less-equal", "greater", "not-equal", "greater-equal",
-                                        "always"};
+  constexpr std::string_view names[] = {"undefined", "never",         "less",
+                                        "equal",     "less-equal",    "greater",
+                                        "not-equal", "greater-equal", "always"};
   return names[size_t(f)];
 }
 

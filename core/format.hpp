@@ -12,13 +12,13 @@ namespace tessera {
 
 struct FormatInfo {
   uint8_t bytesPerTexel;
-  uint8_t components;      // colour channels stored (1..4); 1 for depth
-  bool isDepth;            // has a depth aspect
-  bool hasStencil;         // has a stencil aspect
-  bool isSrgb;             // encodes linear values with the sRGB transfer function
-  bool renderable;         // usable as a RENDER_ATTACHMENT in core WebGPU
-  bool blendable;          // colour blending allowed
-  bool multisample;        // supports sampleCount 4
+  uint8_t components;           // colour channels stored (1..4); 1 for depth
+  bool isDepth;                 // has a depth aspect
+  bool hasStencil;              // has a stencil aspect
+  bool isSrgb;                  // encodes linear values with the sRGB transfer function
+  bool renderable;              // usable as a RENDER_ATTACHMENT in core WebGPU
+  bool blendable;               // colour blending allowed
+  bool multisample;             // supports sampleCount 4
   TextureSampleType sampleType; // what a texture binding of it sees (Float = filterable)
 };
 
@@ -68,7 +68,8 @@ inline uint8_t linearToSrgb8(float l, const float* thresholds, const uint8_t* bu
   const bool inside = l > 0.0f && l < 1.0f; // false for NaN
   const uint32_t k = buckets[inside ? std::bit_cast<uint32_t>(l) >> 16 : 0u];
   const uint32_t next = k < 255u ? k + 1u : 255u;
-  const uint32_t code = k + uint32_t(k < 255u && thresholds[next] <= l); // the largest k with t[k] <= l
+  const uint32_t code =
+      k + uint32_t(k < 255u && thresholds[next] <= l); // the largest k with t[k] <= l
   return uint8_t(inside ? code : (l >= 1.0f ? 255u : 0u));
 }
 inline uint8_t linearToSrgb8(float l) {
@@ -85,11 +86,15 @@ inline uint32_t floatToUnorm(float v, int bits) {
   const float c = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f; // NaN and negatives to 0
   return uint32_t(int32_t(double(c) * double((1u << bits) - 1u) + 0.5));
 }
-inline float unormToFloat(uint32_t v, int bits) { return float(v) / float((1u << bits) - 1u); }
+inline float unormToFloat(uint32_t v, int bits) {
+  return float(v) / float((1u << bits) - 1u);
+}
 // unormToFloat(v, 8) for v <= 255 in a form lane loops vectorize well: the IEEE quotient of two
 // exact floats is the correctly rounded v / 255 (tests/core/format_test.cpp checks all 256
 // values). A vector division measured 1.8x faster here than the double product with its
 // conversions that this replaced (same values).
-inline float unorm8ToFloat(uint32_t v) { return float(int32_t(v)) / 255.0f; }
+inline float unorm8ToFloat(uint32_t v) {
+  return float(int32_t(v)) / 255.0f;
+}
 
 } // namespace tessera

@@ -13,7 +13,7 @@ uint32_t encodeSmallFloat(float f, int m) {
   uint32_t bits = std::bit_cast<uint32_t>(f) & 0x7fffffffu;
   const uint32_t expMax = 31u;
   if (bits > 0x7f800000u) return (expMax << m) | (1u << (m - 1)); // quiet NaN
-  if (bits == 0x7f800000u) return expMax << m;                  // Inf
+  if (bits == 0x7f800000u) return expMax << m;                    // Inf
   int exp = int(bits >> 23) - 127 + 15;
   uint32_t mant = bits & 0x7fffffu;
   if (exp >= 31) return expMax << m; // overflow rounds to Inf
@@ -40,12 +40,11 @@ float decodeSmallFloat(uint32_t v, int m) {
   uint32_t exp = (v >> m) & 31u;
   uint32_t mant = v & ((1u << m) - 1u);
   if (exp == 0) return std::ldexp(float(mant), -14 - m);
-  if (exp == 31) return mant ? std::numeric_limits<float>::quiet_NaN()
-                             : std::numeric_limits<float>::infinity();
+  if (exp == 31)
+    return mant ? std::numeric_limits<float>::quiet_NaN() : std::numeric_limits<float>::infinity();
   return std::ldexp(float(mant | (1u << m)), int(exp) - 15 - m);
 }
 } // namespace
-
 
 uint32_t floatToUfloat(float f, int mantissaBits) {
   if (std::isnan(f)) return encodeSmallFloat(f, mantissaBits);
@@ -53,6 +52,8 @@ uint32_t floatToUfloat(float f, int mantissaBits) {
   return encodeSmallFloat(f, mantissaBits);
 }
 
-float ufloatToFloat(uint32_t bits, int mantissaBits) { return decodeSmallFloat(bits, mantissaBits); }
+float ufloatToFloat(uint32_t bits, int mantissaBits) {
+  return decodeSmallFloat(bits, mantissaBits);
+}
 
 } // namespace tessera

@@ -35,7 +35,9 @@ inline float halfToFloat(uint16_t h) {
   const uint32_t special = sign | 0x7f800000u | (mant << 13) | (mant ? 0x00400000u : 0u);
   const float sub = float(mant) * (1.0f / 16777216.0f); // exact
   const float subnormal = sign ? -sub : sub;
-  return exp == 31u ? std::bit_cast<float>(special) : exp == 0u ? subnormal : std::bit_cast<float>(normal);
+  return exp == 31u  ? std::bit_cast<float>(special)
+         : exp == 0u ? subnormal
+                     : std::bit_cast<float>(normal);
 }
 // Unsigned floats with 5 exponent bits and `mantissaBits` (6 for R/G, 5 for B) of rg11b10ufloat.
 // Negative values and -Inf encode as 0; NaN stays NaN; values above the maximum finite value

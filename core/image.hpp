@@ -32,8 +32,8 @@ Image readTexture(const Texture& texture, uint32_t mipLevel = 0, uint32_t layer 
 // with `layers` added. Throws std::runtime_error naming the file on failure; an existing `path`
 // is left untouched.
 enum class ExrPixels { Half, Float };
-void writeImage(const std::string& path, const Image& image, const std::vector<ImageLayer>& layers = {},
-                ExrPixels exrPixels = ExrPixels::Half);
+void writeImage(const std::string& path, const Image& image,
+                const std::vector<ImageLayer>& layers = {}, ExrPixels exrPixels = ExrPixels::Half);
 // Installs SIGINT/SIGTERM handlers that delete an output's temporary file if the signal arrives
 // while it is being written, then end the process with the signal's default action: an
 // interrupted render leaves no partial file and any existing output untouched.

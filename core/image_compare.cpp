@@ -10,21 +10,26 @@
 namespace tessera {
 
 std::string ImageDiff::summary() const {
-  return fmt::format("max abs {:.5f}, RMS {:.6f}, PSNR {:.2f} dB, {:.4f}% pixels > 1/255, {:.4f}% > 0.05 (worst at {},{})",
-                     maxAbs, rms, psnr, 100 * fractionOver1of255(), 100 * fractionOver0p05(), worstX, worstY);
+  return fmt::format("max abs {:.5f}, RMS {:.6f}, PSNR {:.2f} dB, {:.4f}% pixels > 1/255, {:.4f}% "
+                     "> 0.05 (worst at {},{})",
+                     maxAbs, rms, psnr, 100 * fractionOver1of255(), 100 * fractionOver0p05(),
+                     worstX, worstY);
 }
 
 std::string Tolerance::describe() const {
   std::string s = fmt::format("max abs <= {:.5f}", maxAbs);
   if (minPsnr > 0) s += fmt::format(", PSNR >= {:.1f} dB", minPsnr);
-  if (maxFractionOver1of255 < 1) s += fmt::format(", <= {:.3f}% pixels > 1/255", 100 * maxFractionOver1of255);
-  if (maxFractionOver0p05 < 1) s += fmt::format(", <= {:.3f}% pixels > 0.05", 100 * maxFractionOver0p05);
+  if (maxFractionOver1of255 < 1)
+    s += fmt::format(", <= {:.3f}% pixels > 1/255", 100 * maxFractionOver1of255);
+  if (maxFractionOver0p05 < 1)
+    s += fmt::format(", <= {:.3f}% pixels > 0.05", 100 * maxFractionOver0p05);
   return s;
 }
 
 ImageDiff compareImages(const Image& a, const Image& e, bool clamp) {
   if (a.width != e.width || a.height != e.height)
-    throw std::invalid_argument(fmt::format("image sizes differ: {}x{} vs {}x{}", a.width, a.height, e.width, e.height));
+    throw std::invalid_argument(
+        fmt::format("image sizes differ: {}x{} vs {}x{}", a.width, a.height, e.width, e.height));
   ImageDiff d;
   d.pixels = uint64_t(a.width) * a.height;
   double sum2 = 0;
@@ -34,7 +39,8 @@ ImageDiff compareImages(const Image& a, const Image& e, bool clamp) {
       for (int c = 0; c < 4; ++c) {
         double va = a.pixel(x, y)[c], ve = e.pixel(x, y)[c];
         if (clamp) va = std::clamp(va, 0.0, 1.0), ve = std::clamp(ve, 0.0, 1.0);
-        double diff = std::isnan(va) != std::isnan(ve) ? 1e9 : (std::isnan(va) ? 0.0 : std::fabs(va - ve));
+        double diff =
+            std::isnan(va) != std::isnan(ve) ? 1e9 : (std::isnan(va) ? 0.0 : std::fabs(va - ve));
         worst = std::max(worst, diff);
         sum2 += diff * diff;
       }
@@ -56,8 +62,8 @@ Image differenceImage(const Image& a, const Image& e, float gain) {
   return d;
 }
 
-GoldenResult compareWithGolden(const Image& actual, const std::string& goldenPath, const Tolerance& tol,
-                               const std::string& stem) {
+GoldenResult compareWithGolden(const Image& actual, const std::string& goldenPath,
+                               const Tolerance& tol, const std::string& stem) {
   GoldenResult r;
   if (!std::filesystem::exists(goldenPath)) {
     r.message = "golden image " + goldenPath + " does not exist";
@@ -65,8 +71,8 @@ GoldenResult compareWithGolden(const Image& actual, const std::string& goldenPat
   }
   Image golden = readImage(goldenPath);
   if (golden.width != actual.width || golden.height != actual.height) {
-    r.message = fmt::format("{}: size {}x{} differs from the rendered {}x{}", goldenPath, golden.width, golden.height,
-                            actual.width, actual.height);
+    r.message = fmt::format("{}: size {}x{} differs from the rendered {}x{}", goldenPath,
+                            golden.width, golden.height, actual.width, actual.height);
     return r;
   }
   r.diff = compareImages(actual, golden);

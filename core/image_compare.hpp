@@ -24,7 +24,8 @@ struct Tolerance {
   double maxFractionOver1of255 = 1.0;
   double maxFractionOver0p05 = 1.0;
   bool accepts(const ImageDiff& d) const {
-    return d.maxAbs <= maxAbs && d.psnr >= minPsnr && d.fractionOver1of255() <= maxFractionOver1of255 &&
+    return d.maxAbs <= maxAbs && d.psnr >= minPsnr &&
+           d.fractionOver1of255() <= maxFractionOver1of255 &&
            d.fractionOver0p05() <= maxFractionOver0p05;
   }
   std::string describe() const;
@@ -44,7 +45,7 @@ struct GoldenResult {
 // Compares `actual` with the golden image file. On failure writes <artifactStem>.actual.png,
 // <artifactStem>.diff.png and <artifactStem>.txt (metrics). A missing golden fails with a clear
 // message (goldens come from an independent source such as Dawn, never from this function).
-GoldenResult compareWithGolden(const Image& actual, const std::string& goldenPath, const Tolerance& tol,
-                               const std::string& artifactStem);
+GoldenResult compareWithGolden(const Image& actual, const std::string& goldenPath,
+                               const Tolerance& tol, const std::string& artifactStem);
 
 } // namespace tessera

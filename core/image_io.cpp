@@ -19,7 +19,8 @@ Image readTexture(const Texture& t, uint32_t mip, uint32_t layer) {
   img.height = t.mipHeight(mip);
   img.rgba.resize(size_t(img.width) * img.height * 4);
   for (uint32_t y = 0; y < img.height; ++y)
-    for (uint32_t x = 0; x < img.width; ++x) decodeTexel(t.format(), t.texel(mip, layer, x, y), img.pixel(x, y));
+    for (uint32_t x = 0; x < img.width; ++x)
+      decodeTexel(t.format(), t.texel(mip, layer, x, y), img.pixel(x, y));
   return img;
 }
 
@@ -49,13 +50,17 @@ std::string extensionOf(const std::string& path) {
 }
 } // namespace
 
-void writeImage(const std::string& path, const Image& image, const std::vector<ImageLayer>& layers, ExrPixels exrPixels) {
+void writeImage(const std::string& path, const Image& image, const std::vector<ImageLayer>& layers,
+                ExrPixels exrPixels) {
   namespace fs = std::filesystem;
   std::string ext = extensionOf(path);
   if (ext != ".png" && ext != ".exr")
-    throw std::runtime_error(fmt::format("{}: unsupported output type '{}' (use .png or .exr)", path, ext));
+    throw std::runtime_error(
+        fmt::format("{}: unsupported output type '{}' (use .png or .exr)", path, ext));
   // The temporary keeps the extension so OpenImageIO picks the right writer.
-  std::string tmp = (fs::path(path).parent_path() / fmt::format(".{}.tmp-{}{}", fs::path(path).stem().string(), getpid(), ext)).string();
+  std::string tmp = (fs::path(path).parent_path() /
+                     fmt::format(".{}.tmp-{}{}", fs::path(path).stem().string(), getpid(), ext))
+                        .string();
   PendingTemp pending(tmp);
   auto out = OIIO::ImageOutput::create(tmp);
   if (!out) throw std::runtime_error(fmt::format("{}: cannot create an image writer", path));
@@ -74,7 +79,8 @@ void writeImage(const std::string& path, const Image& image, const std::vector<I
     for (auto& l : layers) extra += l.channels.size();
     int nch = int(4 + extra);
     OIIO::ImageSpec spec(int(image.width), int(image.height), nch,
-                         exrPixels == ExrPixels::Float ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::HALF);
+                         exrPixels == ExrPixels::Float ? OIIO::TypeDesc::FLOAT
+                                                       : OIIO::TypeDesc::HALF);
     spec.channelnames = {"R", "G", "B", "A"};
     for (auto& l : layers)
       for (auto& c : l.channels) spec.channelnames.push_back(c);
@@ -85,7 +91,8 @@ void writeImage(const std::string& path, const Image& image, const std::vector<I
       for (int c = 0; c < 4; ++c) px[i * nch + c] = image.rgba[i * 4 + c];
       size_t base = 4;
       for (auto& l : layers) {
-        for (size_t c = 0; c < l.channels.size(); ++c) px[i * nch + base + c] = l.values[i * l.channels.size() + c];
+        for (size_t c = 0; c < l.channels.size(); ++c)
+          px[i * nch + base + c] = l.values[i * l.channels.size() + c];
         base += l.channels.size();
       }
     }
@@ -96,7 +103,8 @@ void writeImage(const std::string& path, const Image& image, const std::vector<I
   if (!ok) {
     std::error_code ec;
     fs::remove(tmp, ec);
-    throw std::runtime_error(fmt::format("{}: cannot write image: {}", path, err.empty() ? "unknown error" : err));
+    throw std::runtime_error(
+        fmt::format("{}: cannot write image: {}", path, err.empty() ? "unknown error" : err));
   }
   std::error_code ec;
   fs::rename(tmp, path, ec);
@@ -113,7 +121,8 @@ void installInterruptCleanup() {
 
 Image readImage(const std::string& path) {
   auto in = OIIO::ImageInput::open(path);
-  if (!in) throw std::runtime_error(fmt::format("{}: cannot open image: {}", path, OIIO::geterror()));
+  if (!in)
+    throw std::runtime_error(fmt::format("{}: cannot open image: {}", path, OIIO::geterror()));
   const OIIO::ImageSpec& spec = in->spec();
   Image img;
   img.width = uint32_t(spec.width);
@@ -122,7 +131,8 @@ Image readImage(const std::string& path) {
   std::vector<float> px(size_t(img.width) * img.height * nch);
   if (!in->read_image(0, 0, 0, nch, OIIO::TypeDesc::FLOAT, px.data()))
     throw std::runtime_error(fmt::format("{}: cannot decode image: {}", path, in->geterror()));
-  bool srgb = spec.format.basetype == OIIO::TypeDesc::UINT8 || spec.format.basetype == OIIO::TypeDesc::UINT16;
+  bool srgb = spec.format.basetype == OIIO::TypeDesc::UINT8 ||
+              spec.format.basetype == OIIO::TypeDesc::UINT16;
   img.rgba.assign(size_t(img.width) * img.height * 4, 0.0f);
   for (size_t i = 0; i < size_t(img.width) * img.height; ++i) {
     for (int c = 0; c < 4; ++c) {

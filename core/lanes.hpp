@@ -47,7 +47,8 @@ struct Lanes {
   // whatever the auto-vectorizer decides about a long shader body (fully unrolled lane loops it
   // often left scalar). The IEEE operations are the same, so results do not change. Vector
   // values stay local to these functions (never passed or returned: that ABI depends on the ISA).
-  static constexpr bool kNative = (N & (N - 1)) == 0 && (std::is_same_v<T, float> || std::is_same_v<T, double>);
+  static constexpr bool kNative =
+      (N & (N - 1)) == 0 && (std::is_same_v<T, float> || std::is_same_v<T, double>);
   enum class Op { Add, Sub, Mul, Div, Neg, Min, Max, Abs };
   template <Op op>
   [[gnu::always_inline]] static Lanes elementwise(const Lanes& a, const Lanes& b) {
@@ -56,14 +57,21 @@ struct Lanes {
       typedef T V __attribute__((vector_size(sizeof(T) * N)));
       V x, y, z;
       std::memcpy(&x, a.v, sizeof x), std::memcpy(&y, b.v, sizeof y);
-      if constexpr (op == Op::Add) z = x + y;
-      else if constexpr (op == Op::Sub) z = x - y;
-      else if constexpr (op == Op::Mul) z = x * y;
-      else if constexpr (op == Op::Div) z = x / y;
-      else if constexpr (op == Op::Neg) z = -x;
+      if constexpr (op == Op::Add)
+        z = x + y;
+      else if constexpr (op == Op::Sub)
+        z = x - y;
+      else if constexpr (op == Op::Mul)
+        z = x * y;
+      else if constexpr (op == Op::Div)
+        z = x / y;
+      else if constexpr (op == Op::Neg)
+        z = -x;
       // IEEE minNum / maxNum: a NaN operand yields the other one (as minNum / maxNum below).
-      else if constexpr (op == Op::Min) z = ((x < y) | (y != y)) ? x : y;
-      else if constexpr (op == Op::Max) z = ((x > y) | (y != y)) ? x : y;
+      else if constexpr (op == Op::Min)
+        z = ((x < y) | (y != y)) ? x : y;
+      else if constexpr (op == Op::Max)
+        z = ((x > y) | (y != y)) ? x : y;
       else if constexpr (op == Op::Abs) { // clear the sign bit, as fabs
         typedef std::conditional_t<sizeof(T) == 4, uint32_t, uint64_t> U;
         typedef U VU __attribute__((vector_size(sizeof(T) * N)));
@@ -76,14 +84,22 @@ struct Lanes {
     } else {
       for (int i = 0; i < N; ++i) {
         const T p = a.v[i], q = b.v[i];
-        if constexpr (op == Op::Add) r.v[i] = p + q;
-        else if constexpr (op == Op::Sub) r.v[i] = p - q;
-        else if constexpr (op == Op::Mul) r.v[i] = p * q;
-        else if constexpr (op == Op::Div) r.v[i] = p / q;
-        else if constexpr (op == Op::Neg) r.v[i] = -p;
-        else if constexpr (op == Op::Min) r.v[i] = p < q || q != q ? p : q;
-        else if constexpr (op == Op::Max) r.v[i] = p > q || q != q ? p : q;
-        else if constexpr (op == Op::Abs) r.v[i] = std::fabs(p);
+        if constexpr (op == Op::Add)
+          r.v[i] = p + q;
+        else if constexpr (op == Op::Sub)
+          r.v[i] = p - q;
+        else if constexpr (op == Op::Mul)
+          r.v[i] = p * q;
+        else if constexpr (op == Op::Div)
+          r.v[i] = p / q;
+        else if constexpr (op == Op::Neg)
+          r.v[i] = -p;
+        else if constexpr (op == Op::Min)
+          r.v[i] = p < q || q != q ? p : q;
+        else if constexpr (op == Op::Max)
+          r.v[i] = p > q || q != q ? p : q;
+        else if constexpr (op == Op::Abs)
+          r.v[i] = std::fabs(p);
       }
     }
     return r;
@@ -128,17 +144,23 @@ To convertLanes(const Lanes<T, N, M>& a) {
 // Lane count of a scalar (1) or a lane type (N), for code generic over both.
 template <class T>
 constexpr int laneCount() {
-  if constexpr (requires { T::kCount; }) return T::kCount;
-  else return 1;
+  if constexpr (requires { T::kCount; })
+    return T::kCount;
+  else
+    return 1;
 }
 
 // IEEE 754 minNum / maxNum (a NaN operand yields the other one, as std::fmin / std::fmax), as
 // a compare and select: GCC calls libm's fminf / fmaxf out of line on x86, which also keeps the
 // lane loops that use them from vectorizing.
 template <class T>
-T minNum(T a, T b) { return a < b || b != b ? a : b; }
+T minNum(T a, T b) {
+  return a < b || b != b ? a : b;
+}
 template <class T>
-T maxNum(T a, T b) { return a > b || b != b ? a : b; }
+T maxNum(T a, T b) {
+  return a > b || b != b ? a : b;
+}
 template <class T, int N, class M>
 Lanes<T, N, M> minNum(const Lanes<T, N, M>& a, const Lanes<T, N, M>& b) {
   using L = Lanes<T, N, M>;
@@ -175,13 +197,16 @@ struct LaneVectors {
   using V = typename VectorOf<T, N>::type;
   using VI = typename VectorOf<I, N>::type;
   static constexpr auto kBits = [] {
-    struct { I v[N]; } b{};
+    struct {
+      I v[N];
+    } b{};
     for (int i = 0; i < N; ++i) b.v[i] = I(1) << i;
     return b;
   }();
   // x, y = the lanes of a and b; bits = lane i's mask bit.
   [[gnu::always_inline]] static void load(V& x, V& y, VI& bits, const T* a, const T* b) {
-    std::memcpy(&x, a, sizeof x), std::memcpy(&y, b, sizeof y), std::memcpy(&bits, kBits.v, sizeof bits);
+    std::memcpy(&x, a, sizeof x), std::memcpy(&y, b, sizeof y),
+        std::memcpy(&bits, kBits.v, sizeof bits);
   }
 };
 
@@ -226,7 +251,8 @@ template <int N, class VI>
 
 // The mask of the lanes where a < b (Strict) or a <= b holds.
 template <bool Strict, class T, int N, class M>
-[[gnu::always_inline]] inline LaneMask compareLanes(const Lanes<T, N, M>& a, const Lanes<T, N, M>& b) {
+[[gnu::always_inline]] inline LaneMask compareLanes(const Lanes<T, N, M>& a,
+                                                    const Lanes<T, N, M>& b) {
   LaneMask m = 0;
   if constexpr (Lanes<T, N, M>::kNative) {
     using LV = LaneVectors<T, N>;
@@ -247,7 +273,9 @@ LaneMask lessThan(const Lanes<T, N, M>& a, const Lanes<T, N, M>& b) {
   return compareLanes<true>(a, b);
 }
 template <class T, int N, class M>
-LaneMask greaterThan(const Lanes<T, N, M>& a, const Lanes<T, N, M>& b) { return lessThan(b, a); }
+LaneMask greaterThan(const Lanes<T, N, M>& a, const Lanes<T, N, M>& b) {
+  return lessThan(b, a);
+}
 // a <= b per lane (false where either is NaN, so not the complement of greaterThan).
 template <class T, int N, class M>
 LaneMask lessEqual(const Lanes<T, N, M>& a, const Lanes<T, N, M>& b) {
@@ -270,7 +298,11 @@ Lanes<T, N, M> select(const Lanes<T, N, M>& f, const Lanes<T, N, M>& t, LaneMask
   }
   return r;
 }
-inline float select(float f, float t, bool cond) { return cond ? t : f; }
-inline double select(double f, double t, bool cond) { return cond ? t : f; }
+inline float select(float f, float t, bool cond) {
+  return cond ? t : f;
+}
+inline double select(double f, double t, bool cond) {
+  return cond ? t : f;
+}
 
 } // namespace tessera

@@ -26,7 +26,7 @@ BindGroupLayoutEntry entryFromReflection(const BindingReflection& b, uint32_t vi
   case K::StorageBuffer:
   case K::ReadOnlyStorageBuffer:
     e.kind = BindGroupLayoutEntry::Kind::Buffer;
-    e.buffer.type = b.kind == K::UniformBuffer  ? BufferBindingType::Uniform
+    e.buffer.type = b.kind == K::UniformBuffer   ? BufferBindingType::Uniform
                     : b.kind == K::StorageBuffer ? BufferBindingType::Storage
                                                  : BufferBindingType::ReadOnlyStorage;
     e.buffer.minBindingSize = b.minBindingSize;
@@ -52,21 +52,27 @@ bool layoutServes(const BindGroupLayoutEntry& le, const BindingReflection& b) {
   using K = BindingReflection::Kind;
   switch (b.kind) {
   case K::UniformBuffer:
-    return le.kind == BindGroupLayoutEntry::Kind::Buffer && le.buffer.type == BufferBindingType::Uniform &&
+    return le.kind == BindGroupLayoutEntry::Kind::Buffer &&
+           le.buffer.type == BufferBindingType::Uniform &&
            (le.buffer.minBindingSize == 0 || le.buffer.minBindingSize >= b.minBindingSize);
   case K::StorageBuffer:
   case K::ReadOnlyStorageBuffer:
-    return le.kind == BindGroupLayoutEntry::Kind::Buffer && le.buffer.type != BufferBindingType::Uniform;
+    return le.kind == BindGroupLayoutEntry::Kind::Buffer &&
+           le.buffer.type != BufferBindingType::Uniform;
   case K::Texture:
-    return le.kind == BindGroupLayoutEntry::Kind::Texture && le.texture.viewDimension == b.viewDimension &&
+    return le.kind == BindGroupLayoutEntry::Kind::Texture &&
+           le.texture.viewDimension == b.viewDimension &&
            le.texture.sampleType != TextureSampleType::Depth;
   case K::DepthTexture:
-    return le.kind == BindGroupLayoutEntry::Kind::Texture && le.texture.viewDimension == b.viewDimension &&
+    return le.kind == BindGroupLayoutEntry::Kind::Texture &&
+           le.texture.viewDimension == b.viewDimension &&
            le.texture.sampleType == TextureSampleType::Depth;
   case K::Sampler:
-    return le.kind == BindGroupLayoutEntry::Kind::Sampler && le.sampler.type != SamplerBindingType::Comparison;
+    return le.kind == BindGroupLayoutEntry::Kind::Sampler &&
+           le.sampler.type != SamplerBindingType::Comparison;
   case K::ComparisonSampler:
-    return le.kind == BindGroupLayoutEntry::Kind::Sampler && le.sampler.type == SamplerBindingType::Comparison;
+    return le.kind == BindGroupLayoutEntry::Kind::Sampler &&
+           le.sampler.type == SamplerBindingType::Comparison;
   }
   return false;
 }
@@ -83,19 +89,23 @@ std::shared_ptr<RenderPipeline> Device::createRenderPipeline(const RenderPipelin
   };
 
   // --- stages ---
-  if (!desc.vertex.module || !desc.vertex.module->valid()) return bad("has an invalid vertex module");
+  if (!desc.vertex.module || !desc.vertex.module->valid())
+    return bad("has an invalid vertex module");
   p->vertexEntry_ = desc.vertex.module->find(desc.vertex.entryPoint, ShaderStageKind::Vertex);
   if (!p->vertexEntry_)
     return bad(fmt::format("names vertex entry point '{}', which module {} lacks",
                            desc.vertex.entryPoint, describe(desc.vertex.module->label())));
   if (desc.fragment) {
-    if (!desc.fragment->module || !desc.fragment->module->valid()) return bad("has an invalid fragment module");
-    p->fragmentEntry_ = desc.fragment->module->find(desc.fragment->entryPoint, ShaderStageKind::Fragment);
+    if (!desc.fragment->module || !desc.fragment->module->valid())
+      return bad("has an invalid fragment module");
+    p->fragmentEntry_ =
+        desc.fragment->module->find(desc.fragment->entryPoint, ShaderStageKind::Fragment);
     if (!p->fragmentEntry_)
       return bad(fmt::format("names fragment entry point '{}', which module {} lacks",
                              desc.fragment->entryPoint, describe(desc.fragment->module->label())));
   }
-  std::vector<std::pair<const EntryPoint*, uint32_t>> stages{{p->vertexEntry_, ShaderStage::Vertex}};
+  std::vector<std::pair<const EntryPoint*, uint32_t>> stages{
+      {p->vertexEntry_, ShaderStage::Vertex}};
   if (p->fragmentEntry_) stages.push_back({p->fragmentEntry_, ShaderStage::Fragment});
 
   // --- layout ---
@@ -109,8 +119,10 @@ std::shared_ptr<RenderPipeline> Device::createRenderPipeline(const RenderPipelin
       for (auto& b : ep->bindings) {
         auto& slot = groups[b.group];
         auto it = slot.find(b.binding);
-        if (it == slot.end()) slot[b.binding] = entryFromReflection(b, stage);
-        else it->second.visibility |= stage;
+        if (it == slot.end())
+          slot[b.binding] = entryFromReflection(b, stage);
+        else
+          it->second.visibility |= stage;
       }
     // Auto layouts mark a sampler 'non-filtering' only if... WebGPU keeps 'filtering' for every
     // non-comparison sampler; textures used with textureLoad only become 'unfilterable-float'
@@ -134,16 +146,19 @@ std::shared_ptr<RenderPipeline> Device::createRenderPipeline(const RenderPipelin
   const auto& bgls = p->layout_->bindGroupLayouts();
   for (auto [ep, stage] : stages)
     for (auto& b : ep->bindings) {
-      const BindGroupLayoutEntry* le = b.group < bgls.size() ? bgls[b.group]->find(b.binding) : nullptr;
+      const BindGroupLayoutEntry* le =
+          b.group < bgls.size() ? bgls[b.group]->find(b.binding) : nullptr;
       if (!le)
-        return bad(fmt::format("entry point '{}' uses @group({}) @binding({}), which the layout lacks",
-                               ep->name, b.group, b.binding));
+        return bad(
+            fmt::format("entry point '{}' uses @group({}) @binding({}), which the layout lacks",
+                        ep->name, b.group, b.binding));
       if (!(le->visibility & stage))
-        return bad(fmt::format("@group({}) @binding({}) is not visible to entry point '{}'", b.group,
-                               b.binding, ep->name));
-      if (!layoutServes(*le, b))
-        return bad(fmt::format("@group({}) @binding({}) in the layout does not match its type in '{}'",
+        return bad(fmt::format("@group({}) @binding({}) is not visible to entry point '{}'",
                                b.group, b.binding, ep->name));
+      if (!layoutServes(*le, b))
+        return bad(
+            fmt::format("@group({}) @binding({}) in the layout does not match its type in '{}'",
+                        b.group, b.binding, ep->name));
     }
   // A filtering sampler must not sample a depth or unfilterable-float texture.
   for (auto [ep, stage] : stages)
@@ -162,7 +177,8 @@ std::shared_ptr<RenderPipeline> Device::createRenderPipeline(const RenderPipelin
     }
 
   // --- vertex buffers ---
-  if (desc.vertex.buffers.size() > limits_.maxVertexBuffers) return bad("has more than maxVertexBuffers buffers");
+  if (desc.vertex.buffers.size() > limits_.maxVertexBuffers)
+    return bad("has more than maxVertexBuffers buffers");
   std::map<uint32_t, VertexFormat> provided;
   for (size_t i = 0; i < desc.vertex.buffers.size(); ++i) {
     const auto& vb = desc.vertex.buffers[i];
@@ -172,7 +188,8 @@ std::shared_ptr<RenderPipeline> Device::createRenderPipeline(const RenderPipelin
     for (auto& a : vb.attributes) {
       const auto& fi = vertexFormatInfo(a.format);
       if (a.shaderLocation >= limits_.maxVertexAttributes)
-        return bad(fmt::format("attribute location {} is over maxVertexAttributes", a.shaderLocation));
+        return bad(
+            fmt::format("attribute location {} is over maxVertexAttributes", a.shaderLocation));
       if (a.offset % std::min<uint64_t>(4, fi.byteSize) != 0)
         return bad(fmt::format("attribute @location({}) offset is misaligned", a.shaderLocation));
       if (vb.arrayStride != 0 && a.offset + fi.byteSize > vb.arrayStride)
@@ -184,9 +201,11 @@ std::shared_ptr<RenderPipeline> Device::createRenderPipeline(const RenderPipelin
   for (auto& in : p->vertexEntry_->inputs) {
     auto it = provided.find(in.location);
     if (it == provided.end())
-      return bad(fmt::format("vertex input @location({}) has no attribute in the vertex buffers", in.location));
+      return bad(fmt::format("vertex input @location({}) has no attribute in the vertex buffers",
+                             in.location));
     if (vertexFormatInfo(it->second).baseType != in.type)
-      return bad(fmt::format("vertex attribute @location({}) format does not match the shader type", in.location));
+      return bad(fmt::format("vertex attribute @location({}) format does not match the shader type",
+                             in.location));
   }
 
   // --- inter-stage interface ---
@@ -199,7 +218,8 @@ std::shared_ptr<RenderPipeline> Device::createRenderPipeline(const RenderPipelin
         return bad(fmt::format("fragment input @location({}) is not a vertex output", in.location));
       if (out->type != in.type || out->components != in.components ||
           out->interpolation != in.interpolation || out->sampling != in.sampling)
-        return bad(fmt::format("@location({}) differs between vertex output and fragment input", in.location));
+        return bad(fmt::format("@location({}) differs between vertex output and fragment input",
+                               in.location));
     }
 
   // --- primitive ---
@@ -213,7 +233,8 @@ std::shared_ptr<RenderPipeline> Device::createRenderPipeline(const RenderPipelin
     const auto& ds = *desc.depthStencil;
     const FormatInfo& fi = formatInfo(ds.format);
     if (!isDepthStencilFormat(ds.format))
-      return bad(fmt::format("depthStencil.format {} is not a depth/stencil format", toString(ds.format)));
+      return bad(
+          fmt::format("depthStencil.format {} is not a depth/stencil format", toString(ds.format)));
     if (fi.isDepth && ds.depthCompare == CompareFunction::Undefined)
       return bad("has a depth format but depthCompare is undefined");
     auto defaultFace = [](const StencilFaceState& s) {
@@ -221,7 +242,8 @@ std::shared_ptr<RenderPipeline> Device::createRenderPipeline(const RenderPipelin
              s.depthFailOp == StencilOperation::Keep && s.passOp == StencilOperation::Keep;
     };
     if (!fi.hasStencil && (!defaultFace(ds.stencilFront) || !defaultFace(ds.stencilBack)))
-      return bad(fmt::format("uses stencil operations but format {} has no stencil", toString(ds.format)));
+      return bad(
+          fmt::format("uses stencil operations but format {} has no stencil", toString(ds.format)));
     if (desc.primitive.topology != PrimitiveTopology::TriangleList &&
         desc.primitive.topology != PrimitiveTopology::TriangleStrip &&
         (ds.depthBias != 0 || ds.depthBiasSlopeScale != 0.0f || ds.depthBiasClamp != 0.0f))
@@ -236,20 +258,25 @@ std::shared_ptr<RenderPipeline> Device::createRenderPipeline(const RenderPipelin
 
   // --- fragment targets ---
   if (desc.fragment) {
-    if (desc.fragment->targets.size() > limits_.maxColorAttachments) return bad("has more than 8 targets");
+    if (desc.fragment->targets.size() > limits_.maxColorAttachments)
+      return bad("has more than 8 targets");
     for (size_t i = 0; i < desc.fragment->targets.size(); ++i) {
       const auto& t = desc.fragment->targets[i];
       if (t.format == TextureFormat::Undefined) continue;
       const FormatInfo& fi = formatInfo(t.format);
       if (!fi.renderable || fi.isDepth)
-        return bad(fmt::format("target {} format {} is not a renderable colour format", i, toString(t.format)));
+        return bad(fmt::format("target {} format {} is not a renderable colour format", i,
+                               toString(t.format)));
       if (t.blend && !fi.blendable)
-        return bad(fmt::format("target {} blends but format {} is not blendable", i, toString(t.format)));
-      if (t.writeMask > ColorWrite::All) return bad(fmt::format("target {} has an invalid writeMask", i));
+        return bad(
+            fmt::format("target {} blends but format {} is not blendable", i, toString(t.format)));
+      if (t.writeMask > ColorWrite::All)
+        return bad(fmt::format("target {} has an invalid writeMask", i));
       bool hasOutput = false;
       for (auto& o : p->fragmentEntry_->outputs) hasOutput |= o.location == i;
       if (!hasOutput && t.writeMask != 0)
-        return bad(fmt::format("target {} has no @location({}) output but its writeMask is not 0", i, i));
+        return bad(
+            fmt::format("target {} has no @location({}) output but its writeMask is not 0", i, i));
     }
   }
   if (recorder_) recorder_->onCreateRenderPipeline(*p);

@@ -72,13 +72,13 @@ struct TextureDescriptor {
 class TextureView;
 struct TextureViewDescriptor {
   std::string label;
-  TextureFormat format = TextureFormat::Undefined;          // undefined: the texture's
+  TextureFormat format = TextureFormat::Undefined; // undefined: the texture's
   TextureViewDimension dimension = TextureViewDimension::Undefined;
   TextureAspect aspect = TextureAspect::All;
   uint32_t baseMipLevel = 0;
-  std::optional<uint32_t> mipLevelCount;                     // default: the rest
+  std::optional<uint32_t> mipLevelCount; // default: the rest
   uint32_t baseArrayLayer = 0;
-  std::optional<uint32_t> arrayLayerCount;                   // default per dimension
+  std::optional<uint32_t> arrayLayerCount; // default per dimension
 };
 
 class Texture : public std::enable_shared_from_this<Texture> {

@@ -19,8 +19,15 @@ enum class InterpolationSampling : uint8_t { Center, Centroid, Sample };
 
 struct BindingReflection {
   uint32_t group = 0, binding = 0;
-  enum class Kind { UniformBuffer, StorageBuffer, ReadOnlyStorageBuffer, Texture, DepthTexture,
-                    Sampler, ComparisonSampler } kind = Kind::UniformBuffer;
+  enum class Kind {
+    UniformBuffer,
+    StorageBuffer,
+    ReadOnlyStorageBuffer,
+    Texture,
+    DepthTexture,
+    Sampler,
+    ComparisonSampler
+  } kind = Kind::UniformBuffer;
   TextureViewDimension viewDimension = TextureViewDimension::D2; // textures
   TextureSampleType sampleType = TextureSampleType::Float;       // texture_2d<f32>: Float
   uint64_t minBindingSize = 0;                                   // buffers: the struct's size
@@ -56,15 +63,15 @@ struct VertexInvocation {
 template <int N>
 struct FragmentInvocation {
   static constexpr int kLanes = N;
-  F32<N> position[4];                              // @builtin(position): x+0.5, y+0.5, z, 1/w
-  F32<N> inputs[kMaxInterStageLocations][4];       // interpolated @location inputs
-  bool frontFacing = true;                         // one facing per batch
-  uint32_t primitiveIndex[N / 4] = {};             // per quad: a batch may hold several triangles of one draw
-  LaneMask helperMask = 0;                         // lanes that only feed derivatives
-  LaneMask activeMask = 0;                         // lanes with real or helper work
-  F32<N> color[kMaxColorAttachments][4];           // @location(i) outputs
-  F32<N> fragDepth;                                // written only if the entry point says so
-  LaneMask discardMask = 0;                        // lanes that executed `discard`
+  F32<N> position[4];                        // @builtin(position): x+0.5, y+0.5, z, 1/w
+  F32<N> inputs[kMaxInterStageLocations][4]; // interpolated @location inputs
+  bool frontFacing = true;                   // one facing per batch
+  uint32_t primitiveIndex[N / 4] = {};   // per quad: a batch may hold several triangles of one draw
+  LaneMask helperMask = 0;               // lanes that only feed derivatives
+  LaneMask activeMask = 0;               // lanes with real or helper work
+  F32<N> color[kMaxColorAttachments][4]; // @location(i) outputs
+  F32<N> fragDepth;                      // written only if the entry point says so
+  LaneMask discardMask = 0;              // lanes that executed `discard`
   const BindingTable* bindings = nullptr;
   // Pixel coordinates of lane 0 of each quad, for the fragment-debugging hook.
   int quadX[N / 4], quadY[N / 4];
@@ -123,7 +130,8 @@ EntryPoint fragmentEntry(std::string name) {
 // "baseline"), for --stats and the benchmark reports.
 inline const char* simdIsaName() {
   __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl"))
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+      __builtin_cpu_supports("avx512vl"))
     return "avx512";
   if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return "avx2";
   return "baseline";

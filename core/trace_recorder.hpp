@@ -28,7 +28,8 @@ public:
   void onCreateBindGroup(const BindGroup&) override;
   void onCreateRenderPipeline(const RenderPipeline&) override;
   void onWriteBuffer(const Buffer&, uint64_t offset, const void* data, uint64_t size) override;
-  void onWriteTexture(const ImageCopyTexture&, const void* data, uint64_t size, const Extent3D&) override;
+  void onWriteTexture(const ImageCopyTexture&, const void* data, uint64_t size,
+                      const Extent3D&) override;
   void onSubmit(const CommandBuffer&) override;
 
 private:

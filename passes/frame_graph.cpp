@@ -12,13 +12,15 @@ namespace tessera {
 uint64_t textureBytes(const GraphTextureDesc& d) {
   uint64_t total = 0;
   for (uint32_t l = 0; l < d.mipLevelCount; ++l)
-    total += uint64_t(std::max(1u, d.width >> l)) * std::max(1u, d.height >> l) * formatInfo(d.format).bytesPerTexel;
+    total += uint64_t(std::max(1u, d.width >> l)) * std::max(1u, d.height >> l) *
+             formatInfo(d.format).bytesPerTexel;
   return total * d.sampleCount;
 }
 
 const std::shared_ptr<Texture>& PassResources::texture(ResourceId id) const {
   const auto& r = graph_->resources_.at(id);
-  if (!r.texture) throw std::logic_error("frame graph: resource '" + r.name + "' is not live in this pass");
+  if (!r.texture)
+    throw std::logic_error("frame graph: resource '" + r.name + "' is not live in this pass");
   return r.texture;
 }
 
@@ -29,9 +31,10 @@ ResourceId PassBuilder::read(ResourceId id) {
 ResourceId PassBuilder::write(ResourceId id) {
   auto& r = graph_->resources_.at(id);
   if (r.writer >= 0 && r.writer != int(pass_))
-    throw std::logic_error(fmt::format("frame graph: '{}' is written by '{}' and '{}'; give each write its own "
-                                       "resource (ping-pong)",
-                                       r.name, graph_->passes_[r.writer].name, graph_->passes_[pass_].name));
+    throw std::logic_error(
+        fmt::format("frame graph: '{}' is written by '{}' and '{}'; give each write its own "
+                    "resource (ping-pong)",
+                    r.name, graph_->passes_[r.writer].name, graph_->passes_[pass_].name));
   r.writer = int(pass_);
   graph_->passes_[pass_].writes.push_back(id);
   return id;
@@ -49,7 +52,9 @@ ResourceId FrameGraph::importTexture(std::string name, std::shared_ptr<Texture> 
   return ResourceId(resources_.size() - 1);
 }
 
-void FrameGraph::markOutput(ResourceId id) { resources_.at(id).output = true; }
+void FrameGraph::markOutput(ResourceId id) {
+  resources_.at(id).output = true;
+}
 
 void FrameGraph::addPass(std::string name, const std::function<void(PassBuilder&)>& setup,
                          std::function<void(const PassResources&)> execute) {
@@ -117,7 +122,8 @@ void FrameGraph::compile() {
     }
     peakBytes_ = std::max(peakBytes_, live);
     for (ResourceId id = 0; id < resources_.size(); ++id)
-      if (slot[id] >= 0 && resources_[id].lastUse == int(i) && !resources_[id].output) pool[slot[id]].second = false;
+      if (slot[id] >= 0 && resources_[id].lastUse == int(i) && !resources_[id].output)
+        pool[slot[id]].second = false;
   }
   compiled_flag_ = true;
 }
@@ -165,7 +171,9 @@ void FrameGraph::execute(Device& device, TexturePool* external) {
     }
     auto t0 = std::chrono::steady_clock::now();
     p.execute(res);
-    passTimes_.push_back({p.name, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count()});
+    passTimes_.push_back(
+        {p.name,
+         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count()});
     for (auto& r : resources_) {
       if (r.lastUse != int(i) || r.imported || r.output) continue;
       for (auto& pe : pool)
@@ -198,13 +206,15 @@ std::string FrameGraph::explain() const {
     std::string reads, writes;
     for (auto id : p.reads) reads += (reads.empty() ? "" : ", ") + resources_[id].name;
     for (auto id : p.writes) writes += (writes.empty() ? "" : ", ") + resources_[id].name;
-    s += fmt::format("  {:2} {:<18} {:<7} reads [{}] writes [{}]\n", i, p.name, p.culled ? "CULLED" : "kept", reads,
-                     writes);
+    s += fmt::format("  {:2} {:<18} {:<7} reads [{}] writes [{}]\n", i, p.name,
+                     p.culled ? "CULLED" : "kept", reads, writes);
   }
   s += "resources:\n";
   for (const auto& r : resources_) {
-    std::string life = r.firstUse < 0 ? "unused" : fmt::format("passes {}..{}", r.firstUse, r.lastUse);
-    s += fmt::format("  {:<18} {}x{} {}{} {:>9.2f} MiB  {}{}\n", r.name, r.desc.width, r.desc.height, toString(r.desc.format),
+    std::string life =
+        r.firstUse < 0 ? "unused" : fmt::format("passes {}..{}", r.firstUse, r.lastUse);
+    s += fmt::format("  {:<18} {}x{} {}{} {:>9.2f} MiB  {}{}\n", r.name, r.desc.width,
+                     r.desc.height, toString(r.desc.format),
                      r.desc.sampleCount > 1 ? fmt::format(" x{}", r.desc.sampleCount) : "",
                      double(textureBytes(r.desc)) / (1 << 20), life,
                      r.imported ? " (imported)" : (r.output ? " (output)" : " (transient)"));

@@ -82,7 +82,9 @@ public:
   void compile();
   void execute(Device& device, TexturePool* pool = nullptr);
   // Called before each kept pass runs (index among kept passes, their count, the pass name).
-  void setProgress(std::function<void(size_t, size_t, const std::string&)> cb) { progress_ = std::move(cb); }
+  void setProgress(std::function<void(size_t, size_t, const std::string&)> cb) {
+    progress_ = std::move(cb);
+  }
   // The compiled graph as text: passes kept and culled, resources with size and lifetime, and
   // the peak memory of transient textures.
   std::string explain() const;
@@ -106,7 +108,7 @@ private:
     std::shared_ptr<Texture> imported;
     std::shared_ptr<Texture> texture; // live during execute
     bool output = false;
-    int firstUse = -1, lastUse = -1;  // pass indices among kept passes
+    int firstUse = -1, lastUse = -1; // pass indices among kept passes
     uint32_t refCount = 0;
     int writer = -1;
   };

@@ -12,7 +12,9 @@ struct FrameRenderer::Impl {
   Device& device;
   std::shared_ptr<BindGroupLayout> materialLayout, objectLayout;
   std::shared_ptr<PipelineLayout> pbrLayout;
-  std::map<std::tuple<TextureFormat, uint32_t, shaders::ShadingArithmetic>, std::shared_ptr<RenderPipeline>> pbrPipelines;
+  std::map<std::tuple<TextureFormat, uint32_t, shaders::ShadingArithmetic>,
+           std::shared_ptr<RenderPipeline>>
+      pbrPipelines;
   PostPasses post;
   ScreenSpacePasses screenSpace;
   TexturePool pool; // transient targets reused from frame to frame
@@ -34,20 +36,26 @@ struct FrameRenderer::Impl {
     materialLayout = d.createBindGroupLayout(
         {"pbr material",
          {buffer(0, ShaderStage::Vertex | ShaderStage::Fragment, sizeof(shaders::FrameUniforms)),
-          buffer(1, ShaderStage::Fragment, sizeof(shaders::MaterialUniforms)), texture(2), texture(3), texture(4), samp}});
-    objectLayout = d.createBindGroupLayout({"pbr object", {buffer(0, ShaderStage::Vertex, sizeof(shaders::ObjectUniforms))}});
+          buffer(1, ShaderStage::Fragment, sizeof(shaders::MaterialUniforms)), texture(2),
+          texture(3), texture(4), samp}});
+    objectLayout = d.createBindGroupLayout(
+        {"pbr object", {buffer(0, ShaderStage::Vertex, sizeof(shaders::ObjectUniforms))}});
     pbrLayout = d.createPipelineLayout({"pbr", {materialLayout, objectLayout}});
   }
 
-  std::shared_ptr<ShaderModule> pbrModule(shaders::ShadingArithmetic a) { return screenSpace.pbrModule(a); }
+  std::shared_ptr<ShaderModule> pbrModule(shaders::ShadingArithmetic a) {
+    return screenSpace.pbrModule(a);
+  }
 
-  std::shared_ptr<RenderPipeline> pbrPipeline(TextureFormat color, uint32_t samples, shaders::ShadingArithmetic a) {
+  std::shared_ptr<RenderPipeline> pbrPipeline(TextureFormat color, uint32_t samples,
+                                              shaders::ShadingArithmetic a) {
     auto key = std::make_tuple(color, samples, a);
     auto it = pbrPipelines.find(key);
     if (it != pbrPipelines.end()) return it->second;
     RenderPipelineDescriptor pd;
-    pd.label = fmt::format("pbr forward {} x{}{}", toString(color), samples,
-                           a == shaders::ShadingArithmetic::Exact ? "" : fmt::format(" ({})", shaders::toString(a)));
+    pd.label = fmt::format(
+        "pbr forward {} x{}{}", toString(color), samples,
+        a == shaders::ShadingArithmetic::Exact ? "" : fmt::format(" ({})", shaders::toString(a)));
     pd.layout = pbrLayout;
     pd.vertex.module = pbrModule(a);
     pd.vertex.entryPoint = "vs_main";
@@ -62,11 +70,15 @@ struct FrameRenderer::Impl {
 
 FrameRenderer::FrameRenderer(Device& device) : impl_(std::make_unique<Impl>(device)) {}
 FrameRenderer::~FrameRenderer() = default;
-const std::shared_ptr<BindGroupLayout>& FrameRenderer::materialLayout() const { return impl_->materialLayout; }
-const std::shared_ptr<BindGroupLayout>& FrameRenderer::objectLayout() const { return impl_->objectLayout; }
+const std::shared_ptr<BindGroupLayout>& FrameRenderer::materialLayout() const {
+  return impl_->materialLayout;
+}
+const std::shared_ptr<BindGroupLayout>& FrameRenderer::objectLayout() const {
+  return impl_->objectLayout;
+}
 
-void FrameRenderer::build(FrameGraph& g, const GpuScene& scene, const FrameSettings& s, const AovRequest& aovs,
-                          FrameOutput& out) {
+void FrameRenderer::build(FrameGraph& g, const GpuScene& scene, const FrameSettings& s,
+                          const AovRequest& aovs, FrameOutput& out) {
   Impl& m = *impl_;
   const Effects& fx = s.effects;
   const uint32_t w = s.width, h = s.height;
@@ -84,7 +96,9 @@ void FrameRenderer::build(FrameGraph& g, const GpuScene& scene, const FrameSetti
 
   if (!screenSpace) {
     // Forward: PBR straight into the lit target (multisampled + resolve when MSAA is on).
-    ResourceId msColor = s.msaa > 1 ? g.createTexture("lit msaa", {w, h, litIsOutput ? s.outputFormat : hdr, s.msaa}) : 0;
+    ResourceId msColor =
+        s.msaa > 1 ? g.createTexture("lit msaa", {w, h, litIsOutput ? s.outputFormat : hdr, s.msaa})
+                   : 0;
     ResourceId depth = g.createTexture("depth", {w, h, TextureFormat::Depth32Float, s.msaa});
     TextureFormat litFormat = litIsOutput ? s.outputFormat : hdr;
     g.addPass(
@@ -94,7 +108,8 @@ void FrameRenderer::build(FrameGraph& g, const GpuScene& scene, const FrameSetti
           b.write(depth);
           if (s.msaa > 1) b.write(msColor);
         },
-        [&m, &scene, lit, depth, msColor, samples = s.msaa, litFormat, arithmetic = s.arithmetic](const PassResources& r) {
+        [&m, &scene, lit, depth, msColor, samples = s.msaa, litFormat,
+         arithmetic = s.arithmetic](const PassResources& r) {
           auto pipeline = m.pbrPipeline(litFormat, samples, arithmetic);
           auto enc = r.device().createCommandEncoder({"forward pbr"});
           RenderPassDescriptor rp{"forward pbr", {}, {}};
@@ -123,7 +138,8 @@ void FrameRenderer::build(FrameGraph& g, const GpuScene& scene, const FrameSetti
   out.explain = g.explain();
 }
 
-FrameOutput FrameRenderer::render(const GpuScene& scene, const FrameSettings& s, const AovRequest& aovs) {
+FrameOutput FrameRenderer::render(const GpuScene& scene, const FrameSettings& s,
+                                  const AovRequest& aovs) {
   FrameGraph g;
   FrameOutput out;
   build(g, scene, s, aovs, out);

@@ -15,7 +15,7 @@ struct FrameOutput {
   std::shared_ptr<Texture> color; // outputFormat, single-sampled
   // Arbitrary output variables kept for EXR layers when requested (single-sampled).
   std::shared_ptr<Texture> depth, normal, albedo, ao;
-  std::string explain;            // the compiled graph (tessera render --explain)
+  std::string explain; // the compiled graph (tessera render --explain)
   std::vector<std::string> passesRun;
   std::vector<std::pair<std::string, double>> passTimesMs;
   uint64_t peakTransientBytes = 0;
@@ -36,11 +36,14 @@ public:
   const std::shared_ptr<BindGroupLayout>& objectLayout() const;
 
   // Builds and compiles the graph only (for --explain and graph tests).
-  void build(FrameGraph& graph, const GpuScene& scene, const FrameSettings& settings, const AovRequest& aovs,
-             FrameOutput& out);
-  FrameOutput render(const GpuScene& scene, const FrameSettings& settings, const AovRequest& aovs = {});
+  void build(FrameGraph& graph, const GpuScene& scene, const FrameSettings& settings,
+             const AovRequest& aovs, FrameOutput& out);
+  FrameOutput render(const GpuScene& scene, const FrameSettings& settings,
+                     const AovRequest& aovs = {});
   // Progress of render(): called before each pass (done, total, pass name).
-  void setProgress(std::function<void(size_t, size_t, const std::string&)> cb) { progress_ = std::move(cb); }
+  void setProgress(std::function<void(size_t, size_t, const std::string&)> cb) {
+    progress_ = std::move(cb);
+  }
 
 private:
   struct Impl;

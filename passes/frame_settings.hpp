@@ -20,9 +20,9 @@ Effects parseEffects(const std::string& list);
 std::string toString(const Effects& e);
 
 struct SsaoParams {
-  uint32_t samples = 16;  // hemisphere kernel size (4..64)
-  float radius = 0.5f;    // world units
-  float bias = 0.025f;    // depth bias against self-occlusion
+  uint32_t samples = 16;   // hemisphere kernel size (4..64)
+  float radius = 0.5f;     // world units
+  float bias = 0.025f;     // depth bias against self-occlusion
   uint32_t blurRadius = 2; // 4x4 box blur (depth-aware) around each pixel
 };
 struct SsrParams {

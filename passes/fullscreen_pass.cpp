@@ -4,10 +4,11 @@
 
 namespace tessera {
 
-std::shared_ptr<RenderPipeline> FullscreenPipelines::get(const std::shared_ptr<ShaderModule>& module,
-                                                         const std::string& entry, TextureFormat format,
-                                                         const std::optional<BlendState>& blend) {
-  std::string key = fmt::format("{}/{}/{}/{}", module->label(), entry, toString(format), blend.has_value());
+std::shared_ptr<RenderPipeline>
+FullscreenPipelines::get(const std::shared_ptr<ShaderModule>& module, const std::string& entry,
+                         TextureFormat format, const std::optional<BlendState>& blend) {
+  std::string key =
+      fmt::format("{}/{}/{}/{}", module->label(), entry, toString(format), blend.has_value());
   auto it = cache_.find(key);
   if (it != cache_.end()) return it->second;
   RenderPipelineDescriptor pd;
@@ -49,13 +50,16 @@ void FullscreenPipelines::add(FrameGraph& g, FullscreenPassDesc desc) {
         for (auto& bd : desc.bindings) {
           BindGroupEntry e;
           e.binding = bd.binding;
-          if (bd.sampler) e.sampler = bd.sampler;
-          else e.textureView = r.view(bd.texture);
+          if (bd.sampler)
+            e.sampler = bd.sampler;
+          else
+            e.textureView = r.view(bd.texture);
           entries.push_back(e);
         }
         if (!desc.uniforms.empty()) {
-          auto buf = dev.createBuffer({desc.name + " uniforms", (desc.uniforms.size() + 15) / 16 * 16,
-                                       BufferUsage::Uniform | BufferUsage::CopyDst});
+          auto buf =
+              dev.createBuffer({desc.name + " uniforms", (desc.uniforms.size() + 15) / 16 * 16,
+                                BufferUsage::Uniform | BufferUsage::CopyDst});
           std::vector<std::byte> padded(buf->size());
           std::memcpy(padded.data(), desc.uniforms.data(), desc.uniforms.size());
           dev.queue().writeBuffer(*buf, 0, padded.data(), padded.size());

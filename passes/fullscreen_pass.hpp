@@ -13,8 +13,8 @@ namespace tessera {
 
 struct FullscreenBinding {
   uint32_t binding;
-  ResourceId texture = ~ResourceId(0);  // a graph texture, or
-  std::shared_ptr<Sampler> sampler;     // a sampler
+  ResourceId texture = ~ResourceId(0); // a graph texture, or
+  std::shared_ptr<Sampler> sampler;    // a sampler
 };
 
 struct FullscreenPassDesc {
@@ -40,8 +40,9 @@ std::vector<std::byte> uniformBytes(const T& value) {
 class FullscreenPipelines {
 public:
   explicit FullscreenPipelines(Device& d) : device_(d) {}
-  std::shared_ptr<RenderPipeline> get(const std::shared_ptr<ShaderModule>& module, const std::string& entry,
-                                      TextureFormat format, const std::optional<BlendState>& blend);
+  std::shared_ptr<RenderPipeline> get(const std::shared_ptr<ShaderModule>& module,
+                                      const std::string& entry, TextureFormat format,
+                                      const std::optional<BlendState>& blend);
   void add(FrameGraph& g, FullscreenPassDesc desc);
   std::shared_ptr<Sampler> linearClamp();
   std::shared_ptr<Sampler> nearestClamp();

@@ -5,8 +5,10 @@ namespace tessera {
 VertexBufferLayout sceneVertexLayout() {
   VertexBufferLayout l;
   l.arrayStride = kVertexFloats * 4;
-  l.attributes = {{VertexFormat::Float32x3, 0, 0}, {VertexFormat::Float32x3, 12, 1},
-                  {VertexFormat::Float32x2, 24, 2}, {VertexFormat::Float32x4, 32, 3}};
+  l.attributes = {{VertexFormat::Float32x3, 0, 0},
+                  {VertexFormat::Float32x3, 12, 1},
+                  {VertexFormat::Float32x2, 24, 2},
+                  {VertexFormat::Float32x4, 32, 3}};
   return l;
 }
 

@@ -13,18 +13,18 @@ struct GpuDraw {
   std::shared_ptr<Buffer> vertexBuffer; // position f32x3, normal f32x3, uv f32x2, tangent f32x4
   std::shared_ptr<Buffer> indexBuffer;  // uint32
   uint32_t indexCount = 0;
-  std::shared_ptr<BindGroup> material;  // @group(0): frame, material, 3 textures, sampler
-  std::shared_ptr<BindGroup> object;    // @group(1): model matrices
+  std::shared_ptr<BindGroup> material; // @group(0): frame, material, 3 textures, sampler
+  std::shared_ptr<BindGroup> object;   // @group(1): model matrices
   std::string label;
 };
 
 struct GpuScene {
   std::shared_ptr<Buffer> frameUniforms;
-  shaders::FrameUniforms frame;   // CPU copy (matrices for screen-space passes)
-  float projection[16];           // column-major view->clip, [0,1] depth
-  float inverseProjection[16];    // clip->view, to rebuild view position from depth
-  float inverseViewProj[16];      // clip->world (deferred lighting)
-  float inverseView[16];          // view->world (normals)
+  shaders::FrameUniforms frame; // CPU copy (matrices for screen-space passes)
+  float projection[16];         // column-major view->clip, [0,1] depth
+  float inverseProjection[16];  // clip->view, to rebuild view position from depth
+  float inverseViewProj[16];    // clip->world (deferred lighting)
+  float inverseView[16];        // view->world (normals)
   std::vector<GpuDraw> draws;
 };
 

@@ -18,7 +18,8 @@ std::shared_ptr<ShaderModule> ScreenSpacePasses::pbrModule(shaders::ShadingArith
   return m;
 }
 
-std::shared_ptr<RenderPipeline> ScreenSpacePasses::deferredPipeline(TextureFormat format, shaders::ShadingArithmetic a) {
+std::shared_ptr<RenderPipeline> ScreenSpacePasses::deferredPipeline(TextureFormat format,
+                                                                    shaders::ShadingArithmetic a) {
   auto& p = deferred_[{format, a}];
   if (p) return p;
   RenderPipelineDescriptor dd;
@@ -33,11 +34,13 @@ std::shared_ptr<RenderPipeline> ScreenSpacePasses::deferredPipeline(TextureForma
 }
 
 namespace {
-void copyMatrix(wgsl::mat4x4f& dst, const float* src) { std::memcpy(&dst, src, 64); }
+void copyMatrix(wgsl::mat4x4f& dst, const float* src) {
+  std::memcpy(&dst, src, 64);
+}
 } // namespace
 
-void ScreenSpacePasses::addDeferred(FrameGraph& g, const GpuScene& scene, const FrameSettings& s, const AovRequest& aovs,
-                                    ResourceId lit, FrameOutput& out) {
+void ScreenSpacePasses::addDeferred(FrameGraph& g, const GpuScene& scene, const FrameSettings& s,
+                                    const AovRequest& aovs, ResourceId lit, FrameOutput& out) {
   const uint32_t w = s.width, h = s.height;
   const Effects& fx = s.effects;
   ResourceId normal = g.createTexture("gbuffer normal", {w, h, kGBufferNormal});
@@ -59,7 +62,10 @@ void ScreenSpacePasses::addDeferred(FrameGraph& g, const GpuScene& scene, const 
     pd.vertex.buffers = {sceneVertexLayout()};
     pd.primitive.cullMode = CullMode::Back;
     pd.depthStencil = DepthStencilState{TextureFormat::Depth32Float, true, CompareFunction::Less};
-    pd.fragment = FragmentState{pd.vertex.module, "fs_gbuffer", {{kGBufferNormal}, {kGBufferAlbedo}, {kGBufferMaterial}, {kGBufferEmissive}}};
+    pd.fragment =
+        FragmentState{pd.vertex.module,
+                      "fs_gbuffer",
+                      {{kGBufferNormal}, {kGBufferAlbedo}, {kGBufferMaterial}, {kGBufferEmissive}}};
     if (!scene.draws.empty()) {
       pd.layout = device_.createPipelineLayout(
           {"gbuffer", {scene.draws[0].material->layoutRef(), scene.draws[0].object->layoutRef()}});
@@ -72,7 +78,8 @@ void ScreenSpacePasses::addDeferred(FrameGraph& g, const GpuScene& scene, const 
       [&](PassBuilder& b) {
         b.write(normal), b.write(albedo), b.write(material), b.write(emissive), b.write(depth);
       },
-      [pipeline = gbuffer, &scene, normal, albedo, material, emissive, depth](const PassResources& r) {
+      [pipeline = gbuffer, &scene, normal, albedo, material, emissive,
+       depth](const PassResources& r) {
         auto enc = r.device().createCommandEncoder({"gbuffer"});
         RenderPassDescriptor rp{"gbuffer", {}, {}};
         for (ResourceId id : {normal, albedo, material, emissive}) {
@@ -102,13 +109,24 @@ void ScreenSpacePasses::addDeferred(FrameGraph& g, const GpuScene& scene, const 
     u.width = float(w), u.height = float(h);
     ResourceId raw = g.createTexture("ssao raw", {w, h, kAoFormat});
     ao = g.createTexture("ssao", {w, h, kAoFormat});
-    pipelines_.add(g, {"ssao", ssao_, "fs_ssao", {{0, depth}, {1, normal}}, uniformBytes(u), 2, raw, kAoFormat});
-    pipelines_.add(g, {"ssao blur", ssao_, "fs_ssao_blur", {{0, depth}, {3, raw}}, uniformBytes(u), 2, ao, kAoFormat});
+    pipelines_.add(
+        g,
+        {"ssao", ssao_, "fs_ssao", {{0, depth}, {1, normal}}, uniformBytes(u), 2, raw, kAoFormat});
+    pipelines_.add(g, {"ssao blur",
+                       ssao_,
+                       "fs_ssao_blur",
+                       {{0, depth}, {3, raw}},
+                       uniformBytes(u),
+                       2,
+                       ao,
+                       kAoFormat});
     if (aovs.ao) g.markOutput(ao), out.aoId = ao;
   }
 
-  ResourceId litTarget = fx.ssr ? g.createTexture("lit (before ssr)", {w, h, TextureFormat::RGBA16Float}) : lit;
-  auto deferred = deferredPipeline(litTarget == out.colorId ? s.outputFormat : TextureFormat::RGBA16Float, s.arithmetic);
+  ResourceId litTarget =
+      fx.ssr ? g.createTexture("lit (before ssr)", {w, h, TextureFormat::RGBA16Float}) : lit;
+  auto deferred = deferredPipeline(
+      litTarget == out.colorId ? s.outputFormat : TextureFormat::RGBA16Float, s.arithmetic);
   shaders::DeferredUniforms du{};
   {
     // inverse(viewProj) and inverse(view) from the frame's matrices (computed by the scene).
@@ -123,11 +141,14 @@ void ScreenSpacePasses::addDeferred(FrameGraph& g, const GpuScene& scene, const 
         if (fx.ssao) b.read(ao);
         b.write(litTarget);
       },
-      [this, deferred, &scene, du, normal, albedo, material, emissive, depth, ao, litTarget](const PassResources& r) {
+      [this, deferred, &scene, du, normal, albedo, material, emissive, depth, ao,
+       litTarget](const PassResources& r) {
         Device& dev = r.device();
-        auto buf = dev.createBuffer({"deferred uniforms", sizeof du, BufferUsage::Uniform | BufferUsage::CopyDst});
+        auto buf = dev.createBuffer(
+            {"deferred uniforms", sizeof du, BufferUsage::Uniform | BufferUsage::CopyDst});
         dev.queue().writeBuffer(*buf, 0, &du, sizeof du);
-        auto g0 = dev.createBindGroup({"deferred frame", deferred->getBindGroupLayout(0), {{0, scene.frameUniforms}}});
+        auto g0 = dev.createBindGroup(
+            {"deferred frame", deferred->getBindGroupLayout(0), {{0, scene.frameUniforms}}});
         std::vector<BindGroupEntry> e;
         uint32_t b = 0;
         for (ResourceId id : {normal, albedo, material, emissive, depth}) {
@@ -167,8 +188,14 @@ void ScreenSpacePasses::addDeferred(FrameGraph& g, const GpuScene& scene, const 
     copyMatrix(u.inverseProjection, scene.inverseProjection);
     u.steps = s.ssr.steps, u.thickness = s.ssr.thickness, u.maxDistance = s.ssr.maxDistance;
     u.width = float(w), u.height = float(h);
-    pipelines_.add(g, {"ssr", ssr_, "fs_ssr", {{0, litTarget}, {1, depth}, {2, normal}, {3, material}}, uniformBytes(u), 4,
-                       lit, TextureFormat::RGBA16Float});
+    pipelines_.add(g, {"ssr",
+                       ssr_,
+                       "fs_ssr",
+                       {{0, litTarget}, {1, depth}, {2, normal}, {3, material}},
+                       uniformBytes(u),
+                       4,
+                       lit,
+                       TextureFormat::RGBA16Float});
   }
 }
 

@@ -9,8 +9,8 @@ namespace tessera {
 class ScreenSpacePasses {
 public:
   explicit ScreenSpacePasses(Device& device);
-  void addDeferred(FrameGraph& g, const GpuScene& scene, const FrameSettings& s, const AovRequest& aovs, ResourceId lit,
-                   FrameOutput& out);
+  void addDeferred(FrameGraph& g, const GpuScene& scene, const FrameSettings& s,
+                   const AovRequest& aovs, ResourceId lit, FrameOutput& out);
   // The PBR module for an arithmetic, created on first use; the forward pipelines share it.
   std::shared_ptr<ShaderModule> pbrModule(shaders::ShadingArithmetic a);
 
@@ -20,8 +20,10 @@ private:
   std::shared_ptr<ShaderModule> pbr_[3], ssao_, ssr_; // pbr_ per ShadingArithmetic, on first use
   std::shared_ptr<RenderPipeline> gbuffer_[3];
   // By lit target format and arithmetic.
-  std::map<std::pair<TextureFormat, shaders::ShadingArithmetic>, std::shared_ptr<RenderPipeline>> deferred_;
-  std::shared_ptr<RenderPipeline> deferredPipeline(TextureFormat format, shaders::ShadingArithmetic a);
+  std::map<std::pair<TextureFormat, shaders::ShadingArithmetic>, std::shared_ptr<RenderPipeline>>
+      deferred_;
+  std::shared_ptr<RenderPipeline> deferredPipeline(TextureFormat format,
+                                                   shaders::ShadingArithmetic a);
   std::shared_ptr<BindGroup> empty_;
   std::shared_ptr<PipelineLayout> gbufferLayout_;
 };

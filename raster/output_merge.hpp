@@ -19,15 +19,23 @@ namespace tessera::raster {
 
 inline bool compare(CompareFunction f, float a, float b) { // "a op b": fragment vs stored
   switch (f) {
-  case CompareFunction::Never: return false;
-  case CompareFunction::Less: return a < b;
-  case CompareFunction::Equal: return a == b;
-  case CompareFunction::LessEqual: return a <= b;
-  case CompareFunction::Greater: return a > b;
-  case CompareFunction::NotEqual: return a != b;
-  case CompareFunction::GreaterEqual: return a >= b;
+  case CompareFunction::Never:
+    return false;
+  case CompareFunction::Less:
+    return a < b;
+  case CompareFunction::Equal:
+    return a == b;
+  case CompareFunction::LessEqual:
+    return a <= b;
+  case CompareFunction::Greater:
+    return a > b;
+  case CompareFunction::NotEqual:
+    return a != b;
+  case CompareFunction::GreaterEqual:
+    return a >= b;
   case CompareFunction::Always:
-  case CompareFunction::Undefined: return true;
+  case CompareFunction::Undefined:
+    return true;
   }
   return true;
 }
@@ -38,14 +46,22 @@ inline bool compareU(CompareFunction f, uint32_t a, uint32_t b) {
 
 inline uint8_t stencilOp(StencilOperation op, uint8_t cur, uint8_t ref) {
   switch (op) {
-  case StencilOperation::Keep: return cur;
-  case StencilOperation::Zero: return 0;
-  case StencilOperation::Replace: return ref;
-  case StencilOperation::Invert: return uint8_t(~cur);
-  case StencilOperation::IncrementClamp: return cur == 255 ? 255 : uint8_t(cur + 1);
-  case StencilOperation::DecrementClamp: return cur == 0 ? 0 : uint8_t(cur - 1);
-  case StencilOperation::IncrementWrap: return uint8_t(cur + 1);
-  case StencilOperation::DecrementWrap: return uint8_t(cur - 1);
+  case StencilOperation::Keep:
+    return cur;
+  case StencilOperation::Zero:
+    return 0;
+  case StencilOperation::Replace:
+    return ref;
+  case StencilOperation::Invert:
+    return uint8_t(~cur);
+  case StencilOperation::IncrementClamp:
+    return cur == 255 ? 255 : uint8_t(cur + 1);
+  case StencilOperation::DecrementClamp:
+    return cur == 0 ? 0 : uint8_t(cur - 1);
+  case StencilOperation::IncrementWrap:
+    return uint8_t(cur + 1);
+  case StencilOperation::DecrementWrap:
+    return uint8_t(cur - 1);
   }
   return cur;
 }
@@ -53,37 +69,56 @@ inline uint8_t stencilOp(StencilOperation op, uint8_t cur, uint8_t ref) {
 // Blend factor for channel c (3 = alpha) per the spec's GPUBlendFactor table.
 inline float blendFactor(BlendFactor f, const float* src, const float* dst, const float* k, int c) {
   switch (f) {
-  case BlendFactor::Zero: return 0.0f;
-  case BlendFactor::One: return 1.0f;
-  case BlendFactor::Src: return src[c];
-  case BlendFactor::OneMinusSrc: return 1.0f - src[c];
-  case BlendFactor::SrcAlpha: return src[3];
-  case BlendFactor::OneMinusSrcAlpha: return 1.0f - src[3];
-  case BlendFactor::Dst: return dst[c];
-  case BlendFactor::OneMinusDst: return 1.0f - dst[c];
-  case BlendFactor::DstAlpha: return dst[3];
-  case BlendFactor::OneMinusDstAlpha: return 1.0f - dst[3];
-  case BlendFactor::SrcAlphaSaturated: return c == 3 ? 1.0f : minNum(src[3], 1.0f - dst[3]);
-  case BlendFactor::Constant: return k[c];
-  case BlendFactor::OneMinusConstant: return 1.0f - k[c];
+  case BlendFactor::Zero:
+    return 0.0f;
+  case BlendFactor::One:
+    return 1.0f;
+  case BlendFactor::Src:
+    return src[c];
+  case BlendFactor::OneMinusSrc:
+    return 1.0f - src[c];
+  case BlendFactor::SrcAlpha:
+    return src[3];
+  case BlendFactor::OneMinusSrcAlpha:
+    return 1.0f - src[3];
+  case BlendFactor::Dst:
+    return dst[c];
+  case BlendFactor::OneMinusDst:
+    return 1.0f - dst[c];
+  case BlendFactor::DstAlpha:
+    return dst[3];
+  case BlendFactor::OneMinusDstAlpha:
+    return 1.0f - dst[3];
+  case BlendFactor::SrcAlphaSaturated:
+    return c == 3 ? 1.0f : minNum(src[3], 1.0f - dst[3]);
+  case BlendFactor::Constant:
+    return k[c];
+  case BlendFactor::OneMinusConstant:
+    return 1.0f - k[c];
   }
   return 0.0f;
 }
 
 inline float blendOp(BlendOperation op, float s, float fs, float d, float fd) {
   switch (op) {
-  case BlendOperation::Add: return s * fs + d * fd;
-  case BlendOperation::Subtract: return s * fs - d * fd;
-  case BlendOperation::ReverseSubtract: return d * fd - s * fs;
-  case BlendOperation::Min: return minNum(s, d); // min/max ignore the factors
-  case BlendOperation::Max: return maxNum(s, d);
+  case BlendOperation::Add:
+    return s * fs + d * fd;
+  case BlendOperation::Subtract:
+    return s * fs - d * fd;
+  case BlendOperation::ReverseSubtract:
+    return d * fd - s * fs;
+  case BlendOperation::Min:
+    return minNum(s, d); // min/max ignore the factors
+  case BlendOperation::Max:
+    return maxNum(s, d);
   }
   return s;
 }
 
 // Blends src onto dst in place (linear values). For unorm targets the source and constant are
 // clamped to [0, 1] first, as Vulkan requires for fixed-point attachments.
-inline void blend(const BlendState& b, bool unorm, const float* srcIn, float* dst, const float* kIn) {
+inline void blend(const BlendState& b, bool unorm, const float* srcIn, float* dst,
+                  const float* kIn) {
   float src[4], k[4];
   for (int c = 0; c < 4; ++c) {
     src[c] = unorm ? minNum(maxNum(srcIn[c], 0.0f), 1.0f) : srcIn[c];
@@ -102,7 +137,9 @@ inline void blend(const BlendState& b, bool unorm, const float* srcIn, float* ds
 // arithmetic as encodeTexel / decodeTexel (which handle every other format).
 inline void storeTexel(TextureFormat f, const float* v, std::byte* dst) {
   switch (f) {
-  case TextureFormat::R8Unorm: dst[0] = std::byte(floatToUnorm(v[0], 8)); return;
+  case TextureFormat::R8Unorm:
+    dst[0] = std::byte(floatToUnorm(v[0], 8));
+    return;
   case TextureFormat::RGBA8Unorm:
     for (int c = 0; c < 4; ++c) dst[c] = std::byte(floatToUnorm(v[c], 8));
     return;
@@ -116,9 +153,14 @@ inline void storeTexel(TextureFormat f, const float* v, std::byte* dst) {
     return;
   }
   case TextureFormat::R32Float:
-  case TextureFormat::Depth32Float: std::memcpy(dst, v, 4); return;
-  case TextureFormat::RGBA32Float: std::memcpy(dst, v, 16); return;
-  default: encodeTexel(f, v, dst);
+  case TextureFormat::Depth32Float:
+    std::memcpy(dst, v, 4);
+    return;
+  case TextureFormat::RGBA32Float:
+    std::memcpy(dst, v, 16);
+    return;
+  default:
+    encodeTexel(f, v, dst);
   }
 }
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
@@ -127,29 +169,33 @@ inline void storeTexel(TextureFormat f, const float* v, std::byte* dst) {
 // one quiet NaN floatToHalf gives. Only called where kCpuIsV4 holds; inlined into the
 // x86-64-v4 clones of the tile kernel. tests/raster/output_merge_test.cpp checks it against
 // floatToHalf.
-[[gnu::target("avx512f,avx512bw,avx512vl")]] inline void floatsToHalves16(const float* in, uint16_t* out) {
+[[gnu::target("avx512f,avx512bw,avx512vl")]] inline void floatsToHalves16(const float* in,
+                                                                          uint16_t* out) {
   const __m512 v = _mm512_loadu_ps(in);
   const __m256i h = _mm512_cvtps_ph(v, _MM_FROUND_TO_NEAREST_INT);
   const __m256i nan = _mm256_or_si256(
-      _mm512_cvtepi32_epi16(_mm512_and_si512(_mm512_srli_epi32(_mm512_castps_si512(v), 16), _mm512_set1_epi32(0x8000))),
+      _mm512_cvtepi32_epi16(_mm512_and_si512(_mm512_srli_epi32(_mm512_castps_si512(v), 16),
+                                             _mm512_set1_epi32(0x8000))),
       _mm256_set1_epi16(0x7e00));
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(out),
                       _mm256_mask_blend_epi16(_mm512_cmp_ps_mask(v, v, _CMP_UNORD_Q), h, nan));
 }
 // linearToSrgb8 of 16 floats: the bucket and the threshold are gathered (a 4-byte gather from
 // the byte table, kept to its first byte), then the same compares and selects.
-[[gnu::target("avx512f,avx512bw,avx512vl")]] inline __m512i linearsToSrgb8x16(__m512 l, const float* thresholds,
-                                                                              const uint8_t* buckets) {
+[[gnu::target("avx512f,avx512bw,avx512vl")]] inline __m512i
+linearsToSrgb8x16(__m512 l, const float* thresholds, const uint8_t* buckets) {
   const __m512 one = _mm512_set1_ps(1.0f);
   const __m512i one32 = _mm512_set1_epi32(1), top = _mm512_set1_epi32(255);
   // Ordered compares: false for NaN, as in linearToSrgb8.
-  const __mmask16 inside =
-      _mm512_cmp_ps_mask(l, _mm512_setzero_ps(), _CMP_GT_OQ) & _mm512_cmp_ps_mask(l, one, _CMP_LT_OQ);
+  const __mmask16 inside = _mm512_cmp_ps_mask(l, _mm512_setzero_ps(), _CMP_GT_OQ) &
+                           _mm512_cmp_ps_mask(l, one, _CMP_LT_OQ);
   const __m512i bucket = _mm512_maskz_srli_epi32(inside, _mm512_castps_si512(l), 16); // 0 outside
   const __m512i k = _mm512_and_si512(_mm512_i32gather_epi32(bucket, buckets, 1), top);
   const __mmask16 belowTop = _mm512_cmplt_epu32_mask(k, top);
-  const __m512 next = _mm512_i32gather_ps(_mm512_min_epu32(_mm512_add_epi32(k, one32), top), thresholds, 4);
-  const __m512i code = _mm512_mask_add_epi32(k, belowTop & _mm512_cmp_ps_mask(next, l, _CMP_LE_OQ), k, one32);
+  const __m512 next =
+      _mm512_i32gather_ps(_mm512_min_epu32(_mm512_add_epi32(k, one32), top), thresholds, 4);
+  const __m512i code =
+      _mm512_mask_add_epi32(k, belowTop & _mm512_cmp_ps_mask(next, l, _CMP_LE_OQ), k, one32);
   const __m512i outside = _mm512_maskz_mov_epi32(_mm512_cmp_ps_mask(l, one, _CMP_GE_OQ), top);
   return _mm512_mask_blend_epi32(inside, outside, code);
 }
@@ -163,20 +209,24 @@ inline void storeTexel(TextureFormat f, const float* v, std::byte* dst) {
 [[gnu::target("avx512f")]] inline __m512i floatsToUnorm8x16(__m512 v) {
   const __m512 c = _mm512_min_ps(_mm512_max_ps(v, _mm512_setzero_ps()), _mm512_set1_ps(1.0f));
   const __m512i bits = _mm512_castps_si512(c), one = _mm512_set1_epi32(1);
-  const __m512i m = _mm512_or_si512(_mm512_and_si512(bits, _mm512_set1_epi32(0x7fffff)), _mm512_set1_epi32(0x800000));
-  const __m512i shift = _mm512_sub_epi32(_mm512_set1_epi32(150 - 1), _mm512_srli_epi32(bits, 23)); // s - 1
+  const __m512i m = _mm512_or_si512(_mm512_and_si512(bits, _mm512_set1_epi32(0x7fffff)),
+                                    _mm512_set1_epi32(0x800000));
+  const __m512i shift =
+      _mm512_sub_epi32(_mm512_set1_epi32(150 - 1), _mm512_srli_epi32(bits, 23)); // s - 1
   const __m512i x = _mm512_sub_epi32(_mm512_slli_epi32(m, 8), m);
   return _mm512_srli_epi32(_mm512_add_epi32(_mm512_srlv_epi32(x, shift), one), 1);
 }
 // The 16 r8unorm texels of encodeLanes (the same conversion, narrowed to bytes). Only called
 // where kCpuIsV4 holds.
 [[gnu::target("avx512f")]] inline void r8x16(const F32<16>& red, std::byte* out) {
-  _mm_storeu_si128(reinterpret_cast<__m128i*>(out), _mm512_cvtepi32_epi8(floatsToUnorm8x16(_mm512_loadu_ps(red.v))));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(out),
+                   _mm512_cvtepi32_epi8(floatsToUnorm8x16(_mm512_loadu_ps(red.v))));
 }
 // The 16 packed rgba8unorm(-srgb) texels of encodeLanes, built in registers and stored once.
 // Only called where kCpuIsV4 holds; tests/raster/output_merge_test.cpp checks both formats
 // against floatToUnorm and linearToSrgb8 lane by lane.
-[[gnu::target("avx512f,avx512bw,avx512vl")]] inline void rgba8x16(const F32<16>* color, bool srgb, std::byte* out) {
+[[gnu::target("avx512f,avx512bw,avx512vl")]] inline void rgba8x16(const F32<16>* color, bool srgb,
+                                                                  std::byte* out) {
   const float* thresholds = srgb ? srgb8EncodeThresholds() : nullptr;
   const uint8_t* buckets = srgb ? srgb8EncodeBuckets() : nullptr;
   __m512i word = _mm512_slli_epi32(floatsToUnorm8x16(_mm512_loadu_ps(color[3].v)), 24);
@@ -193,7 +243,8 @@ inline void storeTexel(TextureFormat f, const float* v, std::byte* dst) {
 // per lane). The formats the standard passes write are loops across lanes: each channel is
 // encoded for every lane, then the channels are packed into each lane's texel.
 template <int N>
-[[gnu::always_inline]] inline void encodeLanes(TextureFormat f, const F32<N>* color, std::byte* out) {
+[[gnu::always_inline]] inline void encodeLanes(TextureFormat f, const F32<N>* color,
+                                               std::byte* out) {
   switch (f) {
   case TextureFormat::RGBA8Unorm:
   case TextureFormat::RGBA8UnormSrgb: {
@@ -215,7 +266,8 @@ template <int N>
         for (int l = 0; l < N; ++l) ch[c][l] = linearToSrgb8(color[c][l], thresholds, buckets);
     }
     uint32_t word[N];
-    for (int l = 0; l < N; ++l) word[l] = ch[0][l] | ch[1][l] << 8 | ch[2][l] << 16 | ch[3][l] << 24;
+    for (int l = 0; l < N; ++l)
+      word[l] = ch[0][l] | ch[1][l] << 8 | ch[2][l] << 16 | ch[3][l] << 24;
     std::memcpy(out, word, sizeof word); // little-endian: byte c is channel c
     return;
   }
@@ -234,7 +286,8 @@ template <int N>
         for (int l = 0; l < N; ++l) h[c][l] = floatToHalf(color[c][l]);
     uint64_t word[N];
     for (int l = 0; l < N; ++l)
-      word[l] = uint64_t(h[0][l]) | uint64_t(h[1][l]) << 16 | uint64_t(h[2][l]) << 32 | uint64_t(h[3][l]) << 48;
+      word[l] = uint64_t(h[0][l]) | uint64_t(h[1][l]) << 16 | uint64_t(h[2][l]) << 32 |
+                uint64_t(h[3][l]) << 48;
     std::memcpy(out, word, sizeof word);
     return;
   }
@@ -251,7 +304,9 @@ template <int N>
     std::memcpy(out, bytes, sizeof bytes);
     return;
   }
-  case TextureFormat::R32Float: std::memcpy(out, color[0].v, sizeof color[0].v); return;
+  case TextureFormat::R32Float:
+    std::memcpy(out, color[0].v, sizeof color[0].v);
+    return;
   default: {
     const size_t texelBytes = formatInfo(f).bytesPerTexel;
     for (int l = 0; l < N; ++l) {
@@ -274,7 +329,8 @@ inline void loadTexel(TextureFormat f, const std::byte* src, float* v) {
   case TextureFormat::Depth32Float:
     std::memcpy(v, src, 4), v[1] = v[2] = 0.0f, v[3] = 1.0f;
     return;
-  default: decodeTexel(f, src, v);
+  default:
+    decodeTexel(f, src, v);
   }
 }
 

@@ -8,21 +8,31 @@ namespace tessera {
 
 std::string_view toString(FragmentFate f) {
   switch (f) {
-  case FragmentFate::Written: return "written";
-  case FragmentFate::DepthFailed: return "depth test failed";
-  case FragmentFate::StencilFailed: return "stencil test failed";
-  case FragmentFate::Discarded: return "discarded";
-  case FragmentFate::WriteMasked: return "masked by writeMask";
-  case FragmentFate::Culled: return "culled";
-  case FragmentFate::Scissored: return "scissored";
-  case FragmentFate::Clipped: return "outside the clip volume";
+  case FragmentFate::Written:
+    return "written";
+  case FragmentFate::DepthFailed:
+    return "depth test failed";
+  case FragmentFate::StencilFailed:
+    return "stencil test failed";
+  case FragmentFate::Discarded:
+    return "discarded";
+  case FragmentFate::WriteMasked:
+    return "masked by writeMask";
+  case FragmentFate::Culled:
+    return "culled";
+  case FragmentFate::Scissored:
+    return "scissored";
+  case FragmentFate::Clipped:
+    return "outside the clip volume";
   }
   return "?";
 }
 
 // Kept out of line and side-effect visible so the call survives optimisation: `break
 // tessera_debug_fragment` in gdb stops here, one frame above the shader call.
-extern "C" [[gnu::noinline]] void tessera_debug_fragment(const FragmentDebugInfo* info) { asm volatile("" : : "r"(info) : "memory"); }
+extern "C" [[gnu::noinline]] void tessera_debug_fragment(const FragmentDebugInfo* info) {
+  asm volatile("" : : "r"(info) : "memory");
+}
 
 void PixelHistoryRecorder::beginPass(const std::string& label) {
   ++pass_;
@@ -38,7 +48,8 @@ void PixelHistoryRecorder::endPass(const float* color, const float* depth) {
   passes_.push_back(p);
 }
 
-void PixelHistoryRecorder::rejected(const DrawCommand& cmd, uint32_t draw, uint32_t primitiveId, FragmentFate fate) {
+void PixelHistoryRecorder::rejected(const DrawCommand& cmd, uint32_t draw, uint32_t primitiveId,
+                                    FragmentFate fate) {
   PixelEvent e;
   e.pass = pass_;
   e.passLabel = passLabel_;
@@ -50,15 +61,21 @@ void PixelHistoryRecorder::rejected(const DrawCommand& cmd, uint32_t draw, uint3
   events_.push_back(std::move(e));
 }
 
-void PixelHistoryRecorder::stored(const float src[4], const float* dst, const float result[4], bool blended) {
+void PixelHistoryRecorder::stored(const float src[4], const float* dst, const float result[4],
+                                  bool blended) {
   pendingBlend_ = blended;
   pendingResult = true;
-  for (int c = 0; c < 4; ++c) pendingSrc_[c] = src[c], pendingDst_[c] = dst ? dst[c] : 0.0f, pendingResult_[c] = result[c];
+  for (int c = 0; c < 4; ++c)
+    pendingSrc_[c] = src[c], pendingDst_[c] = dst ? dst[c] : 0.0f, pendingResult_[c] = result[c];
 }
 
 namespace {
-std::string v4(const float* v) { return fmt::format("({:.5g}, {:.5g}, {:.5g}, {:.5g})", v[0], v[1], v[2], v[3]); }
-std::string j4(const float* v) { return fmt::format("[{:.9g}, {:.9g}, {:.9g}, {:.9g}]", v[0], v[1], v[2], v[3]); }
+std::string v4(const float* v) {
+  return fmt::format("({:.5g}, {:.5g}, {:.5g}, {:.5g})", v[0], v[1], v[2], v[3]);
+}
+std::string j4(const float* v) {
+  return fmt::format("[{:.9g}, {:.9g}, {:.9g}, {:.9g}]", v[0], v[1], v[2], v[3]);
+}
 std::string jstr(const std::string& s) {
   std::string o = "\"";
   for (char c : s) {
@@ -74,7 +91,8 @@ std::string jstr(const std::string& s) {
 } // namespace
 
 std::string PixelHistoryRecorder::table() const {
-  std::string s = fmt::format("pixel history of ({}, {}){}\n", x_, y_, sample_ >= 0 ? fmt::format(" sample {}", sample_) : "");
+  std::string s = fmt::format("pixel history of ({}, {}){}\n", x_, y_,
+                              sample_ >= 0 ? fmt::format(" sample {}", sample_) : "");
   uint32_t pass = 0;
   auto passFooter = [&](uint32_t p) {
     for (auto& a : passes_)
@@ -89,15 +107,20 @@ std::string PixelHistoryRecorder::table() const {
       pass = e.pass;
       s += fmt::format("pass {} '{}'\n", e.pass, e.passLabel);
     }
-    s += fmt::format("  draw {} '{}' (pipeline '{}') primitive {} sample {}: {}\n", e.draw, e.drawLabel, e.pipeline, e.primitiveId,
-                     e.sample, toString(e.fate));
+    s += fmt::format("  draw {} '{}' (pipeline '{}') primitive {} sample {}: {}\n", e.draw,
+                     e.drawLabel, e.pipeline, e.primitiveId, e.sample, toString(e.fate));
     if (!e.shaded) continue;
     s += fmt::format("    position {}\n", v4(e.position));
-    for (size_t i = 0; i < e.inputs.size(); ++i) s += fmt::format("    input {} {}\n", i, v4(e.inputs[i].data()));
+    for (size_t i = 0; i < e.inputs.size(); ++i)
+      s += fmt::format("    input {} {}\n", i, v4(e.inputs[i].data()));
     s += fmt::format("    shader output @location(0) {}\n", v4(e.shaderOutput));
-    if (e.depthTested) s += fmt::format("    depth: fragment {:.7g} vs stored {:.7g}\n", e.depth, e.storedDepth);
-    if (e.blended) s += fmt::format("    blend: src {} dst {} -> stored {}\n", v4(e.blendSrc), v4(e.blendDst), v4(e.result));
-    else if (e.hasResult) s += fmt::format("    stored {}\n", v4(e.result));
+    if (e.depthTested)
+      s += fmt::format("    depth: fragment {:.7g} vs stored {:.7g}\n", e.depth, e.storedDepth);
+    if (e.blended)
+      s += fmt::format("    blend: src {} dst {} -> stored {}\n", v4(e.blendSrc), v4(e.blendDst),
+                       v4(e.result));
+    else if (e.hasResult)
+      s += fmt::format("    stored {}\n", v4(e.result));
   }
   if (pass) passFooter(pass);
   for (auto& a : passes_) {
@@ -112,19 +135,26 @@ std::string PixelHistoryRecorder::table() const {
 }
 
 std::string PixelHistoryRecorder::json() const {
-  std::string s = fmt::format("{{\"x\": {}, \"y\": {}, \"sample\": {}, \"events\": [", x_, y_, sample_);
+  std::string s =
+      fmt::format("{{\"x\": {}, \"y\": {}, \"sample\": {}, \"events\": [", x_, y_, sample_);
   for (size_t i = 0; i < events_.size(); ++i) {
     const auto& e = events_[i];
-    s += fmt::format("{}\n  {{\"pass\": {}, \"passLabel\": {}, \"draw\": {}, \"drawLabel\": {}, \"pipeline\": {}, \"primitive\": {}, "
+    s += fmt::format("{}\n  {{\"pass\": {}, \"passLabel\": {}, \"draw\": {}, \"drawLabel\": {}, "
+                     "\"pipeline\": {}, \"primitive\": {}, "
                      "\"sample\": {}, \"fate\": {}, \"shaded\": {}",
-                     i ? "," : "", e.pass, jstr(e.passLabel), e.draw, jstr(e.drawLabel), jstr(e.pipeline), e.primitiveId, e.sample,
-                     jstr(std::string(toString(e.fate))), e.shaded ? "true" : "false");
+                     i ? "," : "", e.pass, jstr(e.passLabel), e.draw, jstr(e.drawLabel),
+                     jstr(e.pipeline), e.primitiveId, e.sample, jstr(std::string(toString(e.fate))),
+                     e.shaded ? "true" : "false");
     if (e.shaded) {
-      s += fmt::format(", \"position\": {}, \"output\": {}, \"inputs\": [", j4(e.position), j4(e.shaderOutput));
+      s += fmt::format(", \"position\": {}, \"output\": {}, \"inputs\": [", j4(e.position),
+                       j4(e.shaderOutput));
       for (size_t k = 0; k < e.inputs.size(); ++k) s += (k ? ", " : "") + j4(e.inputs[k].data());
       s += "]";
-      if (e.depthTested) s += fmt::format(", \"depth\": {:.9g}, \"storedDepth\": {:.9g}", e.depth, e.storedDepth);
-      if (e.blended) s += fmt::format(", \"blend\": {{\"src\": {}, \"dst\": {}}}", j4(e.blendSrc), j4(e.blendDst));
+      if (e.depthTested)
+        s += fmt::format(", \"depth\": {:.9g}, \"storedDepth\": {:.9g}", e.depth, e.storedDepth);
+      if (e.blended)
+        s += fmt::format(", \"blend\": {{\"src\": {}, \"dst\": {}}}", j4(e.blendSrc),
+                         j4(e.blendDst));
       if (e.hasResult) s += fmt::format(", \"stored\": {}", j4(e.result));
     }
     s += "}";

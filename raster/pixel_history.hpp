@@ -13,19 +13,28 @@
 
 namespace tessera {
 
-enum class FragmentFate { Written, DepthFailed, StencilFailed, Discarded, WriteMasked, Culled, Scissored, Clipped };
+enum class FragmentFate {
+  Written,
+  DepthFailed,
+  StencilFailed,
+  Discarded,
+  WriteMasked,
+  Culled,
+  Scissored,
+  Clipped
+};
 std::string_view toString(FragmentFate f);
 
 struct PixelEvent {
   uint32_t pass = 0, draw = 0, primitiveId = 0, sample = 0;
   std::string passLabel, drawLabel, pipeline;
   FragmentFate fate = FragmentFate::Written;
-  bool shaded = false;                        // the fragment shader ran (false for culled/clipped/scissored)
-  float position[4]{};                        // @builtin(position)
-  std::vector<std::array<float, 4>> inputs;   // interpolated @location inputs
-  float shaderOutput[4]{};                    // @location(0)
+  bool shaded = false; // the fragment shader ran (false for culled/clipped/scissored)
+  float position[4]{}; // @builtin(position)
+  std::vector<std::array<float, 4>> inputs; // interpolated @location inputs
+  float shaderOutput[4]{};                  // @location(0)
   bool depthTested = false;
-  float depth = 0, storedDepth = 0;           // fragment depth (biased, clamped) vs the buffer
+  float depth = 0, storedDepth = 0; // fragment depth (biased, clamped) vs the buffer
   uint32_t stencilRef = 0, storedStencil = 0;
   bool blended = false, hasResult = false;
   float blendSrc[4]{}, blendDst[4]{}, result[4]{}; // result: the stored value after encoding
@@ -56,8 +65,9 @@ public:
   void beginPass(const std::string& label);
   void endPass(const float* color, const float* depth);
   template <int N>
-  void fragment(const raster::Triangle& t, const DrawCommand& cmd, const FragmentInvocation<N>& inv, int lane,
-                FragmentFate fate, uint32_t sample = 0, float depth = 0, float stored = 0, bool depthTested = false);
+  void fragment(const raster::Triangle& t, const DrawCommand& cmd, const FragmentInvocation<N>& inv,
+                int lane, FragmentFate fate, uint32_t sample = 0, float depth = 0, float stored = 0,
+                bool depthTested = false);
   void rejected(const DrawCommand& cmd, uint32_t draw, uint32_t primitiveId, FragmentFate fate);
   // The stored result of a colour write (after encoding), with source and destination if blended.
   void stored(const float src[4], const float* dst, const float result[4], bool blended);
@@ -73,8 +83,9 @@ private:
 };
 
 template <int N>
-void PixelHistoryRecorder::fragment(const raster::Triangle& t, const DrawCommand& cmd, const FragmentInvocation<N>& inv,
-                                    int lane, FragmentFate fate, uint32_t sample, float depth, float stored, bool depthTested) {
+void PixelHistoryRecorder::fragment(const raster::Triangle& t, const DrawCommand& cmd,
+                                    const FragmentInvocation<N>& inv, int lane, FragmentFate fate,
+                                    uint32_t sample, float depth, float stored, bool depthTested) {
   if (!watchesSample(sample)) return;
   PixelEvent e;
   e.pass = pass_;
@@ -90,15 +101,17 @@ void PixelHistoryRecorder::fragment(const raster::Triangle& t, const DrawCommand
   for (int c = 0; c < 4; ++c) e.shaderOutput[c] = inv.color[0][c][lane];
   if (const EntryPoint* fs = cmd.pipeline ? cmd.pipeline->fragmentEntry() : nullptr)
     for (auto& in : fs->inputs)
-      e.inputs.push_back({inv.inputs[in.location][0][lane], inv.inputs[in.location][1][lane], inv.inputs[in.location][2][lane],
-                          inv.inputs[in.location][3][lane]});
+      e.inputs.push_back({inv.inputs[in.location][0][lane], inv.inputs[in.location][1][lane],
+                          inv.inputs[in.location][2][lane], inv.inputs[in.location][3][lane]});
   e.depthTested = depthTested;
   e.depth = depth;
   e.storedDepth = stored;
   if (fate == FragmentFate::Written && pendingResult) {
     e.blended = pendingBlend_;
     e.hasResult = true;
-    for (int c = 0; c < 4; ++c) e.blendSrc[c] = pendingSrc_[c], e.blendDst[c] = pendingDst_[c], e.result[c] = pendingResult_[c];
+    for (int c = 0; c < 4; ++c)
+      e.blendSrc[c] = pendingSrc_[c], e.blendDst[c] = pendingDst_[c],
+      e.result[c] = pendingResult_[c];
   }
   pendingBlend_ = pendingResult = false;
   events_.push_back(std::move(e));

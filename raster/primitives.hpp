@@ -41,9 +41,11 @@ struct DrawData {
   BindingTable bindings;
   uint32_t locations = 0;
   uint32_t stride = 4;
-  std::vector<float, DefaultInitAllocator<float>> vertices; // every float written by the vertex stage
+  std::vector<float, DefaultInitAllocator<float>>
+      vertices; // every float written by the vertex stage
   InterpolationType interpolation[kMaxInterStageLocations]{};
-  uint8_t components[kMaxInterStageLocations]{}; // of each location the fragment stage reads (0: not read)
+  uint8_t components
+      [kMaxInterStageLocations]{}; // of each location the fragment stage reads (0: not read)
   // Triangles wholly inside the x/y frustum with -w <= z < 0: visible under WebGL's [-1, 1] clip depth,
   // clipped by WebGPU's [0, 1]; counted for the "WebGL projection" diagnostic.
   uint32_t webglDepthTriangles = 0;
@@ -63,12 +65,13 @@ struct Triangle {
   // Fixed-point positions fit in 29 bits (the guard band, raster/options.hpp); edge functions
   // are computed from them in int64.
   int32_t x[3], y[3];
-  double invArea2;         // 1 / twice the area (> 0, fixed-point units squared): edge * invArea2 is a weight
-  uint32_t v[3];           // vertex indices into the draw's DrawData
-  uint32_t provoking;      // flat interpolation source (the first vertex of the primitive)
-  float z[3];              // framebuffer depth per vertex (after the viewport transform)
-  float invW[3];           // 1 / clip w
-  float depthBias;         // constant + slope bias, clamped, per the spec's formula
+  double
+      invArea2;  // 1 / twice the area (> 0, fixed-point units squared): edge * invArea2 is a weight
+  uint32_t v[3]; // vertex indices into the draw's DrawData
+  uint32_t provoking;             // flat interpolation source (the first vertex of the primitive)
+  float z[3];                     // framebuffer depth per vertex (after the viewport transform)
+  float invW[3];                  // 1 / clip w
+  float depthBias;                // constant + slope bias, clamped, per the spec's formula
   int32_t minX, minY, maxX, maxY; // pixel bounding box, inclusive, clipped to scissor
   uint32_t draw;
   uint32_t primitiveId;
@@ -79,7 +82,8 @@ static_assert(sizeof(Triangle) == 104, "the size the comment above gives");
 
 // Edge function of edge a->b at point p: positive on the interior side of a triangle oriented
 // so that twice the area, edge(v0, v1, v2), is > 0 (clockwise on screen, framebuffer Y down).
-inline int64_t edgeFunction(int64_t ax, int64_t ay, int64_t bx, int64_t by, int64_t px, int64_t py) {
+inline int64_t edgeFunction(int64_t ax, int64_t ay, int64_t bx, int64_t by, int64_t px,
+                            int64_t py) {
   return (bx - ax) * (py - ay) - (by - ay) * (px - ax);
 }
 

@@ -34,7 +34,8 @@ private:
   std::unique_ptr<Scratch> scratch_;
 };
 
-std::unique_ptr<Device> createDevice(const RasterOptions& options = {}, const DeviceDescriptor& desc = {});
+std::unique_ptr<Device> createDevice(const RasterOptions& options = {},
+                                     const DeviceDescriptor& desc = {});
 // The rasterizer behind a device made by createDevice (null for other backends).
 TileRasterizer* rasterizerOf(Device& device);
 

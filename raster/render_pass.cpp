@@ -85,7 +85,8 @@ struct PassContext {
   Attachment colors[kMaxColorAttachments];
   uint32_t colorCount = 0;
   Attachment depth;
-  bool depthAspect = false, stencilAspect = false; // the depth attachment has them (set once per pass)
+  bool depthAspect = false,
+       stencilAspect = false; // the depth attachment has them (set once per pass)
   uint32_t samples = 1;
   uint32_t subpixelBits = 8;
   int64_t sampleX[4], sampleY[4]; // sample offsets within a pixel, fixed point
@@ -209,17 +210,18 @@ EdgeSetup edgesOf(const Triangle& t) {
 // (about 3% of the PBR frame). Same integer sums, so the same mask. Only called where kCpuIsV4
 // holds, from the tile kernel's x86-64-v4 clone (GCC keeps it out of line there; the call cost
 // did not show in the measurements).
-[[gnu::target("avx512f,avx512dq,avx512bw,avx512vl")]] inline uint64_t blockCoverage8x8(const EdgeSetup& es,
-                                                                                     const Triangle& t, int bx,
-                                                                                     int by, int64_t S, int64_t sx,
-                                                                                     int64_t sy) {
-  const __m512i columnX = _mm512_add_epi64(_mm512_set1_epi64(int64_t(bx) * S + sx),
-                                           _mm512_mullo_epi64(_mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0), _mm512_set1_epi64(S)));
+[[gnu::target("avx512f,avx512dq,avx512bw,avx512vl")]] inline uint64_t
+blockCoverage8x8(const EdgeSetup& es, const Triangle& t, int bx, int by, int64_t S, int64_t sx,
+                 int64_t sy) {
+  const __m512i columnX = _mm512_add_epi64(
+      _mm512_set1_epi64(int64_t(bx) * S + sx),
+      _mm512_mullo_epi64(_mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0), _mm512_set1_epi64(S)));
   const int64_t Y0 = int64_t(by) * S + sy;
   __m512i ax[3];
   int64_t rowSum[3];
   for (int i = 0; i < 3; ++i)
-    ax[i] = _mm512_mullo_epi64(columnX, _mm512_set1_epi64(es.A[i])), rowSum[i] = es.B[i] * Y0 + es.C[i] + t.edgeBias[i];
+    ax[i] = _mm512_mullo_epi64(columnX, _mm512_set1_epi64(es.A[i])),
+    rowSum[i] = es.B[i] * Y0 + es.C[i] + t.edgeBias[i];
   const __m512i zero = _mm512_setzero_si512();
   uint64_t mask = 0;
   for (int r = 0; r < 8; ++r) {
@@ -254,14 +256,15 @@ inline uint64_t blockClip(int bx, int by, int x0, int y0, int x1, int y1) {
 // The 16 packed texels of four side-by-side quads (lane 4 q + 2 r + c is quad q's pixel (c, r))
 // written as the two rows of 8 texels they form: quad q's row r is the 64-bit element 2 q + r of
 // a 4-byte block, or elements 4 q + 2 r and 4 q + 2 r + 1 of an 8-byte one.
-[[gnu::always_inline]] inline void storeWholeRows(const std::byte* packed, size_t bytes, std::byte* row0,
-                                                  std::byte* row1) {
+[[gnu::always_inline]] inline void storeWholeRows(const std::byte* packed, size_t bytes,
+                                                  std::byte* row0, std::byte* row1) {
   using V8 = VectorOf<uint64_t, 8>::type;
   using V4 = VectorOf<uint64_t, 4>::type;
   if (bytes == 4) {
     V8 v;
     std::memcpy(&v, packed, sizeof v);
-    const V4 r0 = __builtin_shufflevector(v, v, 0, 2, 4, 6), r1 = __builtin_shufflevector(v, v, 1, 3, 5, 7);
+    const V4 r0 = __builtin_shufflevector(v, v, 0, 2, 4, 6),
+             r1 = __builtin_shufflevector(v, v, 1, 3, 5, 7);
     std::memcpy(row0, &r0, sizeof r0), std::memcpy(row1, &r1, sizeof r1);
     return;
   }
@@ -314,7 +317,9 @@ template <int N, bool OneTri>
   const int64_t S = int64_t(1) << pc.subpixelBits;
 
   // Quad q's triangle, an index into b.tris and b.edges.
-  const auto triOf = [&](int q) __attribute__((always_inline)) { return OneTri ? 0 : int(b.triOf[q]); };
+  const auto triOf = [&](int q) __attribute__((always_inline)) {
+    return OneTri ? 0 : int(b.triOf[q]);
+  };
   FragmentInvocation<N> inv;
   inv.frontFacing = t0.front;
   for (int q = 0; q < nQuads; ++q) inv.primitiveIndex[q] = b.tris[triOf(q)]->primitiveId;
@@ -327,7 +332,8 @@ template <int N, bool OneTri>
   using VF = typename VectorOf<float, N>::type;
   using VI = typename VectorOf<int32_t, N>::type;
   VI quadOf, px, py; // each lane's quad, and its pixel's offset within the quad
-  for (int lane = 0; lane < N; ++lane) quadOf[lane] = lane / 4, px[lane] = lane & 1, py[lane] = (lane >> 1) & 1;
+  for (int lane = 0; lane < N; ++lane)
+    quadOf[lane] = lane / 4, px[lane] = lane & 1, py[lane] = (lane >> 1) & 1;
   // Unused quads repeat quad 0, so their arithmetic stays finite and their sampling joins quad
   // 0's runs (they are never merged).
   int qx[4], qy[4], tq[4]; // tq: each quad's index into b.tris
@@ -337,7 +343,7 @@ template <int N, bool OneTri>
   }
   // A per-triangle value, valueOf(triangle j), on every lane: one broadcast for a batch of one
   // triangle, else each quad's value selected onto its lanes.
-  const auto spread = [&](VF& out, const auto& valueOf) __attribute__((always_inline)) {
+  const auto spread = [&](VF & out, const auto& valueOf) __attribute__((always_inline)) {
     if constexpr (OneTri) {
       out = VF{} + valueOf(0);
       return;
@@ -352,7 +358,8 @@ template <int N, bool OneTri>
   inv.helperMask = inv.activeMask & ~laneCover;
   // Each quad's value spread over its four lanes by selects of broadcasts (registers only).
   VI lx = VI{} + qx[0], ly = VI{} + qy[0];
-  for (int q = 1; q < N / 4; ++q) lx = quadOf == q ? VI{} + qx[q] : lx, ly = quadOf == q ? VI{} + qy[q] : ly;
+  for (int q = 1; q < N / 4; ++q)
+    lx = quadOf == q ? VI{} + qx[q] : lx, ly = quadOf == q ? VI{} + qy[q] : ly;
   lx += px, ly += py;
   // The double-precision part runs in pieces of H lanes: a vector of 16 doubles has no register
   // type, and GCC kept such values in memory, built element by element (the same stall).
@@ -362,7 +369,8 @@ template <int N, bool OneTri>
   using VLH = typename VectorOf<int64_t, H>::type;
   using VFH = typename VectorOf<float, H>::type;
   VLH quadOfH, pxH, pyH;
-  for (int lane = 0; lane < H; ++lane) quadOfH[lane] = lane / 4, pxH[lane] = lane & 1, pyH[lane] = (lane >> 1) & 1;
+  for (int lane = 0; lane < H; ++lane)
+    quadOfH[lane] = lane / 4, pxH[lane] = lane & 1, pyH[lane] = (lane >> 1) & 1;
   VF lam[3];
   for (int i = 0; i < 3; ++i) {
     int64_t e0[4], stepX[4], stepY[4];
@@ -391,8 +399,8 @@ template <int N, bool OneTri>
     if constexpr (N == H)
       lam[i] = piece[0];
     else
-      lam[i] = __builtin_shufflevector(piece[0], piece[1], 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13,
-                                       14, 15);
+      lam[i] = __builtin_shufflevector(piece[0], piece[1], 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12,
+                                       13, 14, 15);
   }
   const auto store = [](F32<N>& dst, const VF& v) { std::memcpy(dst.v, &v, sizeof v); };
   store(inv.position[0], __builtin_convertvector(lx, VF) + 0.5f);
@@ -508,7 +516,8 @@ template <int N, bool OneTri>
         const float z = testedDepth(writesDepth ? inv.fragDepth[lane] : inv.position[2][lane],
                                     *b.tris[triOf(q)], cmd.viewport);
         std::byte* dsTexel = pc.depth.at(px, py, 0);
-        if (!b.depthTested && !compare(ds->depthCompare, z, storedDepth(pc.depth.format, dsTexel))) {
+        if (!b.depthTested &&
+            !compare(ds->depthCompare, z, storedDepth(pc.depth.format, dsTexel))) {
           write &= ~(1u << lane);
           continue;
         }
@@ -522,9 +531,9 @@ template <int N, bool OneTri>
     // two pixel rows is 8 adjacent texels, gathered from the packed block by one permute.
     bool wholeRows = false;
     if constexpr (N == 16)
-      wholeRows = write == 0xFFFFu && quads[1].x == quads[0].x + 2 && quads[2].x == quads[0].x + 4 &&
-                  quads[3].x == quads[0].x + 6 && quads[1].y == quads[0].y && quads[2].y == quads[0].y &&
-                  quads[3].y == quads[0].y;
+      wholeRows = write == 0xFFFFu && quads[1].x == quads[0].x + 2 &&
+                  quads[2].x == quads[0].x + 4 && quads[3].x == quads[0].x + 6 &&
+                  quads[1].y == quads[0].y && quads[2].y == quads[0].y && quads[3].y == quads[0].y;
     for (size_t i = 0; i < nTargets && i < pc.colorCount; ++i) {
       if (!prePacked[i]) continue;
       const size_t bytes = packedBytes[i];
@@ -731,10 +740,12 @@ template <int N>
     using VL = VectorOf<int64_t, 4>::type;
     using VD = VectorOf<double, 4>::type;
     using VF = VectorOf<float, 4>::type;
-    const VL X = (VL{0, 1, 0, 1} + qx) * S + pc.sampleX[0], Y = (VL{0, 0, 1, 1} + qy) * S + pc.sampleY[0];
+    const VL X = (VL{0, 1, 0, 1} + qx) * S + pc.sampleX[0],
+             Y = (VL{0, 0, 1, 1} + qy) * S + pc.sampleY[0];
     VF b[3];
     for (int i = 0; i < 3; ++i)
-      b[i] = __builtin_convertvector(__builtin_convertvector(es.A[i] * X + es.B[i] * Y + es.C[i], VD) * es.invArea, VF);
+      b[i] = __builtin_convertvector(
+          __builtin_convertvector(es.A[i] * X + es.B[i] * Y + es.C[i], VD) * es.invArea, VF);
     VF z = b[0] * t.z[0] + b[1] * t.z[1] + b[2] * t.z[2];
     z = z + t.depthBias;
     const VF lo = VF{} + vpt.minDepth, hi = VF{} + vpt.maxDepth;
@@ -743,7 +754,9 @@ template <int N>
     float zs[4], stored[4];
     std::memcpy(zs, &z, sizeof zs);
     for (int p = 0; p < 4; ++p)
-      stored[p] = (covered >> p) & 1u ? storedDepth(pc.depth.format, pc.depth.at(qx + (p & 1), qy + (p >> 1), 0)) : 0.0f;
+      stored[p] = (covered >> p) & 1u
+                      ? storedDepth(pc.depth.format, pc.depth.at(qx + (p & 1), qy + (p >> 1), 0))
+                      : 0.0f;
     uint32_t pass = 0;
     for (int p = 0; p < 4; ++p) pass |= uint32_t(compare(dss->depthCompare, zs[p], stored[p])) << p;
     return covered & pass;
@@ -756,12 +769,13 @@ template <int N>
   }
   const uint16_t allSamples = uint16_t((1u << pc.samples) - 1u);
   // A batch holds one draw and one facing (the shader sees one front_facing, one binding table).
-  if (batch.n && (batch.tris[0]->draw != t.draw || batch.tris[0]->front != t.front)) flushQuads<N>(pc, batch);
+  if (batch.n && (batch.tris[0]->draw != t.draw || batch.tris[0]->front != t.front))
+    flushQuads<N>(pc, batch);
   // The batch's quad count and lane mask live in registers while this triangle adds quads.
   int n = batch.n;
   uint32_t laneCover = batch.laneCover;
-  int mine = -1;      // this triangle's index in batch.tris, once it has a quad there
-  int ownFirst = n;   // batch.quads[ownFirst..] are this triangle's; those before, earlier ones'
+  int mine = -1;    // this triangle's index in batch.tris, once it has a quad there
+  int ownFirst = n; // batch.quads[ownFirst..] are this triangle's; those before, earlier ones'
   // A full batch of one triangle (full-screen passes, large triangles) is shaded right here;
   // other flushes call the one out-of-line shading function (through that call the full-screen
   // pass measured 5% slower). Inlined, as every lambda here: a lambda left out of line is not
@@ -784,7 +798,8 @@ template <int N>
   // edge (int64 products and selects), the block loop's lines took about 3% of the PBR frame.
   using VL4 = VectorOf<int64_t, 4>::type;
   const VL4 eA = {es.A[0], es.A[1], es.A[2], es.A[0]}, eB = {es.B[0], es.B[1], es.B[2], es.B[0]};
-  const VL4 eC = {es.C[0] + t.edgeBias[0], es.C[1] + t.edgeBias[1], es.C[2] + t.edgeBias[2], es.C[0] + t.edgeBias[0]};
+  const VL4 eC = {es.C[0] + t.edgeBias[0], es.C[1] + t.edgeBias[1], es.C[2] + t.edgeBias[2],
+                  es.C[0] + t.edgeBias[0]};
   const VL4 aPositive = eA > 0, bPositive = eB > 0;
   // One block at (bx, by); small: the triangle's clipped box lies inside it (see below), so the
   // block test is skipped and the exact coverage decides.
@@ -913,7 +928,8 @@ template <int N>
   // pixels). A/B: forward PBR pass 64.3 -> 61.3 ms (medians of 6).
   // (One loop for both, so the block's code is inlined once.)
   const bool small = x1 - (x0 & ~1) < kBlock && y1 - (y0 & ~1) < kBlock;
-  const int gridX = small ? x0 & ~1 : x0 & ~(kBlock - 1), gridY = small ? y0 & ~1 : y0 & ~(kBlock - 1);
+  const int gridX = small ? x0 & ~1 : x0 & ~(kBlock - 1),
+            gridY = small ? y0 & ~1 : y0 & ~(kBlock - 1);
   for (int by = gridY; by <= y1; by += kBlock)
     for (int bx = gridX; bx <= x1; bx += kBlock) visitBlock(bx, by, small);
   batch.n = n, batch.laneCover = laneCover;
@@ -951,7 +967,8 @@ struct TileClear {
 };
 TileClear tileClearOf(const Attachment& a, const std::byte* texel) {
   TileClear c{a, std::vector<std::byte>(size_t(kTileSize) * a.samples * a.texelBytes)};
-  for (size_t off = 0; off < c.row.size(); off += a.texelBytes) std::memcpy(c.row.data() + off, texel, a.texelBytes);
+  for (size_t off = 0; off < c.row.size(); off += a.texelBytes)
+    std::memcpy(c.row.data() + off, texel, a.texelBytes);
   return c;
 }
 // Fills the pixels [x0, x1] x [y0, y1] (within one tile) of the attachment with the clear texel.
@@ -1065,7 +1082,8 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
     auto ts = std::chrono::steady_clock::now();
     prepareScreenVertices(d, sctx, geo[i].screen);
     for (auto& p : geo[i].prims)
-      clipAndSetup(d, uint32_t(i), p, sctx, geo[i].screen, geo[i].tris, geo[i].clipped, geo[i].culled);
+      clipAndSetup(d, uint32_t(i), p, sctx, geo[i].screen, geo[i].tris, geo[i].clipped,
+                   geo[i].culled);
     geo[i].setupMs = msSince(ts);
   };
   auto tg = std::chrono::steady_clock::now();
@@ -1088,7 +1106,8 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
   double vertexMs = vsum + ssum > 0 ? geometryWall * vsum / (vsum + ssum) : 0,
          setupMs = geometryWall - vertexMs;
   for (size_t i = 0; i < drawCount; ++i)
-    if (const DrawData& d = pc.draws[i]; d.webglDepthTriangles && !d.pipeline->descriptor().primitive.unclippedDepth)
+    if (const DrawData& d = pc.draws[i];
+        d.webglDepthTriangles && !d.pipeline->descriptor().primitive.unclippedDepth)
       device.errors().warnOnce(
           "near-plane-minus-one", d.pipeline->label(),
           fmt::format("draw with pipeline {} has {} triangles wholly at -w <= z < 0, which WebGPU "

@@ -47,13 +47,15 @@ template <typename Coordinate>
 bool coversWatched(const SetupContext& ctx, const Coordinate x[3], const Coordinate y[3]) {
   int64_t S = int64_t(1) << ctx.subpixelBits;
   int64_t px = ctx.history->x() * S + S / 2, py = ctx.history->y() * S + S / 2;
-  int64_t e0 = edgeFunction(x[1], y[1], x[2], y[2], px, py), e1 = edgeFunction(x[2], y[2], x[0], y[0], px, py),
+  int64_t e0 = edgeFunction(x[1], y[1], x[2], y[2], px, py),
+          e1 = edgeFunction(x[2], y[2], x[0], y[0], px, py),
           e2 = edgeFunction(x[0], y[0], x[1], y[1], px, py);
   return (e0 >= 0 && e1 >= 0 && e2 >= 0) || (e0 <= 0 && e1 <= 0 && e2 <= 0);
 }
 
-bool setupTriangle(const DrawData& d, uint32_t drawIndex, ScreenVertex v[3], uint32_t provoking, uint32_t primId,
-                   const SetupContext& ctx, std::vector<Triangle>& out, uint64_t& culled, bool isPolygon) {
+bool setupTriangle(const DrawData& d, uint32_t drawIndex, ScreenVertex v[3], uint32_t provoking,
+                   uint32_t primId, const SetupContext& ctx, std::vector<Triangle>& out,
+                   uint64_t& culled, bool isPolygon) {
   const auto& desc = d.pipeline->descriptor();
   Triangle t{};
   for (int i = 0; i < 3; ++i) {
@@ -74,7 +76,8 @@ bool setupTriangle(const DrawData& d, uint32_t drawIndex, ScreenVertex v[3], uin
   if (isPolygon && ((desc.primitive.cullMode == CullMode::Front && t.front) ||
                     (desc.primitive.cullMode == CullMode::Back && !t.front))) {
     ++culled;
-    if (ctx.history && coversWatched(ctx, t.x, t.y)) ctx.history->rejected(*d.cmd, drawIndex, primId, FragmentFate::Culled);
+    if (ctx.history && coversWatched(ctx, t.x, t.y))
+      ctx.history->rejected(*d.cmd, drawIndex, primId, FragmentFate::Culled);
     return false;
   }
   if (area < 0) {
@@ -103,8 +106,9 @@ bool setupTriangle(const DrawData& d, uint32_t drawIndex, ScreenVertex v[3], uin
   int64_t clipMinY = std::max<int64_t>({0, int64_t(sc.y), int64_t(std::floor(vp.y))});
   int64_t clipMaxX = std::min<int64_t>({int64_t(ctx.targetWidth) - 1, int64_t(sc.x) + sc.width - 1,
                                         int64_t(std::ceil(vp.x + vp.width)) - 1});
-  int64_t clipMaxY = std::min<int64_t>({int64_t(ctx.targetHeight) - 1, int64_t(sc.y) + sc.height - 1,
-                                        int64_t(std::ceil(vp.y + vp.height)) - 1});
+  int64_t clipMaxY =
+      std::min<int64_t>({int64_t(ctx.targetHeight) - 1, int64_t(sc.y) + sc.height - 1,
+                         int64_t(std::ceil(vp.y + vp.height)) - 1});
   t.minX = int32_t(std::max(clipMinX, mnx >> ctx.subpixelBits));
   t.minY = int32_t(std::max(clipMinY, mny >> ctx.subpixelBits));
   t.maxX = int32_t(std::min(clipMaxX, mxx >> ctx.subpixelBits));
@@ -112,7 +116,8 @@ bool setupTriangle(const DrawData& d, uint32_t drawIndex, ScreenVertex v[3], uin
   if (ctx.history) {
     int hx = ctx.history->x(), hy = ctx.history->y();
     bool inClip = hx >= clipMinX && hx <= clipMaxX && hy >= clipMinY && hy <= clipMaxY;
-    if (!inClip && uint32_t(hx) < ctx.targetWidth && uint32_t(hy) < ctx.targetHeight && coversWatched(ctx, t.x, t.y))
+    if (!inClip && uint32_t(hx) < ctx.targetWidth && uint32_t(hy) < ctx.targetHeight &&
+        coversWatched(ctx, t.x, t.y))
       ctx.history->rejected(*d.cmd, drawIndex, primId, FragmentFate::Scissored);
   }
   if (t.minX > t.maxX || t.minY > t.maxY) {
@@ -125,7 +130,8 @@ bool setupTriangle(const DrawData& d, uint32_t drawIndex, ScreenVertex v[3], uin
   if (desc.depthStencil && isPolygon &&
       (desc.depthStencil->depthBias != 0 || desc.depthStencil->depthBiasSlopeScale != 0.0f)) {
     const auto& ds = *desc.depthStencil;
-    double x1 = v[1].fx - v[0].fx, y1 = v[1].fy - v[0].fy, x2 = v[2].fx - v[0].fx, y2 = v[2].fy - v[0].fy;
+    double x1 = v[1].fx - v[0].fx, y1 = v[1].fy - v[0].fy, x2 = v[2].fx - v[0].fx,
+           y2 = v[2].fy - v[0].fy;
     double z1 = double(t.z[1]) - t.z[0], z2 = double(t.z[2]) - t.z[0];
     double den = x1 * y2 - x2 * y1;
     double dzdx = den != 0 ? (z1 * y2 - z2 * y1) / den : 0.0;
@@ -133,9 +139,13 @@ bool setupTriangle(const DrawData& d, uint32_t drawIndex, ScreenVertex v[3], uin
     double maxSlope = std::max(std::fabs(dzdx), std::fabs(dzdy));
     double r;
     switch (ctx.depthFormat) {
-    case TextureFormat::Depth16Unorm: r = std::ldexp(1.0, -16); break;
+    case TextureFormat::Depth16Unorm:
+      r = std::ldexp(1.0, -16);
+      break;
     case TextureFormat::Depth24Plus:
-    case TextureFormat::Depth24PlusStencil8: r = std::ldexp(1.0, -24); break;
+    case TextureFormat::Depth24PlusStencil8:
+      r = std::ldexp(1.0, -24);
+      break;
     default: {
       float maxZ = std::max({std::fabs(t.z[0]), std::fabs(t.z[1]), std::fabs(t.z[2])});
       int e = 0;
@@ -144,8 +154,10 @@ bool setupTriangle(const DrawData& d, uint32_t drawIndex, ScreenVertex v[3], uin
     }
     }
     double bias = ds.depthBias * r + ds.depthBiasSlopeScale * maxSlope;
-    if (ds.depthBiasClamp > 0) bias = std::min(bias, double(ds.depthBiasClamp));
-    else if (ds.depthBiasClamp < 0) bias = std::max(bias, double(ds.depthBiasClamp));
+    if (ds.depthBiasClamp > 0)
+      bias = std::min(bias, double(ds.depthBiasClamp));
+    else if (ds.depthBiasClamp < 0)
+      bias = std::max(bias, double(ds.depthBiasClamp));
     t.depthBias = float(bias);
   }
   t.draw = drawIndex;
@@ -179,8 +191,8 @@ ScreenVertex toScreen(const DrawData& d, const SetupContext& ctx, uint32_t slot)
 struct ClipVolume {
   explicit ClipVolume(bool unclippedDepth) : unclipped(unclippedDepth) {}
   bool unclipped;
-  const Plane all[6] = {{1, 0, 0, kGuardBand}, {-1, 0, 0, kGuardBand}, {0, 1, 0, kGuardBand},
-                        {0, -1, 0, kGuardBand}, {0, 0, 1, 0},        {0, 0, -1, 1}};
+  const Plane all[6] = {{1, 0, 0, kGuardBand},  {-1, 0, 0, kGuardBand}, {0, 1, 0, kGuardBand},
+                        {0, -1, 0, kGuardBand}, {0, 0, 1, 0},           {0, 0, -1, 1}};
   const Plane wPositive{0, 0, 0, 1};
   int planes() const { return unclipped ? 5 : 6; }
   // Planes as dot(plane, position) >= 0: the guard band in x and y, then 0 <= z <= w (or only
@@ -206,9 +218,9 @@ void prepareScreenVertices(const DrawData& d, const SetupContext& ctx, ScreenVer
   }
 }
 
-uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive& prim, const SetupContext& ctx,
-                      const ScreenVertexCache& cache, std::vector<Triangle>& out, uint64_t& clippedCount,
-                      uint64_t& culledCount) {
+uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive& prim,
+                      const SetupContext& ctx, const ScreenVertexCache& cache,
+                      std::vector<Triangle>& out, uint64_t& clippedCount, uint64_t& culledCount) {
   const ClipVolume clip(d.pipeline->descriptor().primitive.unclippedDepth);
   const auto inside = [&](uint32_t slot) {
     return slot < cache.inside.size() ? cache.inside[slot] != 0 : clip.inside(d.vertex(slot));
@@ -216,14 +228,16 @@ uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive&
   const auto toScreenCached = [&](uint32_t slot) {
     // Only inside vertices are cached (a clipped polygon can keep a vertex whose w is below
     // kMinW: the planes alone accept it).
-    return slot < cache.inside.size() && cache.inside[slot] ? cache.screen[slot] : toScreen(d, ctx, slot);
+    return slot < cache.inside.size() && cache.inside[slot] ? cache.screen[slot]
+                                                            : toScreen(d, ctx, slot);
   };
   size_t before = out.size();
 
   if (prim.count == 3) {
     if (inside(prim.v[0]) && inside(prim.v[1]) && inside(prim.v[2])) {
       // The common case: no clipping, no allocation.
-      ScreenVertex tri[3] = {toScreenCached(prim.v[0]), toScreenCached(prim.v[1]), toScreenCached(prim.v[2])};
+      ScreenVertex tri[3] = {toScreenCached(prim.v[0]), toScreenCached(prim.v[1]),
+                             toScreenCached(prim.v[2])};
       setupTriangle(d, drawIndex, tri, prim.v[0], prim.primitiveId, ctx, out, culledCount, true);
       return uint32_t(out.size() - before);
     }
@@ -235,25 +249,30 @@ uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive&
       bool webgl = true;
       for (uint32_t s : poly) {
         const float* p = d.vertex(s);
-        webgl = webgl && p[3] > 0 && p[2] < 0 && p[2] >= -p[3] && std::fabs(p[0]) <= p[3] && std::fabs(p[1]) <= p[3];
+        webgl = webgl && p[3] > 0 && p[2] < 0 && p[2] >= -p[3] && std::fabs(p[0]) <= p[3] &&
+                std::fabs(p[1]) <= p[3];
       }
       d.webglDepthTriangles += webgl;
       for (int i = 0; i < clip.planes(); ++i) clipPolygon(d, poly, clip.plane(i));
       if (clip.unclipped) clipPolygon(d, poly, Plane{0, 0, 0, 1}); // keep w >= 0 exactly
       // Drop vertices whose w is still too small to divide by (only possible at w ~ 0).
-      poly.erase(std::remove_if(poly.begin(), poly.end(), [&](uint32_t s) { return !(d.vertex(s)[3] > 0); }),
+      poly.erase(std::remove_if(poly.begin(), poly.end(),
+                                [&](uint32_t s) { return !(d.vertex(s)[3] > 0); }),
                  poly.end());
       if (poly.size() < 3) {
         ++culledCount;
         // Outside the clip volume: report it where the unclipped projection covers the pixel.
-        if (ctx.history && d.vertex(prim.v[0])[3] > 0 && d.vertex(prim.v[1])[3] > 0 && d.vertex(prim.v[2])[3] > 0) {
+        if (ctx.history && d.vertex(prim.v[0])[3] > 0 && d.vertex(prim.v[1])[3] > 0 &&
+            d.vertex(prim.v[2])[3] > 0) {
           const double S = double(1u << ctx.subpixelBits);
           int64_t x[3], y[3];
           for (int i = 0; i < 3; ++i) {
             ScreenVertex sv = toScreen(d, ctx, prim.v[i]);
-            x[i] = std::llround(std::clamp(sv.fx, -1e12, 1e12) * S), y[i] = std::llround(std::clamp(sv.fy, -1e12, 1e12) * S);
+            x[i] = std::llround(std::clamp(sv.fx, -1e12, 1e12) * S),
+            y[i] = std::llround(std::clamp(sv.fy, -1e12, 1e12) * S);
           }
-          if (coversWatched(ctx, x, y)) ctx.history->rejected(*d.cmd, drawIndex, prim.primitiveId, FragmentFate::Clipped);
+          if (coversWatched(ctx, x, y))
+            ctx.history->rejected(*d.cmd, drawIndex, prim.primitiveId, FragmentFate::Clipped);
         }
         return 0;
       }
@@ -296,9 +315,12 @@ uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive&
   ScreenVertex a = toScreenCached(seg[0]);
   ScreenVertex b = prim.count == 2 ? toScreenCached(seg[1]) : a;
   double ox, oy, ex = 0, ey = 0;
-  if (prim.count == 1) ox = 0.5, oy = 0.5, ex = 0.5, ey = 0.5;
-  else if (std::fabs(b.fx - a.fx) >= std::fabs(b.fy - a.fy)) ox = 0.0, oy = 0.5;
-  else ox = 0.5, oy = 0.0;
+  if (prim.count == 1)
+    ox = 0.5, oy = 0.5, ex = 0.5, ey = 0.5;
+  else if (std::fabs(b.fx - a.fx) >= std::fabs(b.fy - a.fy))
+    ox = 0.0, oy = 0.5;
+  else
+    ox = 0.5, oy = 0.0;
   auto shifted = [&](ScreenVertex s, double sx, double sy) {
     s.fx += sx, s.fy += sy;
     snap(s, ctx);
@@ -306,9 +328,11 @@ uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive&
   };
   ScreenVertex q[4];
   if (prim.count == 1) {
-    q[0] = shifted(a, -ex, -ey), q[1] = shifted(a, ex, -ey), q[2] = shifted(a, ex, ey), q[3] = shifted(a, -ex, ey);
+    q[0] = shifted(a, -ex, -ey), q[1] = shifted(a, ex, -ey), q[2] = shifted(a, ex, ey),
+    q[3] = shifted(a, -ex, ey);
   } else {
-    q[0] = shifted(a, -ox, -oy), q[1] = shifted(b, -ox, -oy), q[2] = shifted(b, ox, oy), q[3] = shifted(a, ox, oy);
+    q[0] = shifted(a, -ox, -oy), q[1] = shifted(b, -ox, -oy), q[2] = shifted(b, ox, oy),
+    q[3] = shifted(a, ox, oy);
   }
   ScreenVertex t1[3] = {q[0], q[1], q[2]}, t2[3] = {q[0], q[2], q[3]};
   setupTriangle(d, drawIndex, t1, prim.v[0], prim.primitiveId, ctx, out, culledCount, false);

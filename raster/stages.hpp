@@ -24,15 +24,15 @@ void runVertexStage(DrawData& d, uint32_t threads, std::vector<AssembledPrimitiv
 struct SetupContext {
   uint32_t targetWidth, targetHeight;
   uint32_t subpixelBits;
-  TextureFormat depthFormat;        // Undefined when the pass has no depth attachment
-  PixelHistoryRecorder* history;    // records primitives rejected at the watched pixel
+  TextureFormat depthFormat;     // Undefined when the pass has no depth attachment
+  PixelHistoryRecorder* history; // records primitives rejected at the watched pixel
 };
 
 // A vertex in framebuffer space: its position in pixels, snapped to fixed point, its depth after
 // the viewport transform and 1 / w.
 struct ScreenVertex {
-  double fx, fy;  // framebuffer position (pixels)
-  int64_t x, y;   // fx, fy in fixed point (subpixelBits fractional bits), rounded to nearest
+  double fx, fy; // framebuffer position (pixels)
+  int64_t x, y;  // fx, fy in fixed point (subpixelBits fractional bits), rounded to nearest
   float z, invW;
   uint32_t slot;
 };
@@ -48,8 +48,8 @@ void prepareScreenVertices(const DrawData& d, const SetupContext& ctx, ScreenVer
 // Clips one primitive in homogeneous space and appends the set-up triangles (lines and points
 // become 1-pixel-wide quads of two triangles). Returns the number appended.
 uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive& prim,
-                      const SetupContext& ctx, const ScreenVertexCache& cache, std::vector<Triangle>& out,
-                      uint64_t& clippedCount, uint64_t& culledCount);
+                      const SetupContext& ctx, const ScreenVertexCache& cache,
+                      std::vector<Triangle>& out, uint64_t& clippedCount, uint64_t& culledCount);
 
 // Resolves the bind groups of a draw into its table (dynamic offsets applied).
 void resolveBindings(const DrawCommand& cmd, BindingTable& table);

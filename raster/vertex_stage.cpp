@@ -16,13 +16,15 @@ void resolveBindings(const DrawCommand& cmd, BindingTable& table) {
     // Dynamic offsets apply to the group's dynamic buffers in increasing binding order.
     std::vector<const BindGroupEntry*> sorted;
     for (auto& e : bg->entries()) sorted.push_back(&e);
-    std::sort(sorted.begin(), sorted.end(), [](auto* a, auto* b) { return a->binding < b->binding; });
+    std::sort(sorted.begin(), sorted.end(),
+              [](auto* a, auto* b) { return a->binding < b->binding; });
     for (auto* e : sorted) {
       ResolvedBinding& r = table.slots[g][e->binding];
       const BindGroupLayoutEntry* le = bg->layout().find(e->binding);
       if (e->buffer) {
         uint64_t off = e->offset;
-        if (le && le->buffer.hasDynamicOffset && dyn < cmd.dynamicOffsets[g].size()) off += cmd.dynamicOffsets[g][dyn++];
+        if (le && le->buffer.hasDynamicOffset && dyn < cmd.dynamicOffsets[g].size())
+          off += cmd.dynamicOffsets[g][dyn++];
         r.data = e->buffer->data() + off;
         r.size = e->size.value_or(e->buffer->size() - e->offset);
       }
@@ -79,13 +81,15 @@ void runVertexStage(DrawData& d, uint32_t threads, std::vector<AssembledPrimitiv
     const auto& layout = desc.vertex.buffers[b];
     const auto& vb = cmd.vertexBuffers[b];
     for (auto& a : layout.attributes)
-      fetches.push_back({vb.buffer ? vb.buffer->data() + vb.offset : nullptr, layout.arrayStride, a.format,
-                         a.offset, a.shaderLocation, layout.stepMode == VertexStepMode::Instance});
+      fetches.push_back({vb.buffer ? vb.buffer->data() + vb.offset : nullptr, layout.arrayStride,
+                         a.format, a.offset, a.shaderLocation,
+                         layout.stepMode == VertexStepMode::Instance});
   }
 
   // Which vertex ids to shade: [first, first+count) or the index range, per instance.
   const bool restart = desc.primitive.stripIndexFormat != IndexFormat::Undefined;
-  const uint32_t restartValue = cmd.indexBuffer.format == IndexFormat::Uint16 ? 0xFFFFu : 0xFFFFFFFFu;
+  const uint32_t restartValue =
+      cmd.indexBuffer.format == IndexFormat::Uint16 ? 0xFFFFu : 0xFFFFFFFFu;
   std::vector<uint32_t> indices;
   int64_t lo = 0, hi = -1;
   if (cmd.indexed) {
@@ -121,12 +125,14 @@ void runVertexStage(DrawData& d, uint32_t threads, std::vector<AssembledPrimitiv
     inv.bindings = &d.bindings;
     for (auto& f : fetches) {
       uint64_t element = f.perInstance ? inv.instanceIndex : inv.vertexIndex;
-      fetchVertexAttribute(f.format, f.base + element * f.stride + f.offset, inv.attributes[f.location].data());
+      fetchVertexAttribute(f.format, f.base + element * f.stride + f.offset,
+                           inv.attributes[f.location].data());
     }
     vs.vertex(inv);
     float* out = d.vertices.data() + size_t(slot) * d.stride;
     std::memcpy(out, inv.position.data(), 16);
-    for (uint32_t l = 0; l < d.locations; ++l) std::memcpy(out + 4 + 4 * l, inv.outputs[l].data(), 16);
+    for (uint32_t l = 0; l < d.locations; ++l)
+      std::memcpy(out + 4 + 4 * l, inv.outputs[l].data(), 16);
   };
   constexpr uint32_t kGrain = 256; // vertices per task: amortises task overhead
   if (threads > 1 && total > kGrain)
@@ -157,19 +163,24 @@ void runVertexStage(DrawData& d, uint32_t threads, std::vector<AssembledPrimitiv
         for (size_t i = 0; i < n; ++i) prims.push_back({{slot(i), 0, 0}, 1, primId++});
         break;
       case PrimitiveTopology::LineList:
-        for (size_t i = 0; i + 1 < n; i += 2) prims.push_back({{slot(i), slot(i + 1), 0}, 2, primId++});
+        for (size_t i = 0; i + 1 < n; i += 2)
+          prims.push_back({{slot(i), slot(i + 1), 0}, 2, primId++});
         break;
       case PrimitiveTopology::LineStrip:
-        for (size_t i = 0; i + 1 < n; ++i) prims.push_back({{slot(i), slot(i + 1), 0}, 2, primId++});
+        for (size_t i = 0; i + 1 < n; ++i)
+          prims.push_back({{slot(i), slot(i + 1), 0}, 2, primId++});
         break;
       case PrimitiveTopology::TriangleList:
-        for (size_t i = 0; i + 2 < n; i += 3) prims.push_back({{slot(i), slot(i + 1), slot(i + 2)}, 3, primId++});
+        for (size_t i = 0; i + 2 < n; i += 3)
+          prims.push_back({{slot(i), slot(i + 1), slot(i + 2)}, 3, primId++});
         break;
       case PrimitiveTopology::TriangleStrip:
         // Vulkan's order (i, i+1+i%2, i+2-i%2) keeps the winding and vertex i as provoking.
         for (size_t i = 0; i + 2 < n; ++i) {
-          if (i % 2 == 0) prims.push_back({{slot(i), slot(i + 1), slot(i + 2)}, 3, primId++});
-          else prims.push_back({{slot(i), slot(i + 2), slot(i + 1)}, 3, primId++});
+          if (i % 2 == 0)
+            prims.push_back({{slot(i), slot(i + 1), slot(i + 2)}, 3, primId++});
+          else
+            prims.push_back({{slot(i), slot(i + 2), slot(i + 1)}, 3, primId++});
         }
         break;
       }

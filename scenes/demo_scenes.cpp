@@ -13,7 +13,9 @@ namespace tessera {
 namespace {
 constexpr float kPi = std::numbers::pi_v<float>;
 
-uint8_t toByte(float v, bool srgb) { return uint8_t(floatToUnorm(srgb ? linearToSrgb(v) : v, 8)); }
+uint8_t toByte(float v, bool srgb) {
+  return uint8_t(floatToUnorm(srgb ? linearToSrgb(v) : v, 8));
+}
 
 int addTexture(Scene& s, TextureData t) {
   s.textures.push_back(std::move(t));
@@ -68,7 +70,8 @@ TextureData checkerAlbedo(uint32_t size, glm::vec3 a, glm::vec3 b, uint32_t chec
 TextureData bumpNormalMap(uint32_t size, uint32_t bumps, float strength) {
   // Height h = strength * sin(2 pi k u) sin(2 pi k v); tangent-space normal (-dh/du, +dh/dv, 1)
   // because tangent-space +Y is "up" in the image, the -v direction (glTF convention).
-  TextureData t{"bump normal map", size, size, std::vector<uint8_t>(size_t(size) * size * 4), false};
+  TextureData t{"bump normal map", size, size, std::vector<uint8_t>(size_t(size) * size * 4),
+                false};
   float k = 2.0f * kPi * float(bumps);
   for (uint32_t y = 0; y < size; ++y)
     for (uint32_t x = 0; x < size; ++x) {
@@ -83,8 +86,12 @@ TextureData bumpNormalMap(uint32_t size, uint32_t bumps, float strength) {
   return t;
 }
 
-TextureData flatNormalMap() { return {"flat normal", 1, 1, {128, 128, 255, 255}, false}; }
-TextureData whiteTexture(bool srgb) { return {"white", 1, 1, {255, 255, 255, 255}, srgb}; }
+TextureData flatNormalMap() {
+  return {"flat normal", 1, 1, {128, 128, 255, 255}, false};
+}
+TextureData whiteTexture(bool srgb) {
+  return {"white", 1, 1, {255, 255, 255, 255}, srgb};
+}
 
 Scene demoSpheresScene(uint32_t segments, uint32_t rings) {
   Scene s;
@@ -93,7 +100,8 @@ Scene demoSpheresScene(uint32_t segments, uint32_t rings) {
   int albedo = addTexture(s, checkerAlbedo(256, {0.80f, 0.80f, 0.80f}, {0.62f, 0.62f, 0.62f}, 8));
   int normal = addTexture(s, bumpNormalMap(256, 6, 1.0f));
   int white = addTexture(s, whiteTexture(false));
-  int groundAlbedo = addTexture(s, checkerAlbedo(256, {0.30f, 0.30f, 0.32f}, {0.18f, 0.18f, 0.20f}, 2));
+  int groundAlbedo =
+      addTexture(s, checkerAlbedo(256, {0.30f, 0.30f, 0.32f}, {0.18f, 0.18f, 0.20f}, 2));
   int flat = addTexture(s, flatNormalMap());
   const int n = 7;
   for (int row = 0; row < n; ++row)
@@ -102,7 +110,8 @@ Scene demoSpheresScene(uint32_t segments, uint32_t rings) {
       m.name = "sphere r" + std::to_string(row) + " m" + std::to_string(col);
       // A hue per column so metal and dielectric spheres read differently.
       float hue = float(col) / float(n);
-      m.baseColorFactor = glm::vec4(0.55f + 0.4f * std::cos(2 * kPi * hue), 0.55f + 0.4f * std::cos(2 * kPi * (hue - 0.33f)),
+      m.baseColorFactor = glm::vec4(0.55f + 0.4f * std::cos(2 * kPi * hue),
+                                    0.55f + 0.4f * std::cos(2 * kPi * (hue - 0.33f)),
                                     0.55f + 0.4f * std::cos(2 * kPi * (hue - 0.67f)), 1.0f);
       m.metallic = float(col) / float(n - 1);
       m.roughness = std::max(0.05f, float(row) / float(n - 1));
@@ -110,7 +119,8 @@ Scene demoSpheresScene(uint32_t segments, uint32_t rings) {
       m.baseColorTexture = albedo, m.normalTexture = normal, m.metallicRoughnessTexture = white;
       m.sampler = trilinearRepeat();
       int mat = addMaterial(s, m);
-      glm::mat4 t = glm::translate(glm::mat4(1.0f), glm::vec3((col - 3) * 1.0f, (3 - row) * 1.0f, 0.0f));
+      glm::mat4 t =
+          glm::translate(glm::mat4(1.0f), glm::vec3((col - 3) * 1.0f, (3 - row) * 1.0f, 0.0f));
       s.instances.push_back({sphere, mat, t});
     }
   MaterialData g;
@@ -165,17 +175,20 @@ Scene reflectionsShowcaseScene() {
   int plane = addMesh(s, makePlane(14.0f, 14.0f, 7.0f));
   int cube = addMesh(s, makeCube(1.0f));
   int sphere = addMesh(s, makeSphere(0.6f, 48, 24));
-  int floorAlbedo = addTexture(s, checkerAlbedo(256, {0.35f, 0.35f, 0.38f}, {0.08f, 0.08f, 0.09f}, 4));
+  int floorAlbedo =
+      addTexture(s, checkerAlbedo(256, {0.35f, 0.35f, 0.38f}, {0.08f, 0.08f, 0.09f}, 4));
   int white = addTexture(s, whiteTexture(true));
   int whiteLinear = addTexture(s, whiteTexture(false));
   int flat = addTexture(s, flatNormalMap());
   MaterialData floor;
   floor.name = "glossy floor";
   floor.metallic = 0.6f, floor.roughness = 0.15f;
-  floor.baseColorTexture = floorAlbedo, floor.normalTexture = flat, floor.metallicRoughnessTexture = whiteLinear;
+  floor.baseColorTexture = floorAlbedo, floor.normalTexture = flat,
+  floor.metallicRoughnessTexture = whiteLinear;
   floor.sampler = trilinearRepeat();
   int fm = addMaterial(s, floor);
-  const glm::vec4 colors[3] = {{0.9f, 0.2f, 0.15f, 1}, {0.2f, 0.7f, 0.3f, 1}, {0.2f, 0.35f, 0.9f, 1}};
+  const glm::vec4 colors[3] = {
+      {0.9f, 0.2f, 0.15f, 1}, {0.2f, 0.7f, 0.3f, 1}, {0.2f, 0.35f, 0.9f, 1}};
   s.instances.push_back({plane, fm, glm::mat4(1.0f)});
   for (int i = 0; i < 3; ++i) {
     MaterialData m;
@@ -206,7 +219,8 @@ Scene postShowcaseScene() {
   MaterialData floor;
   floor.name = "floor";
   floor.metallic = 0.0f, floor.roughness = 0.6f;
-  floor.baseColorTexture = floorAlbedo, floor.normalTexture = flat, floor.metallicRoughnessTexture = whiteLinear;
+  floor.baseColorTexture = floorAlbedo, floor.normalTexture = flat,
+  floor.metallicRoughnessTexture = whiteLinear;
   floor.sampler = trilinearRepeat();
   s.instances.push_back({plane, addMaterial(s, floor), glm::mat4(1.0f)});
   const glm::vec3 glow[3] = {{8.0f, 2.0f, 0.5f}, {1.0f, 6.0f, 2.0f}, {0.8f, 2.0f, 12.0f}};
@@ -217,18 +231,22 @@ Scene postShowcaseScene() {
     m.metallic = 0.0f, m.roughness = 0.5f;
     m.emissive = glow[i]; // HDR: well above 1, so bloom picks it up
     m.baseColorTexture = white, m.normalTexture = flat, m.metallicRoughnessTexture = whiteLinear;
-    s.instances.push_back({sphere, addMaterial(s, m), glm::translate(glm::mat4(1.0f), {(i - 1) * 1.5f, 0.5f, 0.0f})});
+    s.instances.push_back(
+        {sphere, addMaterial(s, m), glm::translate(glm::mat4(1.0f), {(i - 1) * 1.5f, 0.5f, 0.0f})});
   }
   MaterialData chrome;
   chrome.name = "chrome";
   chrome.baseColorFactor = glm::vec4(0.95f, 0.93f, 0.88f, 1.0f);
   chrome.metallic = 1.0f, chrome.roughness = 0.08f;
-  chrome.baseColorTexture = white, chrome.normalTexture = flat, chrome.metallicRoughnessTexture = whiteLinear;
-  s.instances.push_back({sphere, addMaterial(s, chrome), glm::translate(glm::mat4(1.0f), {0.0f, 0.5f, 1.4f})});
+  chrome.baseColorTexture = white, chrome.normalTexture = flat,
+  chrome.metallicRoughnessTexture = whiteLinear;
+  s.instances.push_back(
+      {sphere, addMaterial(s, chrome), glm::translate(glm::mat4(1.0f), {0.0f, 0.5f, 1.4f})});
   s.camera = lookAt({0.0f, 1.5f, 4.8f}, {0.0f, 0.5f, 0.0f}, 0.75f, 0.1f, 50.0f);
   s.lights.push_back(sun({0.3f, -0.7f, -0.6f}, {1, 1, 1}, 4.0f));
   s.ambient = {0.03f, 0.03f, 0.04f};
-  s.settings.effects.bloom = s.settings.effects.tonemap = s.settings.effects.grade = s.settings.effects.fxaa = true;
+  s.settings.effects.bloom = s.settings.effects.tonemap = s.settings.effects.grade =
+      s.settings.effects.fxaa = true;
   s.settings.grade.saturation = 1.15f;
   s.settings.grade.contrast = 1.05f;
   return s;
@@ -244,7 +262,8 @@ Scene builtinScene(const std::string& name) {
   if (name == "ssao") return ssaoShowcaseScene();
   if (name == "reflections") return reflectionsShowcaseScene();
   if (name == "post") return postShowcaseScene();
-  throw std::invalid_argument("unknown built-in scene '" + name + "' (demo, ssao, reflections, post)");
+  throw std::invalid_argument("unknown built-in scene '" + name +
+                              "' (demo, ssao, reflections, post)");
 }
 
 } // namespace tessera

@@ -24,7 +24,8 @@ namespace fs = std::filesystem;
 namespace {
 
 // Extensions Tessera implements; anything else in extensionsRequired is rejected.
-const std::set<std::string> kSupportedExtensions = {"KHR_lights_punctual", "KHR_materials_emissive_strength"};
+const std::set<std::string> kSupportedExtensions = {"KHR_lights_punctual",
+                                                    "KHR_materials_emissive_strength"};
 
 std::string base64Decode(const Ctx& c, const std::string& ptr, std::string_view in) {
   auto val = [](char ch) -> int {
@@ -74,14 +75,17 @@ struct Loader {
       auto comma = uri.find(',');
       if (comma == std::string::npos) c.fail(ptr, "malformed data URI: no ','");
       std::string meta = uri.substr(5, comma - 5);
-      if (meta.size() < 7 || meta.substr(meta.size() - 7) != ";base64") c.fail(ptr, "malformed data URI: only base64 data URIs are supported");
+      if (meta.size() < 7 || meta.substr(meta.size() - 7) != ";base64")
+        c.fail(ptr, "malformed data URI: only base64 data URIs are supported");
       return base64Decode(c, ptr, std::string_view(uri).substr(comma + 1));
     }
-    if (uri.find("://") != std::string::npos) c.fail(ptr, "URI '" + uri + "' is not a relative path (remote URIs are not fetched)");
+    if (uri.find("://") != std::string::npos)
+      c.fail(ptr, "URI '" + uri + "' is not a relative path (remote URIs are not fetched)");
     // Percent-decoding of the relative reference.
     std::string path;
     for (size_t i = 0; i < uri.size(); ++i) {
-      if (uri[i] == '%' && i + 2 < uri.size() && std::isxdigit((unsigned char)uri[i + 1]) && std::isxdigit((unsigned char)uri[i + 2])) {
+      if (uri[i] == '%' && i + 2 < uri.size() && std::isxdigit((unsigned char)uri[i + 1]) &&
+          std::isxdigit((unsigned char)uri[i + 2])) {
         path.push_back(char(std::stoi(uri.substr(i + 1, 2), nullptr, 16)));
         i += 2;
       } else {
@@ -89,9 +93,12 @@ struct Loader {
       }
     }
     fs::path rel(path);
-    if (rel.is_absolute() || (!path.empty() && path[0] == '/')) c.fail(ptr, "URI '" + uri + "' is absolute; only paths relative to the glTF file are allowed");
+    if (rel.is_absolute() || (!path.empty() && path[0] == '/'))
+      c.fail(ptr,
+             "URI '" + uri + "' is absolute; only paths relative to the glTF file are allowed");
     for (auto& part : rel)
-      if (part == "..") c.fail(ptr, "URI '" + uri + "' climbs out of the glTF file's folder ('..')");
+      if (part == "..")
+        c.fail(ptr, "URI '" + uri + "' climbs out of the glTF file's folder ('..')");
     return readFile(c, (dir / rel).string(), limits.maxFileBytes);
   }
 
@@ -109,11 +116,15 @@ struct Loader {
       const json& b = object(c, (*bs)[i], p);
       uint64_t len = uinteger(c, member(c, b, p, "byteLength"), at(p, "byteLength"));
       std::string data;
-      if (const json* uri = optional(c, b, p, "uri")) data = readUri(string(c, *uri, at(p, "uri")), at(p, "uri"));
-      else if (i == 0 && hasGlbBin) data = glbBin;
-      else c.fail(p, "buffer has no uri and is not the GLB binary chunk");
+      if (const json* uri = optional(c, b, p, "uri"))
+        data = readUri(string(c, *uri, at(p, "uri")), at(p, "uri"));
+      else if (i == 0 && hasGlbBin)
+        data = glbBin;
+      else
+        c.fail(p, "buffer has no uri and is not the GLB binary chunk");
       if (data.size() < len)
-        c.fail(p, "byteLength is " + std::to_string(len) + " but the data holds " + std::to_string(data.size()) + " bytes");
+        c.fail(p, "byteLength is " + std::to_string(len) + " but the data holds " +
+                      std::to_string(data.size()) + " bytes");
       data.resize(len);
       buffers.push_back(std::move(data));
     }
@@ -122,45 +133,62 @@ struct Loader {
   // Returns the bytes of a buffer view after range checks.
   std::string_view bufferView(size_t index, const std::string& ptr, uint64_t* stride = nullptr) {
     const json& views = array(c, member(c, doc, "", "bufferViews"), "/bufferViews");
-    if (index >= views.size()) c.fail(ptr, "bufferView index " + std::to_string(index) + " is out of range");
+    if (index >= views.size())
+      c.fail(ptr, "bufferView index " + std::to_string(index) + " is out of range");
     std::string p = at("/bufferViews", index);
     const json& v = object(c, views[index], p);
-    const std::string& buf = buffer(uinteger(c, member(c, v, p, "buffer"), at(p, "buffer")), at(p, "buffer"));
+    const std::string& buf =
+        buffer(uinteger(c, member(c, v, p, "buffer"), at(p, "buffer")), at(p, "buffer"));
     uint64_t off = uintegerOr(c, v, p, "byteOffset", 0);
     uint64_t len = uinteger(c, member(c, v, p, "byteLength"), at(p, "byteLength"));
     if (off > buf.size() || len > buf.size() - off)
-      c.fail(p, "byte range [" + std::to_string(off) + ", " + std::to_string(off + len) + ") is outside its buffer of " +
-                    std::to_string(buf.size()) + " bytes");
+      c.fail(p, "byte range [" + std::to_string(off) + ", " + std::to_string(off + len) +
+                    ") is outside its buffer of " + std::to_string(buf.size()) + " bytes");
     if (stride) {
       *stride = uintegerOr(c, v, p, "byteStride", 0);
-      if (*stride && (*stride < 4 || *stride > 252 || *stride % 4)) c.fail(at(p, "byteStride"), "must be a multiple of 4 in [4, 252]");
+      if (*stride && (*stride < 4 || *stride > 252 || *stride % 4))
+        c.fail(at(p, "byteStride"), "must be a multiple of 4 in [4, 252]");
     }
     return std::string_view(buf).substr(off, len);
   }
 
   // Reads accessor `index` as floats (components per element in `comps`).
-  std::vector<float> accessorFloats(size_t index, const std::string& ptr, int wantComps, uint64_t maxCount) {
+  std::vector<float> accessorFloats(size_t index, const std::string& ptr, int wantComps,
+                                    uint64_t maxCount) {
     const json& accs = array(c, member(c, doc, "", "accessors"), "/accessors");
-    if (index >= accs.size()) c.fail(ptr, "accessor index " + std::to_string(index) + " is out of range");
+    if (index >= accs.size())
+      c.fail(ptr, "accessor index " + std::to_string(index) + " is out of range");
     std::string p = at("/accessors", index);
     const json& a = object(c, accs[index], p);
     if (optional(c, a, p, "sparse")) c.fail(at(p, "sparse"), "sparse accessors are not supported");
     uint64_t count = uinteger(c, member(c, a, p, "count"), at(p, "count"));
-    if (count > maxCount) c.fail(at(p, "count"), "count " + std::to_string(count) + " is over the limit of " + std::to_string(maxCount));
+    if (count > maxCount)
+      c.fail(at(p, "count"), "count " + std::to_string(count) + " is over the limit of " +
+                                 std::to_string(maxCount));
     std::string type = string(c, member(c, a, p, "type"), at(p, "type"));
-    int comps = type == "SCALAR" ? 1 : type == "VEC2" ? 2 : type == "VEC3" ? 3 : type == "VEC4" ? 4 : 0;
+    int comps = type == "SCALAR" ? 1
+                : type == "VEC2" ? 2
+                : type == "VEC3" ? 3
+                : type == "VEC4" ? 4
+                                 : 0;
     if (comps == 0) c.fail(at(p, "type"), "type '" + type + "' is not SCALAR or VEC2..VEC4");
-    if (comps != wantComps) c.fail(at(p, "type"), "expected " + std::to_string(wantComps) + " components, found " + type);
+    if (comps != wantComps)
+      c.fail(at(p, "type"), "expected " + std::to_string(wantComps) + " components, found " + type);
     uint64_t ct = uinteger(c, member(c, a, p, "componentType"), at(p, "componentType"));
-    int csize = ct == 5126 || ct == 5125 ? 4 : ct == 5123 || ct == 5122 ? 2 : ct == 5121 || ct == 5120 ? 1 : 0;
+    int csize = ct == 5126 || ct == 5125   ? 4
+                : ct == 5123 || ct == 5122 ? 2
+                : ct == 5121 || ct == 5120 ? 1
+                                           : 0;
     if (!csize) c.fail(at(p, "componentType"), "unknown componentType " + std::to_string(ct));
     bool normalized = false;
-    if (const json* n = optional(c, a, p, "normalized")) normalized = boolean(c, *n, at(p, "normalized"));
+    if (const json* n = optional(c, a, p, "normalized"))
+      normalized = boolean(c, *n, at(p, "normalized"));
     std::vector<float> out(count * comps, 0.0f);
     const json* bv = optional(c, a, p, "bufferView");
     if (!bv) return out; // all zeros, per the spec
     uint64_t stride = 0;
-    std::string_view bytes = bufferView(uinteger(c, *bv, at(p, "bufferView")), at(p, "bufferView"), &stride);
+    std::string_view bytes =
+        bufferView(uinteger(c, *bv, at(p, "bufferView")), at(p, "bufferView"), &stride);
     uint64_t off = uintegerOr(c, a, p, "byteOffset", 0);
     uint64_t elem = uint64_t(csize) * comps;
     if (off % csize) c.fail(at(p, "byteOffset"), "is not a multiple of the component size");
@@ -170,19 +198,45 @@ struct Loader {
       if (off > bytes.size() || (count - 1) > (bytes.size() - off) / stride ||
           (count - 1) * stride + elem > bytes.size() - off)
         c.fail(p, "count " + std::to_string(count) + " with stride " + std::to_string(stride) +
-                      " reads past the end of its bufferView (" + std::to_string(bytes.size()) + " bytes)");
+                      " reads past the end of its bufferView (" + std::to_string(bytes.size()) +
+                      " bytes)");
     }
     for (uint64_t i = 0; i < count; ++i)
       for (int k = 0; k < comps; ++k) {
         const char* src = bytes.data() + off + i * stride + uint64_t(k) * csize;
         float v = 0;
         switch (ct) {
-        case 5126: std::memcpy(&v, src, 4); break;
-        case 5125: { uint32_t u; std::memcpy(&u, src, 4); v = float(u); break; }
-        case 5123: { uint16_t u; std::memcpy(&u, src, 2); v = normalized ? u / 65535.0f : float(u); break; }
-        case 5122: { int16_t s; std::memcpy(&s, src, 2); v = normalized ? std::max(s / 32767.0f, -1.0f) : float(s); break; }
-        case 5121: { uint8_t u = uint8_t(*src); v = normalized ? u / 255.0f : float(u); break; }
-        case 5120: { int8_t s = int8_t(*src); v = normalized ? std::max(s / 127.0f, -1.0f) : float(s); break; }
+        case 5126:
+          std::memcpy(&v, src, 4);
+          break;
+        case 5125: {
+          uint32_t u;
+          std::memcpy(&u, src, 4);
+          v = float(u);
+          break;
+        }
+        case 5123: {
+          uint16_t u;
+          std::memcpy(&u, src, 2);
+          v = normalized ? u / 65535.0f : float(u);
+          break;
+        }
+        case 5122: {
+          int16_t s;
+          std::memcpy(&s, src, 2);
+          v = normalized ? std::max(s / 32767.0f, -1.0f) : float(s);
+          break;
+        }
+        case 5121: {
+          uint8_t u = uint8_t(*src);
+          v = normalized ? u / 255.0f : float(u);
+          break;
+        }
+        case 5120: {
+          int8_t s = int8_t(*src);
+          v = normalized ? std::max(s / 127.0f, -1.0f) : float(s);
+          break;
+        }
         }
         if (!std::isfinite(v)) c.fail(p, "element " + std::to_string(i) + " is not finite");
         out[i * comps + k] = v;
@@ -192,20 +246,24 @@ struct Loader {
 
   std::vector<uint32_t> accessorIndices(size_t index, const std::string& ptr) {
     const json& accs = array(c, member(c, doc, "", "accessors"), "/accessors");
-    if (index >= accs.size()) c.fail(ptr, "accessor index " + std::to_string(index) + " is out of range");
+    if (index >= accs.size())
+      c.fail(ptr, "accessor index " + std::to_string(index) + " is out of range");
     std::string p = at("/accessors", index);
     uint64_t ct = uinteger(c, member(c, accs[index], p, "componentType"), at(p, "componentType"));
-    if (ct != 5121 && ct != 5123 && ct != 5125) c.fail(at(p, "componentType"), "indices must be unsigned byte, short or int");
+    if (ct != 5121 && ct != 5123 && ct != 5125)
+      c.fail(at(p, "componentType"), "indices must be unsigned byte, short or int");
     std::vector<float> f = accessorFloats(index, ptr, 1, limits.maxIndices);
     // Floats hold integers exactly up to 2^24; larger uint32 indices are re-read exactly.
     std::vector<uint32_t> out(f.size());
     if (ct == 5125) {
       const json& a = accs[index];
       uint64_t stride = 0;
-      std::string_view bytes = bufferView(uinteger(c, member(c, a, p, "bufferView"), at(p, "bufferView")), p, &stride);
+      std::string_view bytes =
+          bufferView(uinteger(c, member(c, a, p, "bufferView"), at(p, "bufferView")), p, &stride);
       uint64_t off = uintegerOr(c, a, p, "byteOffset", 0);
       if (!stride) stride = 4;
-      for (size_t i = 0; i < out.size(); ++i) std::memcpy(&out[i], bytes.data() + off + i * stride, 4);
+      for (size_t i = 0; i < out.size(); ++i)
+        std::memcpy(&out[i], bytes.data() + off + i * stride, 4);
     } else {
       for (size_t i = 0; i < out.size(); ++i) out[i] = uint32_t(f[i]);
     }
@@ -218,15 +276,19 @@ struct Loader {
     std::string p = at("/images", index);
     const json& im = object(c, imgs[index], p);
     std::string bytes;
-    if (const json* uri = optional(c, im, p, "uri")) bytes = readUri(string(c, *uri, at(p, "uri")), at(p, "uri"));
-    else if (const json* bv = optional(c, im, p, "bufferView")) bytes = std::string(bufferView(uinteger(c, *bv, at(p, "bufferView")), at(p, "bufferView")));
-    else c.fail(p, "image has neither uri nor bufferView");
+    if (const json* uri = optional(c, im, p, "uri"))
+      bytes = readUri(string(c, *uri, at(p, "uri")), at(p, "uri"));
+    else if (const json* bv = optional(c, im, p, "bufferView"))
+      bytes = std::string(bufferView(uinteger(c, *bv, at(p, "bufferView")), at(p, "bufferView")));
+    else
+      c.fail(p, "image has neither uri nor bufferView");
     OIIO::Filesystem::IOMemReader mem(bytes.data(), bytes.size());
     OIIO::ImageSpec config;
     // OIIO picks the decoder from the name's extension; sniff PNG/JPEG magic to name it.
     const char* ext = bytes.size() >= 8 && std::memcmp(bytes.data(), "\x89PNG", 4) == 0 ? "x.png"
-                      : bytes.size() >= 3 && uint8_t(bytes[0]) == 0xFF && uint8_t(bytes[1]) == 0xD8 ? "x.jpg"
-                                                                                                     : nullptr;
+                      : bytes.size() >= 3 && uint8_t(bytes[0]) == 0xFF && uint8_t(bytes[1]) == 0xD8
+                          ? "x.jpg"
+                          : nullptr;
     if (!ext) c.fail(p, "image is neither PNG nor JPEG (the formats glTF core allows)");
     // Decode from memory: create the reader for the sniffed format and hand it the proxy.
     auto in = OIIO::ImageInput::create(ext, false, &config, &mem);
@@ -234,15 +296,18 @@ struct Loader {
     if (!in || !in->set_ioproxy(&mem) || !in->open(ext, spec, config))
       c.fail(p, "image failed to decode: " + (in ? in->geterror() : OIIO::geterror()));
     if (spec.width <= 0 || spec.height <= 0 || uint32_t(spec.width) > limits.maxImageDimension ||
-        uint32_t(spec.height) > limits.maxImageDimension || uint64_t(spec.width) * spec.height > limits.maxImagePixels)
-      c.fail(p, "image is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + ", over the limit of " +
-                    std::to_string(limits.maxImageDimension) + " per side / " + std::to_string(limits.maxImagePixels) + " pixels");
+        uint32_t(spec.height) > limits.maxImageDimension ||
+        uint64_t(spec.width) * spec.height > limits.maxImagePixels)
+      c.fail(p, "image is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                    ", over the limit of " + std::to_string(limits.maxImageDimension) +
+                    " per side / " + std::to_string(limits.maxImagePixels) + " pixels");
     TextureData t;
     t.name = "image " + std::to_string(index);
     t.width = uint32_t(spec.width), t.height = uint32_t(spec.height);
     int nch = spec.nchannels;
     std::vector<uint8_t> px(size_t(t.width) * t.height * nch);
-    if (!in->read_image(0, 0, 0, nch, OIIO::TypeDesc::UINT8, px.data())) c.fail(p, "image failed to decode: " + in->geterror());
+    if (!in->read_image(0, 0, 0, nch, OIIO::TypeDesc::UINT8, px.data()))
+      c.fail(p, "image failed to decode: " + in->geterror());
     t.rgba8.resize(size_t(t.width) * t.height * 4);
     for (size_t i = 0; i < size_t(t.width) * t.height; ++i) {
       uint8_t* d = &t.rgba8[i * 4];
@@ -263,15 +328,18 @@ struct Loader {
   // Scene texture for glTF texture `texIndex` in the given colour space.
   int texture(size_t texIndex, bool srgb, const std::string& ptr, SamplerDescriptor* sampler) {
     const json& texs = array(c, member(c, doc, "", "textures"), "/textures");
-    if (texIndex >= texs.size()) c.fail(ptr, "texture index " + std::to_string(texIndex) + " is out of range");
+    if (texIndex >= texs.size())
+      c.fail(ptr, "texture index " + std::to_string(texIndex) + " is out of range");
     std::string p = at("/textures", texIndex);
     const json& t = object(c, texs[texIndex], p);
     const json* src = optional(c, t, p, "source");
     if (!src) c.fail(p, "texture has no source image (no supported image extension)");
     size_t img = uinteger(c, *src, at(p, "source"));
-    if (img >= decoded.size()) c.fail(at(p, "source"), "image index " + std::to_string(img) + " is out of range");
+    if (img >= decoded.size())
+      c.fail(at(p, "source"), "image index " + std::to_string(img) + " is out of range");
     if (sampler) {
-      if (const json* si = optional(c, t, p, "sampler")) *sampler = samplerDesc(uinteger(c, *si, at(p, "sampler")), at(p, "sampler"));
+      if (const json* si = optional(c, t, p, "sampler"))
+        *sampler = samplerDesc(uinteger(c, *si, at(p, "sampler")), at(p, "sampler"));
     }
     auto key = std::make_pair(int(img), srgb);
     auto it = imageTextures.find(key);
@@ -284,7 +352,8 @@ struct Loader {
 
   SamplerDescriptor samplerDesc(size_t index, const std::string& ptr) {
     const json& ss = array(c, member(c, doc, "", "samplers"), "/samplers");
-    if (index >= ss.size()) c.fail(ptr, "sampler index " + std::to_string(index) + " is out of range");
+    if (index >= ss.size())
+      c.fail(ptr, "sampler index " + std::to_string(index) + " is out of range");
     std::string p = at("/samplers", index);
     const json& s = object(c, ss[index], p);
     SamplerDescriptor d = defaultSampler();
@@ -297,11 +366,15 @@ struct Loader {
     };
     d.addressModeU = wrap("wrapS");
     d.addressModeV = wrap("wrapT");
-    if (const json* mag = optional(c, s, p, "magFilter")) d.magFilter = uinteger(c, *mag, at(p, "magFilter")) == 9728 ? FilterMode::Nearest : FilterMode::Linear;
+    if (const json* mag = optional(c, s, p, "magFilter"))
+      d.magFilter =
+          uinteger(c, *mag, at(p, "magFilter")) == 9728 ? FilterMode::Nearest : FilterMode::Linear;
     if (const json* mn = optional(c, s, p, "minFilter")) {
       uint64_t m = uinteger(c, *mn, at(p, "minFilter"));
-      d.minFilter = (m == 9728 || m == 9984 || m == 9986) ? FilterMode::Nearest : FilterMode::Linear;
-      d.mipmapFilter = (m == 9986 || m == 9987) ? MipmapFilterMode::Linear : MipmapFilterMode::Nearest;
+      d.minFilter =
+          (m == 9728 || m == 9984 || m == 9986) ? FilterMode::Nearest : FilterMode::Linear;
+      d.mipmapFilter =
+          (m == 9986 || m == 9987) ? MipmapFilterMode::Linear : MipmapFilterMode::Nearest;
       if (m == 9728 || m == 9729) d.lodMaxClamp = 0.0f; // no mipmapping
     }
     return d;
@@ -328,7 +401,8 @@ struct Loader {
       std::string p = at("/materials", i);
       const json& m = object(c, (*ms)[i], p);
       MaterialData md;
-      md.name = m.contains("name") && m["name"].is_string() ? m["name"].get<std::string>() : "material " + std::to_string(i);
+      md.name = m.contains("name") && m["name"].is_string() ? m["name"].get<std::string>()
+                                                            : "material " + std::to_string(i);
       md.sampler = defaultSampler();
       int mrTex = -1, occTex = -1;
       if (const json* pbr = optional(c, m, p, "pbrMetallicRoughness")) {
@@ -338,14 +412,18 @@ struct Loader {
         md.metallic = float(numberOr(c, *pbr, pp, "metallicFactor", 1.0));
         md.roughness = float(numberOr(c, *pbr, pp, "roughnessFactor", 1.0));
         if (const json* t = optional(c, *pbr, pp, "baseColorTexture"))
-          md.baseColorTexture = texture(uinteger(c, member(c, *t, at(pp, "baseColorTexture"), "index"), at(at(pp, "baseColorTexture"), "index")), true,
-                                        at(pp, "baseColorTexture"), &md.sampler);
+          md.baseColorTexture =
+              texture(uinteger(c, member(c, *t, at(pp, "baseColorTexture"), "index"),
+                               at(at(pp, "baseColorTexture"), "index")),
+                      true, at(pp, "baseColorTexture"), &md.sampler);
         if (const json* t = optional(c, *pbr, pp, "metallicRoughnessTexture"))
-          mrTex = int(uinteger(c, member(c, *t, at(pp, "metallicRoughnessTexture"), "index"), at(at(pp, "metallicRoughnessTexture"), "index")));
+          mrTex = int(uinteger(c, member(c, *t, at(pp, "metallicRoughnessTexture"), "index"),
+                               at(at(pp, "metallicRoughnessTexture"), "index")));
       }
       if (const json* t = optional(c, m, p, "normalTexture")) {
         std::string tp = at(p, "normalTexture");
-        md.normalTexture = texture(uinteger(c, member(c, *t, tp, "index"), at(tp, "index")), false, tp, nullptr);
+        md.normalTexture =
+            texture(uinteger(c, member(c, *t, tp, "index"), at(tp, "index")), false, tp, nullptr);
         md.normalScale = float(numberOr(c, *t, tp, "scale", 1.0));
       }
       if (const json* t = optional(c, m, p, "occlusionTexture")) {
@@ -355,8 +433,11 @@ struct Loader {
       }
       numbersOr(c, m, p, "emissiveFactor", &md.emissive.x, 3);
       if (const json* ext = optional(c, m, p, "extensions"))
-        if (const json* es = optional(c, *ext, at(p, "extensions"), "KHR_materials_emissive_strength"))
-          md.emissive *= float(numberOr(c, *es, at(at(p, "extensions"), "KHR_materials_emissive_strength"), "emissiveStrength", 1.0));
+        if (const json* es =
+                optional(c, *ext, at(p, "extensions"), "KHR_materials_emissive_strength"))
+          md.emissive *=
+              float(numberOr(c, *es, at(at(p, "extensions"), "KHR_materials_emissive_strength"),
+                             "emissiveStrength", 1.0));
       // Pack occlusion into R of the metallic-roughness texture (the shader reads O, R, M from
       // one texture), combining two images when they differ.
       if (mrTex >= 0 || occTex >= 0) {
@@ -372,8 +453,11 @@ struct Loader {
           for (uint32_t y = 0; y < combined.height; ++y)
             for (uint32_t x = 0; x < combined.width; ++x) {
               uint32_t ox = x * occ.width / combined.width, oy = y * occ.height / combined.height;
-              combined.rgba8[(size_t(y) * combined.width + x) * 4] = occ.rgba8[(size_t(oy) * occ.width + ox) * 4];
-              if (mr < 0) combined.rgba8[(size_t(y) * combined.width + x) * 4 + 1] = combined.rgba8[(size_t(y) * combined.width + x) * 4 + 2] = 255;
+              combined.rgba8[(size_t(y) * combined.width + x) * 4] =
+                  occ.rgba8[(size_t(oy) * occ.width + ox) * 4];
+              if (mr < 0)
+                combined.rgba8[(size_t(y) * combined.width + x) * 4 + 1] =
+                    combined.rgba8[(size_t(y) * combined.width + x) * 4 + 2] = 255;
             }
           scene.textures.push_back(std::move(combined));
           md.metallicRoughnessTexture = md.occlusionTexture = int(scene.textures.size() - 1);
@@ -387,7 +471,8 @@ struct Loader {
   int materialFor(const json& prim, const std::string& p) {
     if (const json* m = optional(c, prim, p, "material")) {
       uint64_t i = uinteger(c, *m, at(p, "material"));
-      if (i >= materialMap.size()) c.fail(at(p, "material"), "material index " + std::to_string(i) + " is out of range");
+      if (i >= materialMap.size())
+        c.fail(at(p, "material"), "material index " + std::to_string(i) + " is out of range");
       return materialMap[i];
     }
     if (defaultMaterial < 0) {
@@ -419,36 +504,48 @@ struct Loader {
         const json& attrs = object(c, member(c, prim, pp, "attributes"), at(pp, "attributes"));
         std::string ap = at(pp, "attributes");
         MeshData md;
-        md.name = ((*ms)[i].contains("name") && (*ms)[i]["name"].is_string() ? (*ms)[i]["name"].get<std::string>() : "mesh " + std::to_string(i)) +
+        md.name = ((*ms)[i].contains("name") && (*ms)[i]["name"].is_string()
+                       ? (*ms)[i]["name"].get<std::string>()
+                       : "mesh " + std::to_string(i)) +
                   (prims.size() > 1 ? "." + std::to_string(k) : "");
-        auto pos = accessorFloats(uinteger(c, member(c, attrs, ap, "POSITION"), at(ap, "POSITION")), at(ap, "POSITION"), 3, limits.maxVertices);
+        auto pos = accessorFloats(uinteger(c, member(c, attrs, ap, "POSITION"), at(ap, "POSITION")),
+                                  at(ap, "POSITION"), 3, limits.maxVertices);
         size_t nv = pos.size() / 3;
-        for (size_t v = 0; v < nv; ++v) md.positions.push_back({pos[3 * v], pos[3 * v + 1], pos[3 * v + 2]});
+        for (size_t v = 0; v < nv; ++v)
+          md.positions.push_back({pos[3 * v], pos[3 * v + 1], pos[3 * v + 2]});
         auto sameCount = [&](const std::vector<float>& f, int comps, const char* name) {
-          if (f.size() / comps != nv) c.fail(at(ap, name), std::string(name) + " has a different count than POSITION");
+          if (f.size() / comps != nv)
+            c.fail(at(ap, name), std::string(name) + " has a different count than POSITION");
         };
         if (const json* a = optional(c, attrs, ap, "NORMAL")) {
-          auto n = accessorFloats(uinteger(c, *a, at(ap, "NORMAL")), at(ap, "NORMAL"), 3, limits.maxVertices);
+          auto n = accessorFloats(uinteger(c, *a, at(ap, "NORMAL")), at(ap, "NORMAL"), 3,
+                                  limits.maxVertices);
           sameCount(n, 3, "NORMAL");
-          for (size_t v = 0; v < nv; ++v) md.normals.push_back({n[3 * v], n[3 * v + 1], n[3 * v + 2]});
+          for (size_t v = 0; v < nv; ++v)
+            md.normals.push_back({n[3 * v], n[3 * v + 1], n[3 * v + 2]});
         }
         if (const json* a = optional(c, attrs, ap, "TEXCOORD_0")) {
-          auto t = accessorFloats(uinteger(c, *a, at(ap, "TEXCOORD_0")), at(ap, "TEXCOORD_0"), 2, limits.maxVertices);
+          auto t = accessorFloats(uinteger(c, *a, at(ap, "TEXCOORD_0")), at(ap, "TEXCOORD_0"), 2,
+                                  limits.maxVertices);
           sameCount(t, 2, "TEXCOORD_0");
           for (size_t v = 0; v < nv; ++v) md.uvs.push_back({t[2 * v], t[2 * v + 1]});
         }
         if (const json* a = optional(c, attrs, ap, "TANGENT")) {
-          auto t = accessorFloats(uinteger(c, *a, at(ap, "TANGENT")), at(ap, "TANGENT"), 4, limits.maxVertices);
+          auto t = accessorFloats(uinteger(c, *a, at(ap, "TANGENT")), at(ap, "TANGENT"), 4,
+                                  limits.maxVertices);
           sameCount(t, 4, "TANGENT");
-          for (size_t v = 0; v < nv; ++v) md.tangents.push_back({t[4 * v], t[4 * v + 1], t[4 * v + 2], t[4 * v + 3] < 0 ? -1.0f : 1.0f});
+          for (size_t v = 0; v < nv; ++v)
+            md.tangents.push_back(
+                {t[4 * v], t[4 * v + 1], t[4 * v + 2], t[4 * v + 3] < 0 ? -1.0f : 1.0f});
         }
         std::vector<uint32_t> idx;
         if (const json* a = optional(c, prim, pp, "indices")) {
           idx = accessorIndices(uinteger(c, *a, at(pp, "indices")), at(pp, "indices"));
           for (size_t j = 0; j < idx.size(); ++j)
             if (idx[j] >= nv)
-              c.fail(at(pp, "indices"), "index " + std::to_string(idx[j]) + " at position " + std::to_string(j) +
-                                            " is >= the vertex count " + std::to_string(nv));
+              c.fail(at(pp, "indices"), "index " + std::to_string(idx[j]) + " at position " +
+                                            std::to_string(j) + " is >= the vertex count " +
+                                            std::to_string(nv));
         } else {
           idx.resize(nv);
           for (size_t v = 0; v < nv; ++v) idx[v] = uint32_t(v);
@@ -456,12 +553,17 @@ struct Loader {
         // Strips and fans become lists (glTF modes 5 and 6).
         if (mode == 5) {
           for (size_t j = 0; j + 2 < idx.size(); ++j)
-            if (j % 2 == 0) md.indices.insert(md.indices.end(), {idx[j], idx[j + 1], idx[j + 2]});
-            else md.indices.insert(md.indices.end(), {idx[j + 1], idx[j], idx[j + 2]});
+            if (j % 2 == 0)
+              md.indices.insert(md.indices.end(), {idx[j], idx[j + 1], idx[j + 2]});
+            else
+              md.indices.insert(md.indices.end(), {idx[j + 1], idx[j], idx[j + 2]});
         } else if (mode == 6) {
-          for (size_t j = 1; j + 1 < idx.size(); ++j) md.indices.insert(md.indices.end(), {idx[0], idx[j], idx[j + 1]});
+          for (size_t j = 1; j + 1 < idx.size(); ++j)
+            md.indices.insert(md.indices.end(), {idx[0], idx[j], idx[j + 1]});
         } else {
-          if (idx.size() % 3) c.fail(pp, "triangle list has " + std::to_string(idx.size()) + " indices, not a multiple of 3");
+          if (idx.size() % 3)
+            c.fail(pp, "triangle list has " + std::to_string(idx.size()) +
+                           " indices, not a multiple of 3");
           md.indices = std::move(idx);
         }
         if (md.normals.empty()) generateNormals(md);
@@ -502,7 +604,8 @@ struct Loader {
     glm::mat4 world = parent * nodeLocal(n, p);
     if (const json* m = optional(c, n, p, "mesh")) {
       uint64_t mi = uinteger(c, *m, at(p, "mesh"));
-      if (mi >= meshPrims.size()) c.fail(at(p, "mesh"), "mesh index " + std::to_string(mi) + " is out of range");
+      if (mi >= meshPrims.size())
+        c.fail(at(p, "mesh"), "mesh index " + std::to_string(mi) + " is out of range");
       for (auto [mesh, mat] : meshPrims[mi]) scene.instances.push_back({mesh, mat, world});
     }
     if (const json* cam = optional(c, n, p, "camera"); cam && !scene.camera) {
@@ -518,7 +621,8 @@ struct Loader {
         cd.yfov = float(number(c, member(c, pp, ppp, "yfov"), at(ppp, "yfov")));
         cd.znear = float(number(c, member(c, pp, ppp, "znear"), at(ppp, "znear")));
         cd.zfar = float(numberOr(c, pp, ppp, "zfar", 0.0)); // absent: infinite far plane
-        if (const json* ar = optional(c, pp, ppp, "aspectRatio")) cd.aspect = float(number(c, *ar, at(ppp, "aspectRatio")));
+        if (const json* ar = optional(c, pp, ppp, "aspectRatio"))
+          cd.aspect = float(number(c, *ar, at(ppp, "aspectRatio")));
         if (!(cd.yfov > 0 && cd.yfov < 3.14159f)) c.fail(at(ppp, "yfov"), "must be in (0, pi)");
         if (!(cd.znear > 0)) c.fail(at(ppp, "znear"), "must be > 0");
         if (cd.zfar != 0 && !(cd.zfar > cd.znear)) c.fail(at(ppp, "zfar"), "must be > znear");
@@ -539,7 +643,8 @@ struct Loader {
     if (const json* ch = optional(c, n, p, "children")) {
       array(c, *ch, at(p, "children"));
       stack.push_back(int(index));
-      for (size_t k = 0; k < ch->size(); ++k) visit(uinteger(c, (*ch)[k], at(at(p, "children"), k)), world, stack);
+      for (size_t k = 0; k < ch->size(); ++k)
+        visit(uinteger(c, (*ch)[k], at(at(p, "children"), k)), world, stack);
       stack.pop_back();
     }
   }
@@ -556,10 +661,14 @@ struct Loader {
       std::string lp = at(at(p, "lights"), i);
       LightData l;
       std::string type = string(c, member(c, ls[i], lp, "type"), at(lp, "type"));
-      if (type == "directional") l.type = LightData::Type::Directional;
-      else if (type == "point") l.type = LightData::Type::Point;
-      else if (type == "spot") l.type = LightData::Type::Spot;
-      else c.fail(at(lp, "type"), "unknown light type '" + type + "'");
+      if (type == "directional")
+        l.type = LightData::Type::Directional;
+      else if (type == "point")
+        l.type = LightData::Type::Point;
+      else if (type == "spot")
+        l.type = LightData::Type::Spot;
+      else
+        c.fail(at(lp, "type"), "unknown light type '" + type + "'");
       numbersOr(c, ls[i], lp, "color", &l.color.x, 3);
       l.intensity = float(numberOr(c, ls[i], lp, "intensity", 1.0));
       l.range = float(numberOr(c, ls[i], lp, "range", 0.0));
@@ -578,16 +687,22 @@ struct Loader {
       return v;
     };
     if (bytes.size() < 20) throw LoadError(c.file + ": truncated GLB (shorter than its header)");
-    if (u32(4) != 2) throw LoadError(c.file + ": GLB version " + std::to_string(u32(4)) + " is not 2");
-    if (u32(8) > bytes.size()) throw LoadError(c.file + ": truncated GLB (header length " + std::to_string(u32(8)) + ", file " + std::to_string(bytes.size()) + ")");
+    if (u32(4) != 2)
+      throw LoadError(c.file + ": GLB version " + std::to_string(u32(4)) + " is not 2");
+    if (u32(8) > bytes.size())
+      throw LoadError(c.file + ": truncated GLB (header length " + std::to_string(u32(8)) +
+                      ", file " + std::to_string(bytes.size()) + ")");
     size_t off = 12;
     bool haveJson = false;
     while (off + 8 <= u32(8)) {
       uint32_t len = u32(off), type = u32(off + 4);
-      if (uint64_t(off) + 8 + len > u32(8)) throw LoadError(c.file + ": truncated GLB chunk at byte " + std::to_string(off));
+      if (uint64_t(off) + 8 + len > u32(8))
+        throw LoadError(c.file + ": truncated GLB chunk at byte " + std::to_string(off));
       std::string chunk = bytes.substr(off + 8, len);
-      if (type == 0x4E4F534A && !haveJson) doc = parse(c, chunk), haveJson = true;
-      else if (type == 0x004E4942 && !hasGlbBin) glbBin = std::move(chunk), hasGlbBin = true;
+      if (type == 0x4E4F534A && !haveJson)
+        doc = parse(c, chunk), haveJson = true;
+      else if (type == 0x004E4942 && !hasGlbBin)
+        glbBin = std::move(chunk), hasGlbBin = true;
       off += 8 + ((len + 3) & ~3u);
     }
     if (!haveJson) throw LoadError(c.file + ": GLB has no JSON chunk");
@@ -596,17 +711,21 @@ struct Loader {
   Scene load(const std::string& path) { return loadBytes(readFile(c, path, limits.maxFileBytes)); }
 
   Scene loadBytes(const std::string& bytes) {
-    if (bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0) parseGlb(bytes);
-    else doc = parse(c, bytes);
+    if (bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0)
+      parseGlb(bytes);
+    else
+      doc = parse(c, bytes);
     object(c, doc, "");
     const json& asset = object(c, member(c, doc, "", "asset"), "/asset");
     std::string version = string(c, member(c, asset, "/asset", "version"), "/asset/version");
-    if (version.rfind("2.", 0) != 0) c.fail("/asset/version", "glTF version '" + version + "' is not 2.x");
+    if (version.rfind("2.", 0) != 0)
+      c.fail("/asset/version", "glTF version '" + version + "' is not 2.x");
     if (const json* req = optional(c, doc, "", "extensionsRequired")) {
       array(c, *req, "/extensionsRequired");
       for (size_t i = 0; i < req->size(); ++i) {
         std::string e = string(c, (*req)[i], at("/extensionsRequired", i));
-        if (!kSupportedExtensions.count(e)) c.fail(at("/extensionsRequired", i), "required extension '" + e + "' is not supported");
+        if (!kSupportedExtensions.count(e))
+          c.fail(at("/extensionsRequired", i), "required extension '" + e + "' is not supported");
       }
     }
     if (const json* imgs = optional(c, doc, "", "images")) {
@@ -626,7 +745,8 @@ struct Loader {
       std::string sp = at("/scenes", si);
       if (const json* ns = optional(c, (*scenes)[si], sp, "nodes")) {
         array(c, *ns, at(sp, "nodes"));
-        for (size_t k = 0; k < ns->size(); ++k) roots.push_back(uinteger(c, (*ns)[k], at(at(sp, "nodes"), k)));
+        for (size_t k = 0; k < ns->size(); ++k)
+          roots.push_back(uinteger(c, (*ns)[k], at(at(sp, "nodes"), k)));
       }
     } else if (const json* nodes = optional(c, doc, "", "nodes")) {
       // No scenes: every node that is nobody's child is a root.
@@ -650,7 +770,8 @@ struct Loader {
 
 } // namespace
 
-Scene loadGltfBytes(const std::string& bytes, const std::string& name, const std::string& dir, const LoadLimits& limits) {
+Scene loadGltfBytes(const std::string& bytes, const std::string& name, const std::string& dir,
+                    const LoadLimits& limits) {
   Loader l;
   l.c.file = name;
   l.dir = dir;

@@ -46,18 +46,22 @@ bool boolean(const Ctx& c, const json& v, const std::string& ptr) {
   return v.get<bool>();
 }
 void numbers(const Ctx& c, const json& v, const std::string& ptr, float* out, size_t n) {
-  if (!v.is_array() || v.size() != n) c.fail(ptr, "expected an array of " + std::to_string(n) + " numbers");
+  if (!v.is_array() || v.size() != n)
+    c.fail(ptr, "expected an array of " + std::to_string(n) + " numbers");
   for (size_t i = 0; i < n; ++i) out[i] = float(number(c, v[i], at(ptr, i)));
 }
-uint64_t uintegerOr(const Ctx& c, const json& obj, const std::string& ptr, const char* key, uint64_t def) {
+uint64_t uintegerOr(const Ctx& c, const json& obj, const std::string& ptr, const char* key,
+                    uint64_t def) {
   const json* v = optional(c, obj, ptr, key);
   return v ? uinteger(c, *v, at(ptr, key)) : def;
 }
-double numberOr(const Ctx& c, const json& obj, const std::string& ptr, const char* key, double def) {
+double numberOr(const Ctx& c, const json& obj, const std::string& ptr, const char* key,
+                double def) {
   const json* v = optional(c, obj, ptr, key);
   return v ? number(c, *v, at(ptr, key)) : def;
 }
-void numbersOr(const Ctx& c, const json& obj, const std::string& ptr, const char* key, float* out, size_t n) {
+void numbersOr(const Ctx& c, const json& obj, const std::string& ptr, const char* key, float* out,
+               size_t n) {
   if (const json* v = optional(c, obj, ptr, key)) numbers(c, *v, at(ptr, key), out, n);
 }
 
@@ -69,16 +73,18 @@ json parse(const Ctx& c, const std::string& text) {
     // too large for any JSON number type (found by fuzzing).
     std::string what = e.what();
     auto pos = what.find("] ");
-    throw LoadError(c.file + ": invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
+    throw LoadError(c.file +
+                    ": invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
   }
 }
 
 std::string readFile(const Ctx& c, const std::string& path, uint64_t maxBytes) {
-  struct stat st{};
+  struct stat st {};
   if (stat(path.c_str(), &st) != 0) throw LoadError(path + ": cannot open file");
   if (!S_ISREG(st.st_mode)) throw LoadError(path + ": not a regular file");
   if (uint64_t(st.st_size) > maxBytes)
-    throw LoadError(path + ": file is " + std::to_string(st.st_size) + " bytes, over the limit of " + std::to_string(maxBytes));
+    throw LoadError(path + ": file is " + std::to_string(st.st_size) +
+                    " bytes, over the limit of " + std::to_string(maxBytes));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw LoadError(path + ": cannot open file");
   std::ostringstream ss;

@@ -17,10 +17,15 @@ struct Ctx {
   }
 };
 
-inline std::string at(const std::string& ptr, const std::string& key) { return ptr + "/" + key; }
-inline std::string at(const std::string& ptr, size_t index) { return ptr + "/" + std::to_string(index); }
+inline std::string at(const std::string& ptr, const std::string& key) {
+  return ptr + "/" + key;
+}
+inline std::string at(const std::string& ptr, size_t index) {
+  return ptr + "/" + std::to_string(index);
+}
 
-const json& member(const Ctx& c, const json& obj, const std::string& ptr, const char* key); // required
+const json& member(const Ctx& c, const json& obj, const std::string& ptr,
+                   const char* key); // required
 const json* optional(const Ctx& c, const json& obj, const std::string& ptr, const char* key);
 const json& array(const Ctx& c, const json& v, const std::string& ptr);
 const json& object(const Ctx& c, const json& v, const std::string& ptr);
@@ -31,9 +36,11 @@ bool boolean(const Ctx& c, const json& v, const std::string& ptr);
 // Fixed-length numeric array (e.g. a vec3): "expected an array of 3 numbers".
 void numbers(const Ctx& c, const json& v, const std::string& ptr, float* out, size_t n);
 
-uint64_t uintegerOr(const Ctx& c, const json& obj, const std::string& ptr, const char* key, uint64_t def);
+uint64_t uintegerOr(const Ctx& c, const json& obj, const std::string& ptr, const char* key,
+                    uint64_t def);
 double numberOr(const Ctx& c, const json& obj, const std::string& ptr, const char* key, double def);
-void numbersOr(const Ctx& c, const json& obj, const std::string& ptr, const char* key, float* out, size_t n);
+void numbersOr(const Ctx& c, const json& obj, const std::string& ptr, const char* key, float* out,
+               size_t n);
 
 json parse(const Ctx& c, const std::string& text);
 std::string readFile(const Ctx& c, const std::string& path, uint64_t maxBytes);

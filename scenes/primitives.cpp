@@ -15,7 +15,8 @@ MeshData makeSphere(float radius, uint32_t segments, uint32_t rings) {
     for (uint32_t s = 0; s <= segments; ++s) {
       float u = float(s) / float(segments);
       float phi = u * 2.0f * pi;
-      glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta), -std::sin(theta) * std::sin(phi));
+      glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta),
+                  -std::sin(theta) * std::sin(phi));
       m.positions.push_back(n * radius);
       m.normals.push_back(n);
       m.uvs.push_back({u, v});
@@ -73,8 +74,10 @@ MeshData makeCube(float size) {
     }
     // Winding counter-clockwise seen from outside.
     bool flip = glm::dot(glm::cross(f.t, f.b), f.n) < 0;
-    if (flip) m.indices.insert(m.indices.end(), {base, base + 3, base + 2, base, base + 2, base + 1});
-    else m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+    if (flip)
+      m.indices.insert(m.indices.end(), {base, base + 3, base + 2, base, base + 2, base + 1});
+    else
+      m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
   }
   return m;
 }

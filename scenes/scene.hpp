@@ -32,7 +32,8 @@ struct MaterialData {
   float metallic = 1.0f, roughness = 1.0f; // glTF defaults
   float normalScale = 1.0f, occlusionStrength = 1.0f;
   glm::vec3 emissive{0.0f};
-  int baseColorTexture = -1, normalTexture = -1, metallicRoughnessTexture = -1, occlusionTexture = -1;
+  int baseColorTexture = -1, normalTexture = -1, metallicRoughnessTexture = -1,
+      occlusionTexture = -1;
   SamplerDescriptor sampler;
 };
 
@@ -42,10 +43,10 @@ struct Instance {
 };
 
 struct CameraData {
-  glm::mat4 view{1.0f};  // world -> view
-  float yfov = 0.8f;     // radians
+  glm::mat4 view{1.0f}; // world -> view
+  float yfov = 0.8f;    // radians
   float znear = 0.1f;
-  float zfar = 0.0f;     // 0: infinite far plane
+  float zfar = 0.0f;           // 0: infinite far plane
   std::optional<float> aspect; // default: the output's width / height
 };
 

@@ -15,11 +15,13 @@ using nlohmann::json;
 namespace fs = std::filesystem;
 
 void appendScene(Scene& dst, const Scene& src, const glm::mat4& transform) {
-  int meshBase = int(dst.meshes.size()), texBase = int(dst.textures.size()), matBase = int(dst.materials.size());
+  int meshBase = int(dst.meshes.size()), texBase = int(dst.textures.size()),
+      matBase = int(dst.materials.size());
   dst.meshes.insert(dst.meshes.end(), src.meshes.begin(), src.meshes.end());
   dst.textures.insert(dst.textures.end(), src.textures.begin(), src.textures.end());
   for (MaterialData m : src.materials) {
-    for (int* t : {&m.baseColorTexture, &m.normalTexture, &m.metallicRoughnessTexture, &m.occlusionTexture})
+    for (int* t :
+         {&m.baseColorTexture, &m.normalTexture, &m.metallicRoughnessTexture, &m.occlusionTexture})
       if (*t >= 0) *t += texBase;
     dst.materials.push_back(m);
   }
@@ -42,13 +44,16 @@ glm::mat4 readTransform(const Ctx& c, const json& o, const std::string& p) {
   numbersOr(c, o, p, "translation", t, 3);
   numbersOr(c, o, p, "rotation", r, 4); // quaternion x, y, z, w (as glTF)
   if (const json* sc = optional(c, o, p, "scale")) {
-    if (sc->is_number()) s[0] = s[1] = s[2] = float(number(c, *sc, at(p, "scale")));
-    else numbers(c, *sc, at(p, "scale"), s, 3);
+    if (sc->is_number())
+      s[0] = s[1] = s[2] = float(number(c, *sc, at(p, "scale")));
+    else
+      numbers(c, *sc, at(p, "scale"), s, 3);
   }
   glm::quat q(r[3], r[0], r[1], r[2]);
   float ql = glm::length(q);
   q = ql > 0 ? q / ql : glm::quat(1, 0, 0, 0);
-  return glm::translate(glm::mat4(1.0f), {t[0], t[1], t[2]}) * glm::mat4_cast(q) * glm::scale(glm::mat4(1.0f), {s[0], s[1], s[2]});
+  return glm::translate(glm::mat4(1.0f), {t[0], t[1], t[2]}) * glm::mat4_cast(q) *
+         glm::scale(glm::mat4(1.0f), {s[0], s[1], s[2]});
 }
 
 MaterialData readMaterial(const Ctx& c, const json& m, const std::string& p) {
@@ -72,9 +77,11 @@ Scene loadSceneFile(const std::string& path, const LoadLimits& limits) {
   return loadSceneFileBytes(readFile(c, path, limits.maxFileBytes), path, limits);
 }
 
-Scene loadSceneFileBytesChecked(const std::string& bytes, const std::string& path, const LoadLimits& limits);
+Scene loadSceneFileBytesChecked(const std::string& bytes, const std::string& path,
+                                const LoadLimits& limits);
 
-Scene loadSceneFileBytes(const std::string& bytes, const std::string& path, const LoadLimits& limits) {
+Scene loadSceneFileBytes(const std::string& bytes, const std::string& path,
+                         const LoadLimits& limits) {
   try {
     return loadSceneFileBytesChecked(bytes, path, limits);
   } catch (const nlohmann::json::exception& e) {
@@ -82,7 +89,8 @@ Scene loadSceneFileBytes(const std::string& bytes, const std::string& path, cons
   }
 }
 
-Scene loadSceneFileBytesChecked(const std::string& bytes, const std::string& path, const LoadLimits& limits) {
+Scene loadSceneFileBytesChecked(const std::string& bytes, const std::string& path,
+                                const LoadLimits& limits) {
   Ctx c{path};
   json doc = parse(c, bytes);
   object(c, doc, "");
@@ -100,10 +108,12 @@ Scene loadSceneFileBytesChecked(const std::string& bytes, const std::string& pat
   }
   if (const json* e = optional(c, doc, "", "effects")) {
     std::string list;
-    if (e->is_string()) list = e->get<std::string>();
+    if (e->is_string())
+      list = e->get<std::string>();
     else {
       array(c, *e, "/effects");
-      for (size_t i = 0; i < e->size(); ++i) list += (i ? "," : "") + string(c, (*e)[i], at("/effects", i));
+      for (size_t i = 0; i < e->size(); ++i)
+        list += (i ? "," : "") + string(c, (*e)[i], at("/effects", i));
     }
     try {
       s.effects = parseEffects(list);
@@ -133,10 +143,14 @@ Scene loadSceneFileBytesChecked(const std::string& bytes, const std::string& pat
     s.exposure = float(numberOr(c, *p, "/tonemap", "exposure", 1.0));
     if (const json* op = optional(c, *p, "/tonemap", "operator")) {
       std::string o = string(c, *op, "/tonemap/operator");
-      if (o == "aces") s.toneMap = shaders::ToneMapOperator::AcesFit;
-      else if (o == "pbr-neutral") s.toneMap = shaders::ToneMapOperator::KhronosPbrNeutral;
-      else if (o == "none") s.toneMap = shaders::ToneMapOperator::None;
-      else c.fail("/tonemap/operator", "unknown operator '" + o + "' (aces, pbr-neutral, none)");
+      if (o == "aces")
+        s.toneMap = shaders::ToneMapOperator::AcesFit;
+      else if (o == "pbr-neutral")
+        s.toneMap = shaders::ToneMapOperator::KhronosPbrNeutral;
+      else if (o == "none")
+        s.toneMap = shaders::ToneMapOperator::None;
+      else
+        c.fail("/tonemap/operator", "unknown operator '" + o + "' (aces, pbr-neutral, none)");
     }
   }
   if (const json* p = optional(c, doc, "", "grade")) {
@@ -157,9 +171,13 @@ Scene loadSceneFileBytesChecked(const std::string& bytes, const std::string& pat
       if (const json* g = optional(c, o, p, "gltf")) {
         std::string rel = string(c, *g, at(p, "gltf"));
         fs::path rp(rel);
-        if (rp.is_absolute()) c.fail(at(p, "gltf"), "path '" + rel + "' is absolute; use a path relative to the scene file");
+        if (rp.is_absolute())
+          c.fail(at(p, "gltf"),
+                 "path '" + rel + "' is absolute; use a path relative to the scene file");
         for (auto& part : rp)
-          if (part == "..") c.fail(at(p, "gltf"), "path '" + rel + "' climbs out of the scene file's folder ('..')");
+          if (part == "..")
+            c.fail(at(p, "gltf"),
+                   "path '" + rel + "' climbs out of the scene file's folder ('..')");
         Scene sub = loadGltf((dir / rp).string(), limits);
         if (sub.camera && !scene.camera) scene.camera = sub.camera;
         appendScene(scene, sub, xf);
@@ -168,18 +186,27 @@ Scene loadSceneFileBytesChecked(const std::string& bytes, const std::string& pat
       std::string prim = string(c, member(c, o, p, "primitive"), at(p, "primitive"));
       MeshData mesh;
       if (prim == "sphere")
-        mesh = makeSphere(float(numberOr(c, o, p, "radius", 0.5)), uint32_t(uintegerOr(c, o, p, "segments", 48)),
+        mesh = makeSphere(float(numberOr(c, o, p, "radius", 0.5)),
+                          uint32_t(uintegerOr(c, o, p, "segments", 48)),
                           uint32_t(uintegerOr(c, o, p, "rings", 24)));
-      else if (prim == "plane") mesh = makePlane(float(numberOr(c, o, p, "width", 10.0)), float(numberOr(c, o, p, "depth", 10.0)));
-      else if (prim == "cube") mesh = makeCube(float(numberOr(c, o, p, "size", 1.0)));
-      else c.fail(at(p, "primitive"), "unknown primitive '" + prim + "' (sphere, plane, cube)");
-      if (mesh.positions.size() > limits.maxVertices) c.fail(p, "the primitive has too many vertices");
+      else if (prim == "plane")
+        mesh = makePlane(float(numberOr(c, o, p, "width", 10.0)),
+                         float(numberOr(c, o, p, "depth", 10.0)));
+      else if (prim == "cube")
+        mesh = makeCube(float(numberOr(c, o, p, "size", 1.0)));
+      else
+        c.fail(at(p, "primitive"), "unknown primitive '" + prim + "' (sphere, plane, cube)");
+      if (mesh.positions.size() > limits.maxVertices)
+        c.fail(p, "the primitive has too many vertices");
       scene.meshes.push_back(std::move(mesh));
       MaterialData md;
-      if (const json* m = optional(c, o, p, "material")) md = readMaterial(c, *m, at(p, "material"));
-      else md = readMaterial(c, json::object(), at(p, "material"));
+      if (const json* m = optional(c, o, p, "material"))
+        md = readMaterial(c, *m, at(p, "material"));
+      else
+        md = readMaterial(c, json::object(), at(p, "material"));
       scene.materials.push_back(md);
-      scene.instances.push_back({int(scene.meshes.size() - 1), int(scene.materials.size() - 1), xf});
+      scene.instances.push_back(
+          {int(scene.meshes.size() - 1), int(scene.materials.size() - 1), xf});
     }
   }
 
@@ -190,10 +217,14 @@ Scene loadSceneFileBytesChecked(const std::string& bytes, const std::string& pat
       const json& l = object(c, (*ls)[i], p);
       LightData ld;
       std::string type = string(c, member(c, l, p, "type"), at(p, "type"));
-      if (type == "directional") ld.type = LightData::Type::Directional;
-      else if (type == "point") ld.type = LightData::Type::Point;
-      else if (type == "spot") ld.type = LightData::Type::Spot;
-      else c.fail(at(p, "type"), "unknown light type '" + type + "'");
+      if (type == "directional")
+        ld.type = LightData::Type::Directional;
+      else if (type == "point")
+        ld.type = LightData::Type::Point;
+      else if (type == "spot")
+        ld.type = LightData::Type::Spot;
+      else
+        c.fail(at(p, "type"), "unknown light type '" + type + "'");
       numbersOr(c, l, p, "position", &ld.position.x, 3);
       numbersOr(c, l, p, "direction", &ld.direction.x, 3);
       numbersOr(c, l, p, "color", &ld.color.x, 3);
@@ -222,7 +253,8 @@ Scene loadSceneFileBytesChecked(const std::string& bytes, const std::string& pat
     cd.zfar = float(numberOr(c, *cam, p, "zfar", 0.0));
     if (!(cd.yfov > 0 && cd.yfov < 3.14159f)) c.fail(at(p, "yfov"), "must be in (0, pi)");
     if (!(cd.znear > 0)) c.fail(at(p, "znear"), "must be > 0");
-    if (cd.zfar != 0 && !(cd.zfar > cd.znear)) c.fail(at(p, "zfar"), "must be > znear (or 0 for an infinite far plane)");
+    if (cd.zfar != 0 && !(cd.zfar > cd.znear))
+      c.fail(at(p, "zfar"), "must be > znear (or 0 for an infinite far plane)");
     scene.camera = cd;
   }
   return scene;
@@ -235,7 +267,9 @@ Scene loadSceneOrBuiltin(const std::string& s, const LoadLimits& limits) {
   if (ext == ".json") return loadSceneFile(s, limits);
   for (auto& n : builtinSceneNames())
     if (n == s) return builtinScene(s);
-  throw LoadError(s + ": not a .gltf, .glb or .json file, nor a built-in scene (demo, ssao, reflections, post)");
+  throw LoadError(
+      s +
+      ": not a .gltf, .glb or .json file, nor a built-in scene (demo, ssao, reflections, post)");
 }
 
 } // namespace tessera

@@ -15,19 +15,21 @@ struct LoadError : std::runtime_error {
 
 // Limits checked before allocating, so hostile input is an error, not an out-of-memory kill.
 struct LoadLimits {
-  uint64_t maxFileBytes = uint64_t(1) << 30;     // 1 GiB per file (glTF, .bin, image)
-  uint32_t maxImageDimension = 16384;            // WebGPU's maxTextureDimension2D
+  uint64_t maxFileBytes = uint64_t(1) << 30;       // 1 GiB per file (glTF, .bin, image)
+  uint32_t maxImageDimension = 16384;              // WebGPU's maxTextureDimension2D
   uint64_t maxImagePixels = uint64_t(8192) * 8192; // 256 MiB of RGBA8 per image
-  uint64_t maxVertices = 1u << 26;               // 64M vertices per primitive
-  uint64_t maxIndices = 1u << 28;                // 256M indices per primitive
+  uint64_t maxVertices = 1u << 26;                 // 64M vertices per primitive
+  uint64_t maxIndices = 1u << 28;                  // 256M indices per primitive
 };
 
 Scene loadGltf(const std::string& path, const LoadLimits& limits = {});
 Scene loadSceneFile(const std::string& path, const LoadLimits& limits = {});
 // The same from memory (fuzzing, embedded content): `name` appears in errors; relative URIs and
 // glTF references resolve against `dir` (glTF) or the folder of `name` (scene files).
-Scene loadGltfBytes(const std::string& bytes, const std::string& name, const std::string& dir, const LoadLimits& limits = {});
-Scene loadSceneFileBytes(const std::string& bytes, const std::string& name, const LoadLimits& limits = {});
+Scene loadGltfBytes(const std::string& bytes, const std::string& name, const std::string& dir,
+                    const LoadLimits& limits = {});
+Scene loadSceneFileBytes(const std::string& bytes, const std::string& name,
+                         const LoadLimits& limits = {});
 // By extension: .gltf / .glb / .json; otherwise a built-in scene name (demo, ssao, ...).
 Scene loadSceneOrBuiltin(const std::string& pathOrName, const LoadLimits& limits = {});
 

@@ -19,7 +19,8 @@ wgsl::mat4x4f toGpu(const glm::mat4& m) {
 }
 
 template <class T>
-std::shared_ptr<Buffer> makeBuffer(Device& d, const std::string& label, uint32_t usage, const T* data, size_t bytes) {
+std::shared_ptr<Buffer> makeBuffer(Device& d, const std::string& label, uint32_t usage,
+                                   const T* data, size_t bytes) {
   size_t padded = (bytes + 3) / 4 * 4;
   auto b = d.createBuffer({label, std::max<size_t>(padded, 4), usage | BufferUsage::CopyDst});
   if (bytes) {
@@ -57,8 +58,11 @@ GpuScene SceneRenderer::upload(const Scene& scene, const FrameSettings& settings
   f.ambient = {scene.ambient.x, scene.ambient.y, scene.ambient.z, float(nLights)};
   for (int i = 0; i < nLights; ++i) {
     const LightData& l = scene.lights[i];
-    float type = l.type == LightData::Type::Directional ? 0.0f : (l.type == LightData::Type::Point ? 1.0f : 2.0f);
-    glm::vec3 dir = glm::length(l.direction) > 0 ? glm::normalize(l.direction) : glm::vec3(0, 0, -1);
+    float type = l.type == LightData::Type::Directional
+                     ? 0.0f
+                     : (l.type == LightData::Type::Point ? 1.0f : 2.0f);
+    glm::vec3 dir =
+        glm::length(l.direction) > 0 ? glm::normalize(l.direction) : glm::vec3(0, 0, -1);
     f.lights[i].positionType = {l.position.x, l.position.y, l.position.z, type};
     f.lights[i].directionRange = {dir.x, dir.y, dir.z, l.range};
     f.lights[i].colorIntensity = {l.color.r, l.color.g, l.color.b, l.intensity};
@@ -85,33 +89,40 @@ GpuScene SceneRenderer::upload(const Scene& scene, const FrameSettings& settings
       const auto& t = m.tangents[i];
       v.insert(v.end(), {p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y, t.x, t.y, t.z, t.w});
     }
-    meshes.push_back({makeBuffer(d, m.name + " vertices", BufferUsage::Vertex, v.data(), v.size() * 4),
-                      makeBuffer(d, m.name + " indices", BufferUsage::Index, m.indices.data(), m.indices.size() * 4),
-                      uint32_t(m.indices.size())});
+    meshes.push_back(
+        {makeBuffer(d, m.name + " vertices", BufferUsage::Vertex, v.data(), v.size() * 4),
+         makeBuffer(d, m.name + " indices", BufferUsage::Index, m.indices.data(),
+                    m.indices.size() * 4),
+         uint32_t(m.indices.size())});
   }
 
   // Textures (with mip chains) and the defaults used where a material has none.
   std::vector<std::shared_ptr<TextureView>> views;
   for (const TextureData& t : scene.textures)
-    views.push_back(createTextureWithMips(d, t.name, t.rgba8.data(), t.width, t.height, t.srgb)->createView());
+    views.push_back(
+        createTextureWithMips(d, t.name, t.rgba8.data(), t.width, t.height, t.srgb)->createView());
   const uint8_t white[4] = {255, 255, 255, 255}, flat[4] = {128, 128, 255, 255};
   auto whiteSrgb = createTextureWithMips(d, "default albedo", white, 1, 1, true)->createView();
-  auto whiteLinear = createTextureWithMips(d, "default metallic-roughness", white, 1, 1, false)->createView();
+  auto whiteLinear =
+      createTextureWithMips(d, "default metallic-roughness", white, 1, 1, false)->createView();
   auto flatNormal = createTextureWithMips(d, "default normal", flat, 1, 1, false)->createView();
-  auto pick = [&](int idx, const std::shared_ptr<TextureView>& fallback, bool wantSrgb, const char* role,
-                  const std::string& material) {
+  auto pick = [&](int idx, const std::shared_ptr<TextureView>& fallback, bool wantSrgb,
+                  const char* role, const std::string& material) {
     if (idx < 0 || idx >= int(views.size())) return fallback;
     if (!wantSrgb && scene.textures[idx].srgb)
-      d.errors().warnOnce("srgb-data-texture", scene.textures[idx].name,
-                          "texture '" + scene.textures[idx].name + "' is the " + role + " of material '" + material +
-                              "' but is -srgb: data textures must be rgba8unorm (linear), or values are distorted");
+      d.errors().warnOnce(
+          "srgb-data-texture", scene.textures[idx].name,
+          "texture '" + scene.textures[idx].name + "' is the " + role + " of material '" +
+              material +
+              "' but is -srgb: data textures must be rgba8unorm (linear), or values are distorted");
     return views[idx];
   };
 
   std::vector<std::shared_ptr<BindGroup>> materialGroups;
   for (const MaterialData& m : scene.materials) {
     shaders::MaterialUniforms mu{};
-    mu.baseColorFactor = {m.baseColorFactor.r, m.baseColorFactor.g, m.baseColorFactor.b, m.baseColorFactor.a};
+    mu.baseColorFactor = {m.baseColorFactor.r, m.baseColorFactor.g, m.baseColorFactor.b,
+                          m.baseColorFactor.a};
     mu.emissive = {m.emissive.r, m.emissive.g, m.emissive.b, 0.0f};
     mu.metallic = m.metallic, mu.roughness = m.roughness, mu.normalScale = m.normalScale;
     // Occlusion is read from the R channel of the metallic-roughness texture (glTF's common
@@ -123,9 +134,12 @@ GpuScene SceneRenderer::upload(const Scene& scene, const FrameSettings& settings
     std::vector<BindGroupEntry> e(6);
     e[0].binding = 0, e[0].buffer = g.frameUniforms;
     e[1].binding = 1, e[1].buffer = ubo;
-    e[2].binding = 2, e[2].textureView = pick(m.baseColorTexture, whiteSrgb, true, "base colour", m.name);
-    e[3].binding = 3, e[3].textureView = pick(m.normalTexture, flatNormal, false, "normal map", m.name);
-    e[4].binding = 4, e[4].textureView = pick(m.metallicRoughnessTexture, whiteLinear, false, "metallic-roughness map", m.name);
+    e[2].binding = 2,
+    e[2].textureView = pick(m.baseColorTexture, whiteSrgb, true, "base colour", m.name);
+    e[3].binding = 3,
+    e[3].textureView = pick(m.normalTexture, flatNormal, false, "normal map", m.name);
+    e[4].binding = 4, e[4].textureView = pick(m.metallicRoughnessTexture, whiteLinear, false,
+                                              "metallic-roughness map", m.name);
     e[5].binding = 5, e[5].sampler = sampler;
     materialGroups.push_back(d.createBindGroup({m.name, renderer_.materialLayout(), e}));
   }
@@ -144,7 +158,8 @@ GpuScene SceneRenderer::upload(const Scene& scene, const FrameSettings& settings
   return g;
 }
 
-FrameOutput SceneRenderer::render(const GpuScene& gpu, const FrameSettings& settings, const AovRequest& aovs) {
+FrameOutput SceneRenderer::render(const GpuScene& gpu, const FrameSettings& settings,
+                                  const AovRequest& aovs) {
   return renderer_.render(gpu, settings, aovs);
 }
 

@@ -13,7 +13,8 @@ public:
   explicit SceneRenderer(Device& device);
   // Uploads `scene` for output size settings.width x settings.height.
   GpuScene upload(const Scene& scene, const FrameSettings& settings);
-  FrameOutput render(const GpuScene& gpu, const FrameSettings& settings, const AovRequest& aovs = {});
+  FrameOutput render(const GpuScene& gpu, const FrameSettings& settings,
+                     const AovRequest& aovs = {});
   FrameRenderer& frameRenderer() { return renderer_; }
 
 private:

@@ -15,7 +15,9 @@ namespace tessera::wgsl {
 constexpr float kMinAlpha = 1.0e-3f;
 constexpr float kPi = std::numbers::pi_v<float>;
 
-inline float heaviside(float x) { return x > 0.0f ? 1.0f : 0.0f; }
+inline float heaviside(float x) {
+  return x > 0.0f ? 1.0f : 0.0f;
+}
 template <class T, int N, class M>
 Lanes<T, N, M> heaviside(const Lanes<T, N, M>& x) {
   return Lanes<T, N, M>::map(x, [](T v) { return v > T(0) ? T(1) : T(0); });
@@ -48,12 +50,13 @@ T fresnelWeight(T VdotH) {
   return m2 * m2 * m;
 }
 
-
 // The full material BRDF value f(l, v) for one light direction; multiply by radiance and N.L.
 template <class T>
-Vec3<T> gltfBrdf(const Vec3<T>& baseColor, T metallic, T roughness, T NdotL, T NdotV, T NdotH, T HdotL, T HdotV) {
+Vec3<T> gltfBrdf(const Vec3<T>& baseColor, T metallic, T roughness, T NdotL, T NdotV, T NdotH,
+                 T HdotL, T HdotV) {
   T alpha = max(roughness * roughness, T(kMinAlpha));
-  T specular = distributionGGX(NdotH, alpha) * visibilitySmithGGXCorrelated(NdotL, NdotV, HdotL, HdotV, alpha);
+  T specular = distributionGGX(NdotH, alpha) *
+               visibilitySmithGGXCorrelated(NdotL, NdotV, HdotL, HdotV, alpha);
   Vec3<T> diffuse = baseColor * T(1.0f / kPi);
   T fw = fresnelWeight(HdotV);
   // fresnel_mix(ior 1.5): mix(diffuse, specular, f0 + (1 - f0) fw) with f0 = 0.04

@@ -45,12 +45,17 @@ F32<N> dpdyFine(const F32<N>& v) {
 }
 // dpdx/dpdy without a suffix may be coarse or fine; Tessera uses coarse, like SwiftShader.
 template <int N>
-F32<N> dpdx(const F32<N>& v) { return dpdxCoarse(v); }
+F32<N> dpdx(const F32<N>& v) {
+  return dpdxCoarse(v);
+}
 template <int N>
-F32<N> dpdy(const F32<N>& v) { return dpdyCoarse(v); }
+F32<N> dpdy(const F32<N>& v) {
+  return dpdyCoarse(v);
+}
 template <int N>
 F32<N> fwidth(const F32<N>& v) {
-  return F32<N>::zip(dpdx(v), dpdy(v), [](float a, float b) { return std::fabs(a) + std::fabs(b); });
+  return F32<N>::zip(dpdx(v), dpdy(v),
+                     [](float a, float b) { return std::fabs(a) + std::fabs(b); });
 }
 
 } // namespace tessera::wgsl

@@ -11,14 +11,16 @@ using namespace wgsl;
 // fn light_radiance: radiance arriving from light i and the direction towards it.
 template <class T>
 Vec3<T> light_radiance(const GpuLight& light, const Vec3<T>& worldPos, Vec3<T>& L) {
-  Vec3<T> color(T(light.colorIntensity.x * light.colorIntensity.w), T(light.colorIntensity.y * light.colorIntensity.w),
+  Vec3<T> color(T(light.colorIntensity.x * light.colorIntensity.w),
+                T(light.colorIntensity.y * light.colorIntensity.w),
                 T(light.colorIntensity.z * light.colorIntensity.w));
   if (light.positionType.w == 0.0f) {
     L = -Vec3<T>(T(light.directionRange.x), T(light.directionRange.y), T(light.directionRange.z));
     L = normalize(L);
     return color;
   }
-  Vec3<T> toLight = Vec3<T>(T(light.positionType.x), T(light.positionType.y), T(light.positionType.z)) - worldPos;
+  Vec3<T> toLight =
+      Vec3<T>(T(light.positionType.x), T(light.positionType.y), T(light.positionType.z)) - worldPos;
   T dist2 = max(dot(toLight, toLight), T(1e-8f));
   L = toLight * inverseSqrt(dist2);
   // KHR_lights_punctual range window: clamp(1 - (d/range)^4, 0, 1)^2 / d^2
@@ -29,7 +31,8 @@ Vec3<T> light_radiance(const GpuLight& light, const Vec3<T>& worldPos, Vec3<T>& 
     attenuation = attenuation * win * win;
   }
   if (light.positionType.w == 2.0f) {
-    Vec3<T> dir = normalize(Vec3<T>(T(light.directionRange.x), T(light.directionRange.y), T(light.directionRange.z)));
+    Vec3<T> dir = normalize(
+        Vec3<T>(T(light.directionRange.x), T(light.directionRange.y), T(light.directionRange.z)));
     T cd = dot(dir, -L);
     T spot = smoothstep(T(light.cone.y), T(light.cone.x), cd);
     attenuation = attenuation * spot;
@@ -37,11 +40,10 @@ Vec3<T> light_radiance(const GpuLight& light, const Vec3<T>& worldPos, Vec3<T>& 
   return color * attenuation;
 }
 
-
 // fn shade_lights: sum over the frame's lights of BRDF * radiance * max(N.L, 0).
 template <class T>
-Vec3<T> shade_lights(const FrameUniforms& frame, const Vec3<T>& baseColor, T metallic, T roughness, const Vec3<T>& N,
-                     const Vec3<T>& V, const Vec3<T>& worldPos) {
+Vec3<T> shade_lights(const FrameUniforms& frame, const Vec3<T>& baseColor, T metallic, T roughness,
+                     const Vec3<T>& N, const Vec3<T>& V, const Vec3<T>& worldPos) {
   Vec3<T> color(T(0.0f));
   T NdotV = dot(N, V);
   int count = int(frame.ambient.w);
@@ -51,7 +53,8 @@ Vec3<T> shade_lights(const FrameUniforms& frame, const Vec3<T>& baseColor, T met
     Vec3<T> H = Ld + V;
     H = H * inverseSqrt(max(dot(H, H), T(1e-20f)));
     T NdotL = dot(N, Ld);
-    Vec3<T> brdf = gltfBrdf(baseColor, metallic, roughness, NdotL, NdotV, dot(N, H), dot(H, Ld), dot(H, V));
+    Vec3<T> brdf =
+        gltfBrdf(baseColor, metallic, roughness, NdotL, NdotV, dot(N, H), dot(H, Ld), dot(H, V));
     color = color + brdf * radiance * max(NdotL, T(0.0f)); // light from below adds nothing
   }
   return color;

@@ -7,9 +7,12 @@
 
 namespace tessera {
 
-uint32_t mipLevelCountFor(uint32_t w, uint32_t h) { return uint32_t(std::bit_width(std::max(w, h))); }
+uint32_t mipLevelCountFor(uint32_t w, uint32_t h) {
+  return uint32_t(std::bit_width(std::max(w, h)));
+}
 
-std::vector<std::vector<uint8_t>> generateMipChain(const uint8_t* rgba8, uint32_t w, uint32_t h, bool srgb) {
+std::vector<std::vector<uint8_t>> generateMipChain(const uint8_t* rgba8, uint32_t w, uint32_t h,
+                                                   bool srgb) {
   std::vector<std::vector<uint8_t>> levels;
   std::vector<float> cur(size_t(w) * h * 4);
   for (size_t i = 0; i < cur.size(); ++i) {
@@ -39,8 +42,9 @@ std::vector<std::vector<uint8_t>> generateMipChain(const uint8_t* rgba8, uint32_
   return levels;
 }
 
-std::shared_ptr<Texture> createTextureWithMips(Device& device, const std::string& label, const uint8_t* rgba8,
-                                               uint32_t w, uint32_t h, bool srgb, bool mips) {
+std::shared_ptr<Texture> createTextureWithMips(Device& device, const std::string& label,
+                                               const uint8_t* rgba8, uint32_t w, uint32_t h,
+                                               bool srgb, bool mips) {
   TextureDescriptor td;
   td.label = label;
   td.size = {w, h, 1};
@@ -53,7 +57,8 @@ std::shared_ptr<Texture> createTextureWithMips(Device& device, const std::string
     auto chain = generateMipChain(rgba8, w, h, srgb);
     for (uint32_t l = 1; l < td.mipLevelCount; ++l) {
       uint32_t lw = std::max(1u, w >> l), lh = std::max(1u, h >> l);
-      device.queue().writeTexture({tex, l}, chain[l - 1].data(), chain[l - 1].size(), {0, lw * 4, lh}, {lw, lh, 1});
+      device.queue().writeTexture({tex, l}, chain[l - 1].data(), chain[l - 1].size(),
+                                  {0, lw * 4, lh}, {lw, lh, 1});
     }
   }
   return tex;

@@ -11,11 +11,13 @@
 namespace tessera {
 
 // Returns levels 1..n (level 0 is the input), down to 1x1.
-std::vector<std::vector<uint8_t>> generateMipChain(const uint8_t* rgba8, uint32_t width, uint32_t height, bool srgb);
+std::vector<std::vector<uint8_t>> generateMipChain(const uint8_t* rgba8, uint32_t width,
+                                                   uint32_t height, bool srgb);
 uint32_t mipLevelCountFor(uint32_t width, uint32_t height);
 
 // Creates a TEXTURE_BINDING texture (rgba8unorm or rgba8unorm-srgb) with the full mip chain.
-std::shared_ptr<Texture> createTextureWithMips(Device& device, const std::string& label, const uint8_t* rgba8,
-                                               uint32_t width, uint32_t height, bool srgb, bool mips = true);
+std::shared_ptr<Texture> createTextureWithMips(Device& device, const std::string& label,
+                                               const uint8_t* rgba8, uint32_t width,
+                                               uint32_t height, bool srgb, bool mips = true);
 
 } // namespace tessera

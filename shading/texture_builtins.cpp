@@ -4,12 +4,12 @@
 #include "core/cpu_features.hpp"
 #include "core/format.hpp"
 
+#include "core/half.hpp"
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <limits>
-#include "core/half.hpp"
-#include <cmath>
 #if defined(__GNUC__) && !defined(__clang__)
 #include <immintrin.h>
 #endif
@@ -20,7 +20,9 @@ namespace {
 
 // Coordinates that are NaN or infinite have no texel; the spec leaves the result undefined, and
 // Tessera maps them to 0 so output stays finite and deterministic.
-float finiteOr0(float v) { return std::fabs(v) <= std::numeric_limits<float>::max() ? v : 0.0f; }
+float finiteOr0(float v) {
+  return std::fabs(v) <= std::numeric_limits<float>::max() ? v : 0.0f;
+}
 
 // K lanes of src, of which the first n are real: src itself when n == K, else a copy in pad with
 // lane 0 repeated, so every lane's arithmetic in a fixed-count loop stays defined.
@@ -44,7 +46,8 @@ int64_t wrapIndex(int64_t i, int64_t size, AddressMode mode) {
     if (m < 0) m += period;
     return m < size ? m : period - 1 - m;
   }
-  case AddressMode::ClampToEdge: return std::clamp<int64_t>(i, 0, size - 1);
+  case AddressMode::ClampToEdge:
+    return std::clamp<int64_t>(i, 0, size - 1);
   }
   return 0;
 }
@@ -65,7 +68,8 @@ inline uint64_t word64(const std::byte* base, int64_t index) {
 }
 
 vec4f lerp4(const vec4f& a, const vec4f& b, float t) {
-  return {a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t, a.z + (b.z - a.z) * t, a.w + (b.w - a.w) * t};
+  return {a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t, a.z + (b.z - a.z) * t,
+          a.w + (b.w - a.w) * t};
 }
 
 #if defined(__GNUC__) && !defined(__clang__)
@@ -93,22 +97,25 @@ using Ints16 = VectorOf<int32_t, 16>::type;
 }
 // The low halves of 16 words (8 in a, 8 in b) as floats, by vcvtph2ps: exact, NaNs quieted as
 // halfToFloat quiets them.
-[[gnu::target("avx512f"), gnu::always_inline]] inline void halfChannelToFloats16(__m512i a, __m512i b, float* out) {
-  _mm512_storeu_ps(out, _mm512_cvtph_ps(_mm256_inserti128_si256(_mm256_castsi128_si256(_mm512_cvtepi64_epi16(a)),
-                                                                _mm512_cvtepi64_epi16(b), 1)));
+[[gnu::target("avx512f"), gnu::always_inline]] inline void
+halfChannelToFloats16(__m512i a, __m512i b, float* out) {
+  _mm512_storeu_ps(
+      out, _mm512_cvtph_ps(_mm256_inserti128_si256(_mm256_castsi128_si256(_mm512_cvtepi64_epi16(a)),
+                                                   _mm512_cvtepi64_epi16(b), 1)));
 }
 // 16 rgba16float texels (linear indices idx) decoded into o[channel][lane]. The words go from
 // their loads into two vectors of 8, and each channel is narrowed out of those (vpmovqw). GCC's
 // form of the per-channel split built each channel's 16 halves one element at a time (about 50
 // instructions per channel and tap; deferred lighting measured 22.2 ms that way, 20.7 ms this
 // way). Only called where kCpuIsV4 holds, inlined into the x86-64-v4 clones.
-[[gnu::target("avx512f")]] inline void rgba16fToFloats16(const std::byte* base, const int64_t* idx, float (*o)[16]) {
-  const __m512i lo = _mm512_set_epi64(word64(base, idx[7]), word64(base, idx[6]), word64(base, idx[5]),
-                                      word64(base, idx[4]), word64(base, idx[3]), word64(base, idx[2]),
-                                      word64(base, idx[1]), word64(base, idx[0]));
-  const __m512i hi = _mm512_set_epi64(word64(base, idx[15]), word64(base, idx[14]), word64(base, idx[13]),
-                                      word64(base, idx[12]), word64(base, idx[11]), word64(base, idx[10]),
-                                      word64(base, idx[9]), word64(base, idx[8]));
+[[gnu::target("avx512f")]] inline void rgba16fToFloats16(const std::byte* base, const int64_t* idx,
+                                                         float (*o)[16]) {
+  const __m512i lo = _mm512_set_epi64(
+      word64(base, idx[7]), word64(base, idx[6]), word64(base, idx[5]), word64(base, idx[4]),
+      word64(base, idx[3]), word64(base, idx[2]), word64(base, idx[1]), word64(base, idx[0]));
+  const __m512i hi = _mm512_set_epi64(
+      word64(base, idx[15]), word64(base, idx[14]), word64(base, idx[13]), word64(base, idx[12]),
+      word64(base, idx[11]), word64(base, idx[10]), word64(base, idx[9]), word64(base, idx[8]));
   halfChannelToFloats16(lo, hi, o[0]);
   halfChannelToFloats16(_mm512_srli_epi64(lo, 16), _mm512_srli_epi64(hi, 16), o[1]);
   halfChannelToFloats16(_mm512_srli_epi64(lo, 32), _mm512_srli_epi64(hi, 32), o[2]);
@@ -118,15 +125,17 @@ using Ints16 = VectorOf<int32_t, 16>::type;
 // idx[l] + 1: the first texels' words into first, the second ones' into second (lane l each).
 // The 8-byte words go from their loads into two vectors of 8; two permutes take the even and the
 // odd halves. Only called where kCpuIsV4 holds.
-[[gnu::target("avx512f")]] inline void pairsToWords16(const std::byte* base, const int64_t* idx, Ints16& first,
-                                                      Ints16& second) {
+[[gnu::target("avx512f")]] inline void pairsToWords16(const std::byte* base, const int64_t* idx,
+                                                      Ints16& first, Ints16& second) {
   const auto pair = [&](int l) {
     int64_t w;
     std::memcpy(&w, base + size_t(idx[l]) * 4, 8);
     return w;
   };
-  const __m512i lo = _mm512_set_epi64(pair(7), pair(6), pair(5), pair(4), pair(3), pair(2), pair(1), pair(0));
-  const __m512i hi = _mm512_set_epi64(pair(15), pair(14), pair(13), pair(12), pair(11), pair(10), pair(9), pair(8));
+  const __m512i lo =
+      _mm512_set_epi64(pair(7), pair(6), pair(5), pair(4), pair(3), pair(2), pair(1), pair(0));
+  const __m512i hi = _mm512_set_epi64(pair(15), pair(14), pair(13), pair(12), pair(11), pair(10),
+                                      pair(9), pair(8));
   const __m512i even = _mm512_set_epi32(30, 28, 26, 24, 22, 20, 18, 16, 14, 12, 10, 8, 6, 4, 2, 0);
   const __m512i a = _mm512_permutex2var_epi32(lo, even, hi);
   const __m512i b = _mm512_permutex2var_epi32(lo, _mm512_add_epi32(even, _mm512_set1_epi32(1)), hi);
@@ -149,7 +158,8 @@ using Ints16 = VectorOf<int32_t, 16>::type;
 // inline into the kernels' v4 clones (a function with the VBMI target cannot inline there, and
 // the call spilled the caller's vector registers: PBR measured 1.5% slower through it). Executed
 // only where kCpuHasVbmi holds.
-[[gnu::target("avx512f,avx512bw"), gnu::always_inline]] inline __m512i permuteBytes(__m512i lo, __m512i idx, __m512i hi) {
+[[gnu::target("avx512f,avx512bw"), gnu::always_inline]] inline __m512i
+permuteBytes(__m512i lo, __m512i idx, __m512i hi) {
   __asm__("vpermt2b %[hi], %[idx], %[lo]" : [lo] "+v"(lo) : [idx] "v"(idx), [hi] "v"(hi));
   return lo;
 }
@@ -168,8 +178,8 @@ alignas(64) constexpr auto kSrgbReassembly = [] {
 // texels at once (two 128-entry permutes and a select on bit 7), and each channel's floats are
 // then put together from the planes' bytes (two permutes and a select). About 40 instructions
 // for the three channels, where lookup256 takes about 30 per channel. Same bits as the table.
-[[gnu::target("avx512f,avx512bw")]] inline void srgb8ToFloats16(const uint8_t (*planes)[256], const Ints16& texels,
-                                                              float (*o)[16]) {
+[[gnu::target("avx512f,avx512bw")]] inline void
+srgb8ToFloats16(const uint8_t (*planes)[256], const Ints16& texels, float (*o)[16]) {
   __m512i words;
   std::memcpy(&words, &texels, 64);
   const __mmask64 upper = _mm512_movepi8_mask(words); // bit 7: the plane's upper 128 entries
@@ -207,16 +217,19 @@ constexpr uint32_t kMaxViewLevels = 15;
 class Lookup {
 public:
   Lookup(const TextureView& t, const SamplerDescriptor* d, uint32_t layer)
-      : d_(d), levelCount_(std::min(t.mipLevelCount(), kMaxViewLevels)), texelBytes_(t.texture().texelBytes()),
-        format_(t.format()), srgb8_(kSrgb8Decode ? kSrgb8Decode : srgb8DecodeTable()),
-        srgbPlanes_(kSrgb8Planes ? kSrgb8Planes : srgb8DecodeBytePlanes()), view_(&t), layer_(layer) {}
+      : d_(d), levelCount_(std::min(t.mipLevelCount(), kMaxViewLevels)),
+        texelBytes_(t.texture().texelBytes()), format_(t.format()),
+        srgb8_(kSrgb8Decode ? kSrgb8Decode : srgb8DecodeTable()),
+        srgbPlanes_(kSrgb8Planes ? kSrgb8Planes : srgb8DecodeBytePlanes()), view_(&t),
+        layer_(layer) {}
   uint32_t levelCount() const { return levelCount_; }
   int64_t width(uint32_t level) const { return levelRef(level).w; }
   int64_t height(uint32_t level) const { return levelRef(level).h; }
 
   vec4f texel(uint32_t level, int64_t x, int64_t y) const {
     const LevelRef& lv = levelRef(level);
-    return decodeTexelInline(format_, lv.base + (size_t(y) * size_t(lv.w) + size_t(x)) * texelBytes_);
+    return decodeTexelInline(format_,
+                             lv.base + (size_t(y) * size_t(lv.w) + size_t(x)) * texelBytes_);
   }
 
   // One level, one filter: nearest or bilinear.
@@ -310,14 +323,16 @@ public:
   }
 
   template <int K>
-  void filterLanes(uint32_t level, FilterMode filter, int n, const float* u, const float* v, LaneBlock& o) const {
+  void filterLanes(uint32_t level, FilterMode filter, int n, const float* u, const float* v,
+                   LaneBlock& o) const {
     const int64_t w = width(level), h = height(level);
     double x[K], y[K];
     int64_t idx[4][K];
     if (filter == FilterMode::Nearest) {
       texelSpaceLanes<K>(n, u, w, 0.0, x), texelSpaceLanes<K>(n, v, h, 0.0, y);
       int64_t i[K], j[K];
-      for (int l = 0; l < K; ++l) i[l] = int64_t(std::floor(x[l])), j[l] = int64_t(std::floor(y[l]));
+      for (int l = 0; l < K; ++l)
+        i[l] = int64_t(std::floor(x[l])), j[l] = int64_t(std::floor(y[l]));
       wrapLanes<K>(i, w, d_->addressModeU), wrapLanes<K>(j, h, d_->addressModeV);
       for (int l = 0; l < K; ++l) idx[0][l] = j[l] * w + i[l];
       decodeLanes<K>(level, idx[0], o);
@@ -356,11 +371,13 @@ public:
   // hold (other formats, lane counts or CPUs). row0 / row1: each lane's index of x0 in row y0 /
   // y1. The words decode as decodeLanes decodes them: the same values.
   template <int K>
-  bool decodePairs(uint32_t level, const int64_t* row0, const int64_t* row1, const int64_t* x0, const int64_t* x1,
-                   LaneBlock* t) const {
+  bool decodePairs(uint32_t level, const int64_t* row0, const int64_t* row1, const int64_t* x0,
+                   const int64_t* x1, LaneBlock* t) const {
 #if defined(__GNUC__) && !defined(__clang__)
     if constexpr (K == 16) {
-      if (!kCpuIsV4 || (format_ != TextureFormat::RGBA8Unorm && format_ != TextureFormat::RGBA8UnormSrgb)) return false;
+      if (!kCpuIsV4 ||
+          (format_ != TextureFormat::RGBA8Unorm && format_ != TextureFormat::RGBA8UnormSrgb))
+        return false;
       bool adjacent = true;
       for (int l = 0; l < K; ++l) adjacent &= x1[l] == x0[l] + 1;
       if (!adjacent) return false;
@@ -481,7 +498,8 @@ private:
   template <int K>
   static void wrapLanes(int64_t* i, int64_t size, AddressMode mode) {
     if (mode == AddressMode::ClampToEdge) {
-      for (int l = 0; l < K; ++l) i[l] = std::max<int64_t>(0, std::min(i[l], size - 1)); // min/max: no branch to convert
+      for (int l = 0; l < K; ++l)
+        i[l] = std::max<int64_t>(0, std::min(i[l], size - 1)); // min/max: no branch to convert
       return;
     }
     if ((size & (size - 1)) == 0) {
@@ -513,8 +531,9 @@ private:
   const LevelRef& levelRef(uint32_t level) const {
     if (!((resolved_ >> level) & 1u)) {
       const TextureView& t = *view_;
-      levels_[level] = {t.texture().texel(t.baseMipLevel() + level, t.baseArrayLayer() + layer_, 0, 0),
-                        int64_t(t.width(level)), int64_t(t.height(level))};
+      levels_[level] = {
+          t.texture().texel(t.baseMipLevel() + level, t.baseArrayLayer() + layer_, 0, 0),
+          int64_t(t.width(level)), int64_t(t.height(level))};
       resolved_ |= 1u << level;
     }
     return levels_[level];
@@ -537,23 +556,25 @@ private:
 #if !defined(__clang__)
 [[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
 #endif
-[[gnu::noinline, gnu::flatten]] void filterRun4(const Lookup& lk, uint32_t level, FilterMode filter, int n,
-                                                const float* u, const float* v, Lookup::LaneBlock& o) {
+[[gnu::noinline, gnu::flatten]] void
+filterRun4(const Lookup& lk, uint32_t level, FilterMode filter, int n, const float* u,
+           const float* v, Lookup::LaneBlock& o) {
   lk.filterLanes<4>(level, filter, n, u, v, o);
 }
 #if !defined(__clang__)
 [[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
 #endif
-[[gnu::noinline, gnu::flatten]] void filterRun16(const Lookup& lk, uint32_t level, FilterMode filter, int n,
-                                                 const float* u, const float* v, Lookup::LaneBlock& o) {
+[[gnu::noinline, gnu::flatten]] void
+filterRun16(const Lookup& lk, uint32_t level, FilterMode filter, int n, const float* u,
+            const float* v, Lookup::LaneBlock& o) {
   lk.filterLanes<Lookup::kMaxLanes>(level, filter, n, u, v, o);
 }
 
 // n lanes that share one filter and levels (ch); f holds each lane's weight of ch.l1 (all of them
 // ch.f where f is null).
 template <int K>
-void sampleLanes(const Lookup& lk, int n, const float* u, const float* v, const Lookup::LevelChoice& ch,
-                 const float* f, Lookup::LaneBlock& o) {
+void sampleLanes(const Lookup& lk, int n, const float* u, const float* v,
+                 const Lookup::LevelChoice& ch, const float* f, Lookup::LaneBlock& o) {
   auto run = K == 4 ? filterRun4 : filterRun16;
   run(lk, ch.l0, ch.filter, n, u, v, o);
   if (ch.l1 == ch.l0) return;
@@ -564,10 +585,12 @@ void sampleLanes(const Lookup& lk, int n, const float* u, const float* v, const 
   for (int c = 0; c < 4; ++c)
     for (int l = 0; l < K; ++l) o[c][l] = o[c][l] + (b[c][l] - o[c][l]) * w[l];
 }
-void sampleLanes(const Lookup& lk, int n, const float* u, const float* v, const Lookup::LevelChoice& ch,
-                 const float* f, Lookup::LaneBlock& o) {
-  if (n <= 4) sampleLanes<4>(lk, n, u, v, ch, f, o);
-  else sampleLanes<Lookup::kMaxLanes>(lk, n, u, v, ch, f, o);
+void sampleLanes(const Lookup& lk, int n, const float* u, const float* v,
+                 const Lookup::LevelChoice& ch, const float* f, Lookup::LaneBlock& o) {
+  if (n <= 4)
+    sampleLanes<4>(lk, n, u, v, ch, f, o);
+  else
+    sampleLanes<Lookup::kMaxLanes>(lk, n, u, v, ch, f, o);
 }
 
 // Anisotropy and LOD from a footprint: probes along the major axis (the spec leaves the
@@ -595,14 +618,16 @@ struct FootprintAxes {
   float px, py;
   float major() const { return px < py ? py : px; }
 };
-inline FootprintAxes footprintAxes(float dudx, float dvdx, float dudy, float dvdy, float w, float h) {
+inline FootprintAxes footprintAxes(float dudx, float dvdx, float dudy, float dvdy, float w,
+                                   float h) {
   const float dxu = finiteOr0(dudx) * w, dxv = finiteOr0(dvdx) * h;
   const float dyu = finiteOr0(dudy) * w, dyv = finiteOr0(dvdy) * h;
   return {std::sqrt(dxu * dxu + dxv * dxv), std::sqrt(dyu * dyu + dyv * dyv)};
 }
 
 LodPlan planLod(const Lookup& lk, const SamplerDescriptor& d, const Footprint& fp, float bias) {
-  const FootprintAxes axes = footprintAxes(fp.dudx, fp.dvdx, fp.dudy, fp.dvdy, float(lk.width(0)), float(lk.height(0)));
+  const FootprintAxes axes =
+      footprintAxes(fp.dudx, fp.dvdx, fp.dudy, fp.dvdy, float(lk.width(0)), float(lk.height(0)));
   const float px = axes.px, py = axes.py;
   float pmax = axes.major(), pmin = std::min(px, py);
   LodPlan plan{0.0f, 1, 0.0f, 0.0f};
@@ -624,8 +649,8 @@ void lodLanes(const Lookup& lk, const SamplerDescriptor& d, const float* dudx, c
               const float* dudy, const float* dvdy, float bias, float* lod) {
   const float w = float(lk.width(0)), h = float(lk.height(0));
   for (int l = 0; l < Lookup::kMaxLanes; ++l)
-    lod[l] = lodOfScale(footprintAxes(dudx[l], dvdx[l], dudy[l], dvdy[l], w, h).major(), bias, d.lodMinClamp,
-                        d.lodMaxClamp);
+    lod[l] = lodOfScale(footprintAxes(dudx[l], dvdx[l], dudy[l], dvdy[l], w, h).major(), bias,
+                        d.lodMinClamp, d.lodMaxClamp);
 }
 
 vec4f sampleWithPlan(const Lookup& lk, SampleCoord c, const LodPlan& plan) {
@@ -640,7 +665,9 @@ vec4f sampleWithPlan(const Lookup& lk, SampleCoord c, const LodPlan& plan) {
   return {sum.x * k, sum.y * k, sum.z * k, sum.w * k};
 }
 
-bool sameFootprint(const Footprint& a, const Footprint& b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool sameFootprint(const Footprint& a, const Footprint& b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
 
 } // namespace
 
@@ -655,11 +682,11 @@ vec4f sampleLevel(const TextureView& t, const Sampler& s, SampleCoord c, float l
   return Lookup(t, &s.descriptor(), c.layer).sampleAtLod(c, lod);
 }
 
-vec4f sampleGradScalar(const TextureView& t, const Sampler& s, SampleCoord c, const Footprint& fp, float bias) {
+vec4f sampleGradScalar(const TextureView& t, const Sampler& s, SampleCoord c, const Footprint& fp,
+                       float bias) {
   Lookup lk(t, &s.descriptor(), c.layer);
   return sampleWithPlan(lk, c, planLod(lk, s.descriptor(), fp, bias));
 }
-
 
 namespace {
 // A run's results (lanes [first, first + n)) into the first `channels` output components: one
@@ -680,7 +707,8 @@ namespace {
 // t without filtering. Not where that identity fails: a non-finite or -0 channel (Inf - Inf is
 // NaN; -0 + 0 is +0). Anisotropy is left out too: its probe average (k t) / k may round.
 bool sampleOneTexel(const Lookup& lk, const SamplerDescriptor& d, int n, LaneOut out) {
-  if (lk.levelCount() != 1 || lk.width(0) != 1 || lk.height(0) != 1 || d.maxAnisotropy > 1) return false;
+  if (lk.levelCount() != 1 || lk.width(0) != 1 || lk.height(0) != 1 || d.maxAnisotropy > 1)
+    return false;
   const vec4f t = lk.texel(0, 0, 0);
   for (float c : {t.x, t.y, t.z, t.w})
     if (!std::isfinite(c) || std::signbit(c)) return false;
@@ -690,13 +718,14 @@ bool sampleOneTexel(const Lookup& lk, const SamplerDescriptor& d, int n, LaneOut
 
 // Lanes [base, base + m) filtered in runs of equal level keys (Lookup::chooseLevelsLanes), each
 // lane with its own weight of the second level; with oneRun every lane shares key[0].
-void filterByLevels(const Lookup& lk, int base, int m, const float* u, const float* v, const uint32_t* key,
-                    const float* f, bool oneRun, LaneOut out) {
+void filterByLevels(const Lookup& lk, int base, int m, const float* u, const float* v,
+                    const uint32_t* key, const float* f, bool oneRun, LaneOut out) {
   int first = 0;
   for (int i = 1; i <= m; ++i) {
     if (i < m && (oneRun || key[i] == key[first])) continue;
     Lookup::LaneBlock b;
-    sampleLanes(lk, i - first, u + base + first, v + base + first, Lookup::choiceOf(key[first], f[first]), f + first, b);
+    sampleLanes(lk, i - first, u + base + first, v + base + first,
+                Lookup::choiceOf(key[first], f[first]), f + first, b);
     scatter(b, base + first, i - first, out);
     first = i;
   }
@@ -718,19 +747,22 @@ struct LevelChoiceCache {
   uint32_t key[Lookup::kMaxLanes] = {};
   float f[Lookup::kMaxLanes] = {};
 
-  bool holds(const Lookup& lk, const SamplerDescriptor& d, float b, const float (&lanes)[4][Lookup::kMaxLanes]) const {
+  bool holds(const Lookup& lk, const SamplerDescriptor& d, float b,
+             const float (&lanes)[4][Lookup::kMaxLanes]) const {
     return mag == d.magFilter && min == d.minFilter && mip == d.mipmapFilter &&
            std::memcmp(&lodMin, &d.lodMinClamp, sizeof lodMin) == 0 &&
            std::memcmp(&lodMax, &d.lodMaxClamp, sizeof lodMax) == 0 && width == lk.width(0) &&
-           height == lk.height(0) && levels == lk.levelCount() && std::memcmp(&bias, &b, sizeof b) == 0 &&
-           std::memcmp(deriv, lanes, sizeof deriv) == 0;
+           height == lk.height(0) && levels == lk.levelCount() &&
+           std::memcmp(&bias, &b, sizeof b) == 0 && std::memcmp(deriv, lanes, sizeof deriv) == 0;
   }
   // Chooses the levels of these lanes and remembers what the choice depended on.
-  void choose(const Lookup& lk, const SamplerDescriptor& d, float b, const float (&lanes)[4][Lookup::kMaxLanes]) {
+  void choose(const Lookup& lk, const SamplerDescriptor& d, float b,
+              const float (&lanes)[4][Lookup::kMaxLanes]) {
     float lod[Lookup::kMaxLanes];
     lodLanes(lk, d, lanes[0], lanes[1], lanes[2], lanes[3], b, lod);
     lk.chooseLevelsLanes<Lookup::kMaxLanes>(lod, key, f);
-    mag = d.magFilter, min = d.minFilter, mip = d.mipmapFilter, lodMin = d.lodMinClamp, lodMax = d.lodMaxClamp;
+    mag = d.magFilter, min = d.minFilter, mip = d.mipmapFilter, lodMin = d.lodMinClamp,
+    lodMax = d.lodMaxClamp;
     width = lk.width(0), height = lk.height(0), levels = lk.levelCount(), bias = b;
     std::memcpy(deriv, lanes, sizeof deriv);
   }
@@ -770,7 +802,8 @@ void sampleGradLanes(const TextureView& t, const Sampler& s, uint32_t layer, int
       LevelChoiceCache& c = levelChoiceCache;
       const float* deriv[4] = {dudx + base, dvdx + base, dudy + base, dvdy + base};
       float lanes[4][Lookup::kMaxLanes];
-      for (int k = 0; k < 4; ++k) std::memcpy(lanes[k], padLanes<Lookup::kMaxLanes>(deriv[k], m, lanes[k]), sizeof lanes[k]);
+      for (int k = 0; k < 4; ++k)
+        std::memcpy(lanes[k], padLanes<Lookup::kMaxLanes>(deriv[k], m, lanes[k]), sizeof lanes[k]);
       if (!c.holds(lk, d, bias, lanes)) c.choose(lk, d, bias, lanes);
       filterByLevels(lk, base, m, u, v, c.key, c.f, false, out);
     }
@@ -798,8 +831,11 @@ void sampleGradLanes(const TextureView& t, const Sampler& s, uint32_t layer, int
     const LodPlan p = planLod(lk, d, fp, bias);
     const Lookup::LevelChoice c = lk.chooseLevels(p.lod);
     int end = i + 1; // a run never exceeds kMaxLanes lanes from its first
-    while (end < n && end - first < Lookup::kMaxLanes && sameFootprint(fp, {dudx[end], dvdx[end], dudy[end], dvdy[end]})) ++end;
-    if (!(i > first && plan.probes == 1 && p.probes == 1 && c == choice)) flush(i), plan = p, choice = c;
+    while (end < n && end - first < Lookup::kMaxLanes &&
+           sameFootprint(fp, {dudx[end], dvdx[end], dudy[end], dvdy[end]}))
+      ++end;
+    if (!(i > first && plan.probes == 1 && p.probes == 1 && c == choice))
+      flush(i), plan = p, choice = c;
     i = end;
   }
   flush(n);
@@ -818,7 +854,8 @@ void sampleLevelLanes(const TextureView& t, const Sampler& s, uint32_t layer, in
     const int m = std::min(n - base, K);
     float pad[K], lodc[K];
     const float* raw = padLanes<K>(lod + base, m, pad);
-    for (int l = 0; l < K; ++l) lodc[l] = std::clamp(finiteOr0(raw[l]), d.lodMinClamp, d.lodMaxClamp);
+    for (int l = 0; l < K; ++l)
+      lodc[l] = std::clamp(finiteOr0(raw[l]), d.lodMinClamp, d.lodMaxClamp);
     uint32_t key[K];
     float f[K];
     lk.chooseLevelsLanes<K>(lodc, key, f);
@@ -835,7 +872,8 @@ void loadLanes(const TextureView& t, uint32_t layer, uint32_t level, int n, cons
     return;
   }
   const Lookup lk(t, nullptr, layer);
-  const float w = float(lk.width(level)), h = float(lk.height(level)); // exact: sizes are far below 2^24
+  const float w = float(lk.width(level)),
+              h = float(lk.height(level)); // exact: sizes are far below 2^24
   const int64_t rowTexels = lk.width(level);
   const int channels = out.y ? 4 : 1; // LaneOut's x-only form (see there)
   constexpr int K = Lookup::kMaxLanes;
@@ -845,7 +883,8 @@ void loadLanes(const TextureView& t, uint32_t layer, uint32_t level, int n, cons
     // lanes (and a short batch's padding) read texel 0 and are then zeroed.
     float padX[K], padY[K];
     const float *px = padLanes<K>(x + base, m, padX), *py = padLanes<K>(y + base, m, padY);
-    int32_t in[K]; // 0 or 1 (an int per lane, the width of the float compares, so the loop vectorizes)
+    int32_t
+        in[K]; // 0 or 1 (an int per lane, the width of the float compares, so the loop vectorizes)
     int64_t idx[K];
     for (int l = 0; l < K; ++l) {
       const float fx = std::floor(px[l]), fy = std::floor(py[l]);
@@ -861,31 +900,42 @@ void loadLanes(const TextureView& t, uint32_t layer, uint32_t level, int n, cons
   }
 }
 
-float sampleCompareLevel(const TextureView& t, const Sampler& s, SampleCoord c, float ref, float lod) {
+float sampleCompareLevel(const TextureView& t, const Sampler& s, SampleCoord c, float ref,
+                         float lod) {
   const auto& d = s.descriptor();
   // textureSampleCompareLevel passes 0 (level 0); textureSampleCompare passes the implicit LOD,
   // which picks the nearest level of the view.
   lod = std::clamp(finiteOr0(lod), d.lodMinClamp, d.lodMaxClamp);
   const uint32_t levels = t.mipLevelCount();
-  const uint32_t level = std::min(levels - 1, lod <= 0.5f ? 0u : uint32_t(std::ceil(lod + 0.5f)) - 1u);
+  const uint32_t level =
+      std::min(levels - 1, lod <= 0.5f ? 0u : uint32_t(std::ceil(lod + 0.5f)) - 1u);
   const Lookup lk(t, &d, c.layer);
   auto cmp = [&](int64_t x, int64_t y) {
     float v = lk.texel(level, x, y).x;
     float r = std::clamp(ref, 0.0f, 1.0f); // depth formats hold [0, 1]; the reference is clamped
     switch (d.compare) {
-    case CompareFunction::Never: return 0.0f;
-    case CompareFunction::Less: return r < v ? 1.0f : 0.0f;
-    case CompareFunction::Equal: return r == v ? 1.0f : 0.0f;
-    case CompareFunction::LessEqual: return r <= v ? 1.0f : 0.0f;
-    case CompareFunction::Greater: return r > v ? 1.0f : 0.0f;
-    case CompareFunction::NotEqual: return r != v ? 1.0f : 0.0f;
-    case CompareFunction::GreaterEqual: return r >= v ? 1.0f : 0.0f;
-    default: return 1.0f;
+    case CompareFunction::Never:
+      return 0.0f;
+    case CompareFunction::Less:
+      return r < v ? 1.0f : 0.0f;
+    case CompareFunction::Equal:
+      return r == v ? 1.0f : 0.0f;
+    case CompareFunction::LessEqual:
+      return r <= v ? 1.0f : 0.0f;
+    case CompareFunction::Greater:
+      return r > v ? 1.0f : 0.0f;
+    case CompareFunction::NotEqual:
+      return r != v ? 1.0f : 0.0f;
+    case CompareFunction::GreaterEqual:
+      return r >= v ? 1.0f : 0.0f;
+    default:
+      return 1.0f;
     }
   };
   const int64_t w = t.width(level), h = t.height(level);
   if ((lod <= 0.0f ? d.magFilter : d.minFilter) == FilterMode::Nearest) {
-    int64_t i = int64_t(std::floor(texelSpace(c.u, w))), j = int64_t(std::floor(texelSpace(c.v, h)));
+    int64_t i = int64_t(std::floor(texelSpace(c.u, w))),
+            j = int64_t(std::floor(texelSpace(c.v, h)));
     return cmp(wrapIndex(i, w, d.addressModeU), wrapIndex(j, h, d.addressModeV));
   }
   double x = texelSpace(c.u, w) - 0.5, y = texelSpace(c.v, h) - 0.5;
@@ -904,12 +954,14 @@ SampleCoord cubeCoord(float x, float y, float z) {
   uint32_t face;
   float sc, tc, ma;
   // Ties prefer z, then y, then x.
-  if (az >= ax && az >= ay) face = z >= 0 ? 4 : 5, sc = z >= 0 ? x : -x, tc = -y, ma = az;
-  else if (ay >= ax) face = y >= 0 ? 2 : 3, sc = x, tc = y >= 0 ? z : -z, ma = ay;
-  else face = x >= 0 ? 0 : 1, sc = x >= 0 ? -z : z, tc = -y, ma = ax;
+  if (az >= ax && az >= ay)
+    face = z >= 0 ? 4 : 5, sc = z >= 0 ? x : -x, tc = -y, ma = az;
+  else if (ay >= ax)
+    face = y >= 0 ? 2 : 3, sc = x, tc = y >= 0 ? z : -z, ma = ay;
+  else
+    face = x >= 0 ? 0 : 1, sc = x >= 0 ? -z : z, tc = -y, ma = ax;
   if (!(ma > 0)) return {0.5f, 0.5f, 4};
   return {0.5f * (sc / ma + 1.0f), 0.5f * (tc / ma + 1.0f), face};
 }
-
 
 } // namespace tessera::wgsl

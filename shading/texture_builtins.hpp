@@ -4,13 +4,13 @@
 // Scalar functions do one texel lookup; the lane versions take derivatives from the 2x2 quad.
 #pragma once
 #include "core/resources.hpp"
+#include "shading/derivatives.hpp"
+#include "shading/texel_decode.hpp"
+#include "shading/wgsl_math.hpp"
 #include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <limits>
-#include "shading/derivatives.hpp"
-#include "shading/texel_decode.hpp"
-#include "shading/wgsl_math.hpp"
 
 namespace tessera::wgsl {
 
@@ -27,7 +27,8 @@ struct Footprint {
 // --- scalar core ------------------------------------------------------------------------------
 vec4f sampleLevel(const TextureView& t, const Sampler& s, SampleCoord c, float lod);
 // Implicit-LOD sampling with an explicit footprint (applies bias, clamps and anisotropy).
-vec4f sampleGradScalar(const TextureView& t, const Sampler& s, SampleCoord c, const Footprint& fp, float bias);
+vec4f sampleGradScalar(const TextureView& t, const Sampler& s, SampleCoord c, const Footprint& fp,
+                       float bias);
 // log2 for the sampler's LOD, x > 0 (+inf gives +inf): within one ulp of the exact log2 (tests/
 // shading/sampling_test.cpp checks it against double precision), exact at powers of two. Its own
 // function, not std::log2, so the LOD runs across lanes without a libm call and the lane and
@@ -45,7 +46,8 @@ inline float lodLog2(float x) {
   e += high ? 1 : 0;
   const double t = (double(m) - 1.0) / (double(m) + 1.0), t2 = t * t;
   const double lnM =
-      t * (2.0 + t2 * (2.0 / 3 + t2 * (2.0 / 5 + t2 * (2.0 / 7 + t2 * (2.0 / 9 + t2 * (2.0 / 11))))));
+      t *
+      (2.0 + t2 * (2.0 / 3 + t2 * (2.0 / 5 + t2 * (2.0 / 7 + t2 * (2.0 / 9 + t2 * (2.0 / 11))))));
   const float r = float(double(e) + lnM * 1.4426950408889634); // 1 / ln 2
   return xs <= std::numeric_limits<float>::max() ? r : xs;
 }
@@ -53,13 +55,16 @@ inline float lodLog2(float x) {
 float computeLod(const TextureView& t, const Footprint& fp);
 inline vec4f loadTexel(const TextureView& t, int x, int y, uint32_t layer, uint32_t level) {
   // Out-of-bounds loads return 0 (one of the results the spec allows), never a stray read.
-  if (level >= t.mipLevelCount() || layer >= t.arrayLayerCount() || x < 0 || y < 0 || uint32_t(x) >= t.width(level) ||
-      uint32_t(y) >= t.height(level))
+  if (level >= t.mipLevelCount() || layer >= t.arrayLayerCount() || x < 0 || y < 0 ||
+      uint32_t(x) >= t.width(level) || uint32_t(y) >= t.height(level))
     return {0, 0, 0, 0};
-  return decodeTexelInline(t.format(), t.texture().texel(t.baseMipLevel() + level, t.baseArrayLayer() + layer, uint32_t(x), uint32_t(y)));
+  return decodeTexelInline(t.format(),
+                           t.texture().texel(t.baseMipLevel() + level, t.baseArrayLayer() + layer,
+                                             uint32_t(x), uint32_t(y)));
 }
 // Depth comparison: depthRef compared against each texel, then filtered (0 or 1 per texel).
-float sampleCompareLevel(const TextureView& t, const Sampler& s, SampleCoord c, float depthRef, float lod);
+float sampleCompareLevel(const TextureView& t, const Sampler& s, SampleCoord c, float depthRef,
+                         float lod);
 // Cube direction to (face, u, v) per the Vulkan/WebGPU cube map face selection table.
 SampleCoord cubeCoord(float x, float y, float z);
 
@@ -75,11 +80,13 @@ LaneOut laneOut(Vec4<F32<N>>& r) {
   return {r.x.v, r.y.v, r.z.v, r.w.v};
 }
 // n lanes of one call on one layer: the view and sampler are resolved once for all of them.
-void sampleGradLanes(const TextureView& t, const Sampler& s, uint32_t layer, int n, const float* u, const float* v,
-                     const float* dudx, const float* dvdx, const float* dudy, const float* dvdy, float bias, LaneOut out);
-void sampleLevelLanes(const TextureView& t, const Sampler& s, uint32_t layer, int n, const float* u, const float* v,
-                      const float* lod, LaneOut out);
-void loadLanes(const TextureView& t, uint32_t layer, uint32_t level, int n, const float* x, const float* y, LaneOut out);
+void sampleGradLanes(const TextureView& t, const Sampler& s, uint32_t layer, int n, const float* u,
+                     const float* v, const float* dudx, const float* dvdx, const float* dudy,
+                     const float* dvdy, float bias, LaneOut out);
+void sampleLevelLanes(const TextureView& t, const Sampler& s, uint32_t layer, int n, const float* u,
+                      const float* v, const float* lod, LaneOut out);
+void loadLanes(const TextureView& t, uint32_t layer, uint32_t level, int n, const float* x,
+               const float* y, LaneOut out);
 
 // --- WGSL built-ins over lanes ----------------------------------------------------------------
 // Writes one lane of a lane vector from a scalar lookup result.
@@ -90,7 +97,8 @@ void storeLane(Vec4<F32<N>>& r, int i, const vec4f& v) {
 
 template <int N>
 Vec4<F32<N>> textureSampleGrad(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv,
-                               const Vec2<F32<N>>& ddx, const Vec2<F32<N>>& ddy, float bias = 0.0f) {
+                               const Vec2<F32<N>>& ddx, const Vec2<F32<N>>& ddy,
+                               float bias = 0.0f) {
   Vec4<F32<N>> r;
   sampleGradLanes(t, s, 0, N, uv.x.v, uv.y.v, ddx.x.v, ddx.y.v, ddy.x.v, ddy.y.v, bias, laneOut(r));
   return r;
@@ -100,27 +108,33 @@ Vec4<F32<N>> textureSampleGrad(const TextureView& t, const Sampler& s, const Vec
 // SwiftShader compute implicit derivatives).
 template <int N>
 Vec4<F32<N>> textureSample(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv) {
-  return textureSampleGrad(t, s, uv, Vec2<F32<N>>{dpdx(uv.x), dpdx(uv.y)}, Vec2<F32<N>>{dpdy(uv.x), dpdy(uv.y)});
+  return textureSampleGrad(t, s, uv, Vec2<F32<N>>{dpdx(uv.x), dpdx(uv.y)},
+                           Vec2<F32<N>>{dpdy(uv.x), dpdy(uv.y)});
 }
 template <int N>
-Vec4<F32<N>> textureSampleBias(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv, float bias) {
-  return textureSampleGrad(t, s, uv, Vec2<F32<N>>{dpdx(uv.x), dpdx(uv.y)}, Vec2<F32<N>>{dpdy(uv.x), dpdy(uv.y)}, bias);
+Vec4<F32<N>> textureSampleBias(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv,
+                               float bias) {
+  return textureSampleGrad(t, s, uv, Vec2<F32<N>>{dpdx(uv.x), dpdx(uv.y)},
+                           Vec2<F32<N>>{dpdy(uv.x), dpdy(uv.y)}, bias);
 }
 template <int N>
-Vec4<F32<N>> textureSampleLevel(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv, const F32<N>& lod) {
+Vec4<F32<N>> textureSampleLevel(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv,
+                                const F32<N>& lod) {
   Vec4<F32<N>> r;
   sampleLevelLanes(t, s, 0, N, uv.x.v, uv.y.v, lod.v, laneOut(r));
   return r;
 }
 template <int N>
-F32<N> textureSampleCompareLevel(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv, const F32<N>& ref) {
+F32<N> textureSampleCompareLevel(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv,
+                                 const F32<N>& ref) {
   F32<N> r;
   for (int i = 0; i < N; ++i) r[i] = sampleCompareLevel(t, s, {uv.x[i], uv.y[i], 0}, ref[i], 0.0f);
   return r;
 }
 // textureLoad on texture_2d<f32> / texture_depth_2d: integer coords per lane, level 0 unless given.
 template <int N>
-Vec4<F32<N>> textureLoad(const TextureView& t, const F32<N>& x, const F32<N>& y, uint32_t level = 0) {
+Vec4<F32<N>> textureLoad(const TextureView& t, const F32<N>& x, const F32<N>& y,
+                         uint32_t level = 0) {
   Vec4<F32<N>> r;
   loadLanes(t, 0, level, N, x.v, y.v, laneOut(r));
   return r;
@@ -129,18 +143,21 @@ Vec4<F32<N>> textureLoad(const TextureView& t, const F32<N>& x, const F32<N>& y,
 // taps), level 0: one call for all of them, so the view is resolved once, not once per tap. The
 // same values as count loads. The sets are read as one run of count * N floats.
 template <int N, int K>
-void textureLoadTapsX(const TextureView& t, const F32<N> (&x)[K], const F32<N> (&y)[K], F32<N> (&out)[K], int count = K) {
+void textureLoadTapsX(const TextureView& t, const F32<N> (&x)[K], const F32<N> (&y)[K],
+                      F32<N> (&out)[K], int count = K) {
   static_assert(sizeof(F32<N>[K]) == sizeof(float) * N * K, "lane sets must be contiguous floats");
   loadLanes(t, 0, 0, N * count, x[0].v, y[0].v, LaneOut{out[0].v, nullptr, nullptr, nullptr});
 }
 // texture_2d_array<f32>: textureSample(t, s, uv, arrayIndex).
 template <int N>
-Vec4<F32<N>> textureSample(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv, uint32_t arrayIndex) {
+Vec4<F32<N>> textureSample(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv,
+                           uint32_t arrayIndex) {
   Vec2<F32<N>> ddx{dpdx(uv.x), dpdx(uv.y)}, ddy{dpdy(uv.x), dpdy(uv.y)};
   Vec4<F32<N>> r;
   // An index past the last layer samples the last layer (Vulkan clamps the array coordinate).
   const uint32_t layer = std::min(arrayIndex, t.arrayLayerCount() - 1);
-  sampleGradLanes(t, s, layer, N, uv.x.v, uv.y.v, ddx.x.v, ddx.y.v, ddy.x.v, ddy.y.v, 0.0f, laneOut(r));
+  sampleGradLanes(t, s, layer, N, uv.x.v, uv.y.v, ddx.x.v, ddx.y.v, ddy.x.v, ddy.y.v, 0.0f,
+                  laneOut(r));
   return r;
 }
 
@@ -165,7 +182,8 @@ Vec4<F32<N>> textureSample(const TextureView& t, const Sampler& s, const Vec3<F3
 
 // textureSampleCompare on texture_depth_2d: implicit LOD from the quad, nearest level.
 template <int N>
-F32<N> textureSampleCompare(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv, const F32<N>& ref) {
+F32<N> textureSampleCompare(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv,
+                            const F32<N>& ref) {
   F32<N> ddxu = dpdx(uv.x), ddxv = dpdx(uv.y), ddyu = dpdy(uv.x), ddyv = dpdy(uv.y);
   F32<N> r;
   for (int i = 0; i < N; ++i) {
@@ -182,31 +200,38 @@ F32<N> textureSampleDepth(const TextureView& t, const Sampler& s, const Vec2<F32
 
 // texture_2d_array / texture_depth_2d_array: textureLoad with an array index.
 template <int N>
-Vec4<F32<N>> textureLoad(const TextureView& t, const F32<N>& x, const F32<N>& y, uint32_t arrayIndex, uint32_t level) {
+Vec4<F32<N>> textureLoad(const TextureView& t, const F32<N>& x, const F32<N>& y,
+                         uint32_t arrayIndex, uint32_t level) {
   Vec4<F32<N>> r;
   loadLanes(t, arrayIndex, level, N, x.v, y.v, laneOut(r));
   return r;
 }
 // texture_depth_2d_array: comparison at level 0 of a layer.
 template <int N>
-F32<N> textureSampleCompareLevel(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv, uint32_t arrayIndex,
-                                 const F32<N>& ref) {
+F32<N> textureSampleCompareLevel(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv,
+                                 uint32_t arrayIndex, const F32<N>& ref) {
   F32<N> r;
-  const uint32_t layer = std::min(arrayIndex, t.arrayLayerCount() - 1); // as textureSample clamps it
-  for (int i = 0; i < N; ++i) r[i] = sampleCompareLevel(t, s, {uv.x[i], uv.y[i], layer}, ref[i], 0.0f);
+  const uint32_t layer =
+      std::min(arrayIndex, t.arrayLayerCount() - 1); // as textureSample clamps it
+  for (int i = 0; i < N; ++i)
+    r[i] = sampleCompareLevel(t, s, {uv.x[i], uv.y[i], layer}, ref[i], 0.0f);
   return r;
 }
 // texture_depth_cube: comparison at level 0 of the face the direction selects.
 template <int N>
-F32<N> textureSampleCompareLevel(const TextureView& t, const Sampler& s, const Vec3<F32<N>>& dir, const F32<N>& ref) {
+F32<N> textureSampleCompareLevel(const TextureView& t, const Sampler& s, const Vec3<F32<N>>& dir,
+                                 const F32<N>& ref) {
   F32<N> r;
-  for (int i = 0; i < N; ++i) r[i] = sampleCompareLevel(t, s, cubeCoord(dir.x[i], dir.y[i], dir.z[i]), ref[i], 0.0f);
+  for (int i = 0; i < N; ++i)
+    r[i] = sampleCompareLevel(t, s, cubeCoord(dir.x[i], dir.y[i], dir.z[i]), ref[i], 0.0f);
   return r;
 }
 
 inline Vec2<float> textureDimensions(const TextureView& t, uint32_t level = 0) {
   return {float(t.width(level)), float(t.height(level))};
 }
-inline uint32_t textureNumLevels(const TextureView& t) { return t.mipLevelCount(); }
+inline uint32_t textureNumLevels(const TextureView& t) {
+  return t.mipLevelCount();
+}
 
 } // namespace tessera::wgsl

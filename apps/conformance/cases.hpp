@@ -19,7 +19,7 @@ struct Target {
 
 struct Case {
   std::string name;
-  std::string group;   // "focused" or "workload"
+  std::string group; // "focused" or "workload"
   Tolerance tolerance;
   std::string freedom; // where the WebGPU spec leaves implementations freedom, if any
   std::function<std::vector<Target>(Device&)> run;

@@ -46,7 +46,8 @@ std::vector<Job> readManifest(const std::string& path) {
   try {
     json doc = json::parse(text);
     if (doc.is_object() && doc.contains("jobs")) doc = doc["jobs"];
-    if (!doc.is_array()) fail("/", "expected an array of jobs, an object with \"jobs\", or JSON Lines");
+    if (!doc.is_array())
+      fail("/", "expected an array of jobs, an object with \"jobs\", or JSON Lines");
     for (auto& j : doc) entries.push_back(j);
   } catch (const json::parse_error&) {
     // JSON Lines: one job object per non-empty line.
@@ -79,7 +80,10 @@ std::vector<Job> readManifest(const std::string& path) {
     std::string scene = str("scene", "demo");
     // Scene files are relative to the manifest; built-in names stay as they are.
     std::string ext = fs::path(scene).extension().string();
-    j.render.scene = (ext == ".gltf" || ext == ".glb" || ext == ".json") && fs::path(scene).is_relative() ? (base / scene).string() : scene;
+    j.render.scene =
+        (ext == ".gltf" || ext == ".glb" || ext == ".json") && fs::path(scene).is_relative()
+            ? (base / scene).string()
+            : scene;
     j.render.output = str("output", j.name + ".png");
     if (fs::path(j.render.output).is_absolute() || j.render.output.find("..") != std::string::npos)
       fail(where + "/output", "must be a relative path inside the output folder");
@@ -92,7 +96,8 @@ std::vector<Job> readManifest(const std::string& path) {
       CameraOverride co;
       auto v3 = [&](const char* k, glm::vec3& out) {
         if (!c.contains(k)) return;
-        if (!c[k].is_array() || c[k].size() != 3) fail(where + "/camera/" + k, "expected 3 numbers");
+        if (!c[k].is_array() || c[k].size() != 3)
+          fail(where + "/camera/" + k, "expected 3 numbers");
         out = {c[k][0].get<float>(), c[k][1].get<float>(), c[k][2].get<float>()};
       };
       v3("position", co.position);
@@ -132,13 +137,23 @@ int verifyBatch(const BatchOptions& o) {
     std::string recorded;
     std::ifstream(out.string() + ".sha256") >> recorded;
     std::string actual = fs::exists(out) ? sha256File(out.string()) : "";
-    std::string status = actual.empty() ? "missing" : (recorded == actual ? "ok" : "checksum mismatch");
+    std::string status =
+        actual.empty() ? "missing" : (recorded == actual ? "ok" : "checksum mismatch");
     bad += status != "ok";
-    jobs.push_back({{"index", i}, {"name", all[i].name}, {"output", all[i].render.output}, {"sha256", actual}, {"status", status}});
-    if (status != "ok") std::fprintf(stderr, "tessera batch --verify: %s: %s\n", all[i].render.output.c_str(), status.c_str());
+    jobs.push_back({{"index", i},
+                    {"name", all[i].name},
+                    {"output", all[i].render.output},
+                    {"sha256", actual},
+                    {"status", status}});
+    if (status != "ok")
+      std::fprintf(stderr, "tessera batch --verify: %s: %s\n", all[i].render.output.c_str(),
+                   status.c_str());
   }
-  writeAtomically(fs::path(o.out) / "index.json", json{{"manifest", o.manifest}, {"jobs", jobs}, {"complete", bad == 0}}.dump(1));
-  if (!o.quiet) std::fprintf(stderr, "tessera batch --verify: %zu jobs, %d missing or corrupt\n", all.size(), bad);
+  writeAtomically(fs::path(o.out) / "index.json",
+                  json{{"manifest", o.manifest}, {"jobs", jobs}, {"complete", bad == 0}}.dump(1));
+  if (!o.quiet)
+    std::fprintf(stderr, "tessera batch --verify: %zu jobs, %d missing or corrupt\n", all.size(),
+                 bad);
   return bad ? 1 : 0;
 }
 
@@ -146,12 +161,14 @@ int runBatch(const BatchOptions& o) {
   if (o.verify) return verifyBatch(o);
   unsigned shard = 0, shards = 1;
   char extra = 0;
-  if (std::sscanf(o.shard.c_str(), "%u/%u%c", &shard, &shards, &extra) != 2 || shards == 0 || shard >= shards)
+  if (std::sscanf(o.shard.c_str(), "%u/%u%c", &shard, &shards, &extra) != 2 || shards == 0 ||
+      shard >= shards)
     throw UsageError("--shard must be I/N with 0 <= I < N, got '" + o.shard + "'");
   std::vector<Job> all = readManifest(o.manifest);
   std::vector<size_t> mine;
   for (size_t i = 0; i < all.size(); ++i)
-    if (i % shards == shard) mine.push_back(i); // round-robin: N workers cover every job exactly once
+    if (i % shards == shard)
+      mine.push_back(i); // round-robin: N workers cover every job exactly once
   fs::create_directories(o.out);
   json summary = json::array();
   auto t0 = std::chrono::steady_clock::now();
@@ -186,8 +203,9 @@ int runBatch(const BatchOptions& o) {
       entry["status"] = "rendered";
       entry["sha256"] = sum;
       entry["ms"] = rs.ms;
-      entry["stats"] = {{"width", rs.width}, {"height", rs.height}, {"triangles", rs.triangles}, {"draws", rs.draws},
-                        {"passes", rs.passes}, {"peakTransientBytes", rs.peakTransientBytes}};
+      entry["stats"] = {{"width", rs.width},         {"height", rs.height},
+                        {"triangles", rs.triangles}, {"draws", rs.draws},
+                        {"passes", rs.passes},       {"peakTransientBytes", rs.peakTransientBytes}};
       ++rendered;
     } catch (const std::exception& e) {
       entry["status"] = "failed";
@@ -200,16 +218,26 @@ int runBatch(const BatchOptions& o) {
       double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       size_t doneJobs = k + 1;
       double eta = rendered ? elapsed / doneJobs * double(mine.size() - doneJobs) : 0;
-      std::fprintf(stderr, "\r[shard %u/%u] %zu/%zu jobs, ETA %.0f s   ", shard, shards, doneJobs, mine.size(), eta);
+      std::fprintf(stderr, "\r[shard %u/%u] %zu/%zu jobs, ETA %.0f s   ", shard, shards, doneJobs,
+                   mine.size(), eta);
     }
   }
   if (!o.quiet && stderrIsTerminal()) std::fprintf(stderr, "\n");
-  std::string summaryPath = o.summary.empty() ? (fs::path(o.out) / fmt::format("summary-{}-of-{}.json", shard, shards)).string() : o.summary;
-  writeAtomically(summaryPath, json{{"manifest", o.manifest}, {"shard", shard}, {"shards", shards}, {"rendered", rendered},
-                                    {"skipped", skipped}, {"failed", failures}, {"jobs", summary}}
+  std::string summaryPath =
+      o.summary.empty()
+          ? (fs::path(o.out) / fmt::format("summary-{}-of-{}.json", shard, shards)).string()
+          : o.summary;
+  writeAtomically(summaryPath, json{{"manifest", o.manifest},
+                                    {"shard", shard},
+                                    {"shards", shards},
+                                    {"rendered", rendered},
+                                    {"skipped", skipped},
+                                    {"failed", failures},
+                                    {"jobs", summary}}
                                    .dump(1));
-  if (!o.quiet) std::fprintf(stderr, "tessera batch: %d rendered, %d skipped, %d failed; summary %s\n", rendered, skipped, failures,
-                             summaryPath.c_str());
+  if (!o.quiet)
+    std::fprintf(stderr, "tessera batch: %d rendered, %d skipped, %d failed; summary %s\n",
+                 rendered, skipped, failures, summaryPath.c_str());
   return failures ? 1 : 0;
 }
 
@@ -218,13 +246,18 @@ int runBatch(const BatchOptions& o) {
 std::function<int()> addBatchCommand(CLI::App& app) {
   auto o = std::make_shared<BatchOptions>();
   CLI::App* b = app.add_subcommand("batch", "Render every job of a manifest (or one shard of it)");
-  b->add_option("manifest", o->manifest, "Manifest: JSON array of jobs, {\"jobs\": [...]}, or JSON Lines")->required();
+  b->add_option("manifest", o->manifest,
+                "Manifest: JSON array of jobs, {\"jobs\": [...]}, or JSON Lines")
+      ->required();
   b->add_option("--shard", o->shard, "Render only jobs with index % N == I")->capture_default_str();
-  b->add_option("--out", o->out, "Output folder (job outputs are relative to it)")->capture_default_str();
+  b->add_option("--out", o->out, "Output folder (job outputs are relative to it)")
+      ->capture_default_str();
   b->add_option("--threads", o->threads, "Worker threads per render (0 = all cores)");
   b->add_option("--summary", o->summary, "Summary file (default OUT/summary-I-of-N.json)");
   b->add_flag("--quiet", o->quiet, "No progress output");
-  b->add_flag("--verify", o->verify, "Render nothing: check every job's output against its checksum and write OUT/index.json");
+  b->add_flag(
+      "--verify", o->verify,
+      "Render nothing: check every job's output against its checksum and write OUT/index.json");
   return [o] { return runBatch(*o); };
 }
 

@@ -16,7 +16,8 @@ struct UsageError : std::runtime_error {
 };
 
 // Parses "WxH" (e.g. 1920x1080); throws UsageError naming the option the text came from.
-void parseSize(const std::string& text, uint32_t& width, uint32_t& height, const std::string& option = "--size");
+void parseSize(const std::string& text, uint32_t& width, uint32_t& height,
+               const std::string& option = "--size");
 // Parses "X,Y" or "X,Y,S"; throws UsageError.
 void parsePixel(const std::string& text, int& x, int& y, int& sample);
 bool stderrIsTerminal();

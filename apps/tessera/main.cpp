@@ -9,7 +9,8 @@
 #include <exception>
 
 int main(int argc, char** argv) {
-  CLI::App app{"Tessera: a tile-based CPU rasterizer with exact WebGPU render semantics", "tessera"};
+  CLI::App app{"Tessera: a tile-based CPU rasterizer with exact WebGPU render semantics",
+               "tessera"};
   app.set_version_flag("--version", std::string("tessera ") + TESSERA_VERSION);
   app.require_subcommand(1);
   auto render = tessera::cli::addRenderCommand(app);

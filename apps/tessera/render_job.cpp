@@ -1,7 +1,7 @@
 // tessera render [SCENE] [-o OUT] [--size WxH] [--threads N] [--effects LIST|none] [--msaa 1|4]
 //                [--aov LIST] [--explain] [--stats] [--quiet]
-#include "cli_util.hpp"
 #include "render_job.hpp"
+#include "cli_util.hpp"
 
 #include "core/image.hpp"
 #include "raster/pixel_history.hpp"
@@ -22,18 +22,22 @@ namespace tessera::cli {
 
 namespace {
 
-
 AovRequest parseAovs(const std::string& list) {
   AovRequest a;
   if (list.empty()) return a;
   std::stringstream ss(list);
   std::string item;
   while (std::getline(ss, item, ',')) {
-    if (item == "depth") a.depth = true;
-    else if (item == "normal") a.normal = true;
-    else if (item == "albedo") a.albedo = true;
-    else if (item == "ao") a.ao = true;
-    else throw UsageError("unknown AOV '" + item + "' (known: depth, normal, albedo, ao)");
+    if (item == "depth")
+      a.depth = true;
+    else if (item == "normal")
+      a.normal = true;
+    else if (item == "albedo")
+      a.albedo = true;
+    else if (item == "ao")
+      a.ao = true;
+    else
+      throw UsageError("unknown AOV '" + item + "' (known: depth, normal, albedo, ao)");
   }
   return a;
 }
@@ -55,7 +59,8 @@ float viewDistance(const float* invProj, float u, float v, float depth) {
 
 int runRender(const RenderOptions& o, RenderSummary* summary) {
   const std::string ext = lower(std::filesystem::path(o.output).extension().string());
-  if (ext != ".png" && ext != ".exr") throw UsageError("-o must end in .png or .exr, got '" + o.output + "'");
+  if (ext != ".png" && ext != ".exr")
+    throw UsageError("-o must end in .png or .exr, got '" + o.output + "'");
   AovRequest aovs = parseAovs(o.aov);
   if ((aovs.depth || aovs.normal || aovs.albedo || aovs.ao) && ext != ".exr")
     throw UsageError("--aov needs an .exr output (PNG has no extra layers)");
@@ -90,7 +95,8 @@ int runRender(const RenderOptions& o, RenderSummary* summary) {
   if (o.ssrThickness > 0) s.ssr.thickness = o.ssrThickness;
   if (!o.arithmetic.empty()) {
     auto a = shaders::parseShadingArithmetic(o.arithmetic);
-    if (!a) throw UsageError("--arithmetic must be exact, fast or reference, got '" + o.arithmetic + "'");
+    if (!a)
+      throw UsageError("--arithmetic must be exact, fast or reference, got '" + o.arithmetic + "'");
     s.arithmetic = *a;
   }
   if (!o.filter.empty()) {
@@ -98,15 +104,19 @@ int runRender(const RenderOptions& o, RenderSummary* summary) {
     d.addressModeU = d.addressModeV = AddressMode::Repeat;
     d.magFilter = d.minFilter = FilterMode::Linear;
     d.mipmapFilter = MipmapFilterMode::Linear;
-    if (o.filter == "nearest") d.magFilter = d.minFilter = FilterMode::Nearest, d.mipmapFilter = MipmapFilterMode::Nearest;
-    else if (o.filter == "bilinear") d.mipmapFilter = MipmapFilterMode::Nearest;
+    if (o.filter == "nearest")
+      d.magFilter = d.minFilter = FilterMode::Nearest, d.mipmapFilter = MipmapFilterMode::Nearest;
+    else if (o.filter == "bilinear")
+      d.mipmapFilter = MipmapFilterMode::Nearest;
     else if (o.filter == "trilinear") {
     } else if (o.filter.rfind("aniso", 0) == 0) {
       int n = std::atoi(o.filter.c_str() + 5);
-      if (n != 2 && n != 4 && n != 8 && n != 16) throw UsageError("--filter aniso must be aniso2, aniso4, aniso8 or aniso16");
+      if (n != 2 && n != 4 && n != 8 && n != 16)
+        throw UsageError("--filter aniso must be aniso2, aniso4, aniso8 or aniso16");
       d.maxAnisotropy = uint16_t(n);
     } else {
-      throw UsageError("--filter must be nearest, bilinear, trilinear or anisoN, got '" + o.filter + "'");
+      throw UsageError("--filter must be nearest, bilinear, trilinear or anisoN, got '" + o.filter +
+                       "'");
     }
     for (auto& m : scene.materials) {
       AddressMode u = m.sampler.addressModeU, v = m.sampler.addressModeV;
@@ -119,17 +129,21 @@ int runRender(const RenderOptions& o, RenderSummary* summary) {
   const uint32_t outW = s.width, outH = s.height;
   if (ss > 1) {
     // Render N x N larger in linear float, then box-filter: the ground truth for anti-aliasing.
-    if (aovs.depth || aovs.normal || aovs.albedo || aovs.ao) throw UsageError("--supersample does not combine with --aov");
+    if (aovs.depth || aovs.normal || aovs.albedo || aovs.ao)
+      throw UsageError("--supersample does not combine with --aov");
     s.width *= ss, s.height *= ss;
   }
   if (o.exrFloat && ext != ".exr") throw UsageError("--exr-float needs an .exr output");
-  s.outputFormat = ext == ".png" ? TextureFormat::RGBA8UnormSrgb : o.exrFloat ? TextureFormat::RGBA32Float : TextureFormat::RGBA16Float;
+  s.outputFormat = ext == ".png" ? TextureFormat::RGBA8UnormSrgb
+                   : o.exrFloat  ? TextureFormat::RGBA32Float
+                                 : TextureFormat::RGBA16Float;
   checkFrameLimits(s);
 
   RasterOptions ro;
   ro.threads = o.threads;
   if (o.subpixelBits) {
-    if (o.subpixelBits != 4 && o.subpixelBits != 8) throw UsageError("--subpixel-bits must be 4 or 8");
+    if (o.subpixelBits != 4 && o.subpixelBits != 8)
+      throw UsageError("--subpixel-bits must be 4 or 8");
     ro.subpixelBits = o.subpixelBits;
   }
   if (!o.debugPixel.empty()) {
@@ -143,7 +157,8 @@ int runRender(const RenderOptions& o, RenderSummary* summary) {
     int x, y, sample;
     parsePixel(o.pixel, x, y, sample);
     if (uint32_t(x) >= s.width || uint32_t(y) >= s.height)
-      throw UsageError(fmt::format("--pixel {} is outside the {}x{} frame", o.pixel, s.width, s.height));
+      throw UsageError(
+          fmt::format("--pixel {} is outside the {}x{} frame", o.pixel, s.width, s.height));
     bool explicitSample = std::count(o.pixel.begin(), o.pixel.end(), ',') == 2;
     history = std::make_unique<PixelHistoryRecorder>(x, y, explicitSample ? sample : -1);
     rasterizerOf(*device)->setPixelHistory(history.get());
@@ -155,8 +170,8 @@ int runRender(const RenderOptions& o, RenderSummary* summary) {
     FrameGraph g;
     FrameOutput fo;
     renderer.frameRenderer().build(g, gpu, s, aovs, fo);
-    std::printf("frame %ux%u, msaa %u, effects %s\n%s", s.width, s.height, s.msaa, toString(s.effects).c_str(),
-                fo.explain.c_str());
+    std::printf("frame %ux%u, msaa %u, effects %s\n%s", s.width, s.height, s.msaa,
+                toString(s.effects).c_str(), fo.explain.c_str());
     return 0;
   }
   bool progress = !o.quiet && stderrIsTerminal();
@@ -164,12 +179,14 @@ int runRender(const RenderOptions& o, RenderSummary* summary) {
     renderer.frameRenderer().setProgress([](size_t done, size_t total, const std::string& pass) {
       const int width = 30;
       int filled = int(width * done / std::max<size_t>(total, 1));
-      std::fprintf(stderr, "\r\033[K[%s%s] pass %zu/%zu %s", std::string(size_t(filled), '#').c_str(),
+      std::fprintf(stderr, "\r\033[K[%s%s] pass %zu/%zu %s",
+                   std::string(size_t(filled), '#').c_str(),
                    std::string(size_t(width - filled), '.').c_str(), done + 1, total, pass.c_str());
     });
   FrameOutput out = renderer.render(gpu, s, aovs);
   if (progress) std::fprintf(stderr, "\r\033[K");
-  double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 
   Image img = readTexture(*out.color);
   if (ss > 1) {
@@ -181,7 +198,8 @@ int runRender(const RenderOptions& o, RenderSummary* summary) {
       for (uint32_t x = 0; x < outW; ++x)
         for (uint32_t j = 0; j < ss; ++j)
           for (uint32_t i = 0; i < ss; ++i)
-            for (int c = 0; c < 4; ++c) small.pixel(x, y)[c] += img.pixel(x * ss + i, y * ss + j)[c] * k;
+            for (int c = 0; c < 4; ++c)
+              small.pixel(x, y)[c] += img.pixel(x * ss + i, y * ss + j)[c] * k;
     img = std::move(small);
     s.width = outW, s.height = outH;
   }
@@ -192,8 +210,8 @@ int runRender(const RenderOptions& o, RenderSummary* summary) {
     ImageLayer l{{"Z"}, std::vector<float>(n)};
     for (uint32_t y = 0; y < s.height; ++y)
       for (uint32_t x = 0; x < s.width; ++x)
-        l.values[size_t(y) * s.width + x] =
-            viewDistance(gpu.inverseProjection, (x + 0.5f) / s.width, (y + 0.5f) / s.height, d.pixel(x, y)[0]);
+        l.values[size_t(y) * s.width + x] = viewDistance(
+            gpu.inverseProjection, (x + 0.5f) / s.width, (y + 0.5f) / s.height, d.pixel(x, y)[0]);
     layers.push_back(std::move(l));
   }
   // The first channels of a target, as a layer with the given channel names.
@@ -225,19 +243,24 @@ int runRender(const RenderOptions& o, RenderSummary* summary) {
 
   if (o.stats) {
     RasterStats& st = rasterizerOf(*device)->stats();
-    std::printf("frame %ux%u: %.2f ms total (upload included), threads %u, simd %s\n", s.width, s.height, ms,
-                rasterizerOf(*device)->options().threads, simdIsaName());
-    for (auto& [name, pms] : out.passTimesMs) std::printf("  pass %-20s %8.2f ms\n", name.c_str(), pms);
-    std::printf("  stages: vertex %.2f ms, clip/setup %.2f ms, binning %.2f ms, raster+shade+merge %.2f ms, "
+    std::printf("frame %ux%u: %.2f ms total (upload included), threads %u, simd %s\n", s.width,
+                s.height, ms, rasterizerOf(*device)->options().threads, simdIsaName());
+    for (auto& [name, pms] : out.passTimesMs)
+      std::printf("  pass %-20s %8.2f ms\n", name.c_str(), pms);
+    std::printf("  stages: vertex %.2f ms, clip/setup %.2f ms, binning %.2f ms, raster+shade+merge "
+                "%.2f ms, "
                 "resolve/store %.2f ms\n",
                 st.vertexMs, st.setupMs, st.binMs, st.rasterMs, st.resolveMs);
-    std::printf("  work: %llu vertices, %llu triangles (%llu culled, %llu clipped), %llu draws, %llu passes\n",
+    std::printf("  work: %llu vertices, %llu triangles (%llu culled, %llu clipped), %llu draws, "
+                "%llu passes\n",
                 (unsigned long long)st.vertices, (unsigned long long)st.triangles,
                 (unsigned long long)st.trianglesCulled, (unsigned long long)st.trianglesClipped,
                 (unsigned long long)st.draws, (unsigned long long)st.passes);
-    std::printf("  peak transient texture memory: %.2f MiB\n", double(out.peakTransientBytes) / (1 << 20));
+    std::printf("  peak transient texture memory: %.2f MiB\n",
+                double(out.peakTransientBytes) / (1 << 20));
   }
-  if (!o.quiet) std::fprintf(stderr, "wrote %s (%ux%u, %.0f ms)\n", o.output.c_str(), s.width, s.height, ms);
+  if (!o.quiet)
+    std::fprintf(stderr, "wrote %s (%ux%u, %.0f ms)\n", o.output.c_str(), s.width, s.height, ms);
   if (summary) {
     RasterStats& st = rasterizerOf(*device)->stats();
     summary->ms = ms;
@@ -247,6 +270,5 @@ int runRender(const RenderOptions& o, RenderSummary* summary) {
   }
   return 0;
 }
-
 
 } // namespace tessera::cli

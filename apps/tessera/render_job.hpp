@@ -25,10 +25,11 @@ struct RenderOptions {
   std::string pixel, pixelJson, debugPixel;
   std::optional<CameraOverride> camera;
   // Accuracy knobs (docs/accuracy.md).
-  uint32_t supersample = 1;   // N: render N x N samples per pixel and box-filter down (ground truth)
-  bool exrFloat = false;      // EXR channels as 32-bit float (rendered to rgba32float), not half
-  std::string arithmetic;     // exact | fast | reference: the PBR shading arithmetic
-  std::string filter;         // nearest | bilinear | trilinear | aniso2..aniso16: overrides every material sampler
+  uint32_t supersample = 1; // N: render N x N samples per pixel and box-filter down (ground truth)
+  bool exrFloat = false;    // EXR channels as 32-bit float (rendered to rgba32float), not half
+  std::string arithmetic;   // exact | fast | reference: the PBR shading arithmetic
+  std::string
+      filter; // nearest | bilinear | trilinear | aniso2..aniso16: overrides every material sampler
   uint32_t ssaoSamples = 0, ssrSteps = 0, subpixelBits = 0; // 0: the scene's / default
   float ssaoRadius = 0, ssrThickness = 0;
 };

@@ -26,11 +26,14 @@ public:
   GoldenMatcher(std::string golden, Tolerance tol, std::string artifactDir)
       : golden_(std::move(golden)), tol_(tol), dir_(std::move(artifactDir)) {}
   bool match(const Image& img) const override {
-    std::string stem = (std::filesystem::path(dir_) / std::filesystem::path(golden_).stem()).string();
+    std::string stem =
+        (std::filesystem::path(dir_) / std::filesystem::path(golden_).stem()).string();
     result_ = compareWithGolden(img, golden_, tol_, stem);
     return result_.passed;
   }
-  std::string describe() const override { return "matches golden " + golden_ + " (" + result_.message + ")"; }
+  std::string describe() const override {
+    return "matches golden " + golden_ + " (" + result_.message + ")";
+  }
 
 private:
   std::string golden_;
@@ -39,7 +42,8 @@ private:
   mutable GoldenResult result_;
 };
 
-inline GoldenMatcher MatchesGolden(std::string golden, Tolerance tol = {}, std::string artifactDir = "golden-failures") {
+inline GoldenMatcher MatchesGolden(std::string golden, Tolerance tol = {},
+                                   std::string artifactDir = "golden-failures") {
   return GoldenMatcher(std::move(golden), tol, std::move(artifactDir));
 }
 

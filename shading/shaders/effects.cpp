@@ -18,7 +18,9 @@ vec3f finite(vec3f c) {
   return {f(c.x), f(c.y), f(c.z)};
 }
 
-vec4f tapLevel0(const TextureView& t, const Sampler& s, float u, float v) { return sampleLevel(t, s, {u, v, 0}, 0.0f); }
+vec4f tapLevel0(const TextureView& t, const Sampler& s, float u, float v) {
+  return sampleLevel(t, s, {u, v, 0}, 0.0f);
+}
 
 vec3f box4(const TextureView& t, const Sampler& s, const BloomUniforms& p, float u, float v) {
   vec3f c = finite(tapLevel0(t, s, u - p.texelX, v - p.texelY).xyz());
@@ -34,7 +36,8 @@ struct PerLane {
   static void run(FragmentInvocation<N>& f) {
     for (int i = 0; i < N; ++i) {
       vec4f c = Body::shade(*f.bindings, f.inputs[0][0][i], f.inputs[0][1][i]);
-      f.color[0][0][i] = c.x, f.color[0][1][i] = c.y, f.color[0][2][i] = c.z, f.color[0][3][i] = c.w;
+      f.color[0][0][i] = c.x, f.color[0][1][i] = c.y, f.color[0][2][i] = c.z,
+      f.color[0][3][i] = c.w;
     }
   }
 };
@@ -43,12 +46,14 @@ struct BloomPrefilter {
   static vec4f shade(const BindingTable& b, float u, float v) {
     const auto& p = b.uniform<BloomUniforms>(0, 2);
     vec3f c = box4(b.texture(0, 0), b.sampler(0, 1), p, u, v);
-    return {maxNum(c.x - p.threshold, 0.0f), maxNum(c.y - p.threshold, 0.0f), maxNum(c.z - p.threshold, 0.0f), 1.0f};
+    return {maxNum(c.x - p.threshold, 0.0f), maxNum(c.y - p.threshold, 0.0f),
+            maxNum(c.z - p.threshold, 0.0f), 1.0f};
   }
 };
 struct BloomDown {
   static vec4f shade(const BindingTable& b, float u, float v) {
-    return vec4f(box4(b.texture(0, 0), b.sampler(0, 1), b.uniform<BloomUniforms>(0, 2), u, v), 1.0f);
+    return vec4f(box4(b.texture(0, 0), b.sampler(0, 1), b.uniform<BloomUniforms>(0, 2), u, v),
+                 1.0f);
   }
 };
 struct BloomUp {
@@ -80,7 +85,9 @@ struct Grade {
 constexpr float kEdgeThresholdMin = 0.0312f, kEdgeThreshold = 0.125f, kSpanMax = 8.0f;
 constexpr float kReduceMul = 0.125f, kReduceMin = 0.0078125f;
 
-float luma(vec3f c) { return c.x * 0.299f + c.y * 0.587f + c.z * 0.114f; }
+float luma(vec3f c) {
+  return c.x * 0.299f + c.y * 0.587f + c.z * 0.114f;
+}
 
 struct Fxaa {
   static vec4f shade(const BindingTable& b, float u, float v) {
@@ -100,7 +107,9 @@ struct Fxaa {
     float rcpMin = 1.0f / (minNum(std::fabs(dx), std::fabs(dy)) + reduce);
     dx = std::clamp(dx * rcpMin, -kSpanMax, kSpanMax) * p.texelX;
     dy = std::clamp(dy * rcpMin, -kSpanMax, kSpanMax) * p.texelY;
-    vec3f a = (tap(dx * (1.0f / 3.0f - 0.5f), dy * (1.0f / 3.0f - 0.5f)) + tap(dx * (2.0f / 3.0f - 0.5f), dy * (2.0f / 3.0f - 0.5f))) * 0.5f;
+    vec3f a = (tap(dx * (1.0f / 3.0f - 0.5f), dy * (1.0f / 3.0f - 0.5f)) +
+               tap(dx * (2.0f / 3.0f - 0.5f), dy * (2.0f / 3.0f - 0.5f))) *
+              0.5f;
     vec3f bb = a * 0.5f + (tap(dx * -0.5f, dy * -0.5f) + tap(dx * 0.5f, dy * 0.5f)) * 0.25f;
     float lB = luma(bb);
     if (lB < lMin || lB > lMax) return vec4f(a, center.w);
@@ -127,20 +136,26 @@ void gradeColor(const GradeUniforms& p, float c[3]) {
 
 ShaderModuleDescriptor bloomShaderModule() {
   uint64_t u = sizeof(BloomUniforms);
-  return {"bloom",
-          "bloom.wgsl",
-          {fullscreenVertexEntry(), postFragmentEntry(fragmentEntry<PerLane<BloomPrefilter>>("fs_bloom_prefilter"), u),
-           postFragmentEntry(fragmentEntry<PerLane<BloomDown>>("fs_bloom_down"), u),
-           postFragmentEntry(fragmentEntry<PerLane<BloomUp>>("fs_bloom_up"), 0, {3}),
-           postFragmentEntry(fragmentEntry<PerLane<BloomComposite>>("fs_bloom_composite"), u, {3})}};
+  return {
+      "bloom",
+      "bloom.wgsl",
+      {fullscreenVertexEntry(),
+       postFragmentEntry(fragmentEntry<PerLane<BloomPrefilter>>("fs_bloom_prefilter"), u),
+       postFragmentEntry(fragmentEntry<PerLane<BloomDown>>("fs_bloom_down"), u),
+       postFragmentEntry(fragmentEntry<PerLane<BloomUp>>("fs_bloom_up"), 0, {3}),
+       postFragmentEntry(fragmentEntry<PerLane<BloomComposite>>("fs_bloom_composite"), u, {3})}};
 }
 ShaderModuleDescriptor gradeShaderModule() {
-  return {"grade", "grade.wgsl",
-          {fullscreenVertexEntry(), postFragmentEntry(fragmentEntry<PerLane<Grade>>("fs_grade"), sizeof(GradeUniforms))}};
+  return {"grade",
+          "grade.wgsl",
+          {fullscreenVertexEntry(),
+           postFragmentEntry(fragmentEntry<PerLane<Grade>>("fs_grade"), sizeof(GradeUniforms))}};
 }
 ShaderModuleDescriptor fxaaShaderModule() {
-  return {"fxaa", "fxaa.wgsl",
-          {fullscreenVertexEntry(), postFragmentEntry(fragmentEntry<PerLane<Fxaa>>("fs_fxaa"), sizeof(FxaaUniforms))}};
+  return {"fxaa",
+          "fxaa.wgsl",
+          {fullscreenVertexEntry(),
+           postFragmentEntry(fragmentEntry<PerLane<Fxaa>>("fs_fxaa"), sizeof(FxaaUniforms))}};
 }
 
 } // namespace tessera::shaders

@@ -17,7 +17,8 @@ struct FxaaUniforms {
 };
 static_assert(sizeof(GradeUniforms) == 64);
 
-ShaderModuleDescriptor bloomShaderModule(); // fs_bloom_prefilter, fs_bloom_down, fs_bloom_up, fs_bloom_composite
+ShaderModuleDescriptor
+bloomShaderModule(); // fs_bloom_prefilter, fs_bloom_down, fs_bloom_up, fs_bloom_composite
 ShaderModuleDescriptor gradeShaderModule(); // fs_grade
 ShaderModuleDescriptor fxaaShaderModule();  // fs_fxaa
 

@@ -7,6 +7,7 @@ namespace tessera::shaders {
 
 EntryPoint fullscreenVertexEntry();
 // Bindings: 0 texture, 1 filtering sampler, 2 uniforms (if uniformSize > 0), extra textures.
-EntryPoint postFragmentEntry(EntryPoint e, uint64_t uniformSize, std::vector<uint32_t> extraTextures = {});
+EntryPoint postFragmentEntry(EntryPoint e, uint64_t uniformSize,
+                             std::vector<uint32_t> extraTextures = {});
 
 } // namespace tessera::shaders

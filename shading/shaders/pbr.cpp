@@ -32,7 +32,8 @@ void vs_main(VertexInvocation& v) {
 // Degenerate inputs (zero normal, zero tangent, a (0,0,0) texel) fall back to the geometric
 // normal rather than producing NaN.
 template <class T>
-Vec3<T> perturb_normal(const Vec3<T>& nGeom, const Vec4<T>& tangent, const Vec3<T>& texel, float scale) {
+Vec3<T> perturb_normal(const Vec3<T>& nGeom, const Vec4<T>& tangent, const Vec3<T>& texel,
+                       float scale) {
   T nlen2 = dot(nGeom, nGeom);
   Vec3<T> n = nGeom * inverseSqrt(max(nlen2, T(1e-20f)));
   Vec3<T> t3(tangent.x, tangent.y, tangent.z);
@@ -50,13 +51,20 @@ Vec3<T> perturb_normal(const Vec3<T>& nGeom, const Vec4<T>& tangent, const Vec3<
   // Lanes whose normal, tangent or texel is degenerate keep the geometric normal.
   Vec3<T> result;
   for (int i = 0; i < laneCount<T>(); ++i) {
-    auto lane = [&](const T& v) { if constexpr (laneCount<T>() == 1) return v; else return v[i]; };
+    auto lane = [&](const T& v) {
+      if constexpr (laneCount<T>() == 1)
+        return v;
+      else
+        return v[i];
+    };
     bool ok = lane(tlen2) > 1e-12f && lane(plen2) > 1e-12f && lane(nlen2) > 1e-20f;
     auto rx = ok ? lane(pn.x) : (lane(nlen2) > 1e-20f ? lane(n.x) : 0.0f);
     auto ry = ok ? lane(pn.y) : (lane(nlen2) > 1e-20f ? lane(n.y) : 0.0f);
     auto rz = ok ? lane(pn.z) : (lane(nlen2) > 1e-20f ? lane(n.z) : 1.0f);
-    if constexpr (laneCount<T>() == 1) result = {rx, ry, rz};
-    else result.x[i] = rx, result.y[i] = ry, result.z[i] = rz;
+    if constexpr (laneCount<T>() == 1)
+      result = {rx, ry, rz};
+    else
+      result.x[i] = rx, result.y[i] = ry, result.z[i] = rz;
   }
   return result;
 }
@@ -87,7 +95,8 @@ F32<N> out(const L& x) {
 }
 template <int N, class L>
 void write(FragmentInvocation<N>& f, int target, const Vec3<L>& c, const L& a) {
-  f.color[target][0] = out<N>(c.x), f.color[target][1] = out<N>(c.y), f.color[target][2] = out<N>(c.z);
+  f.color[target][0] = out<N>(c.x), f.color[target][1] = out<N>(c.y),
+  f.color[target][2] = out<N>(c.z);
   f.color[target][3] = out<N>(a);
 }
 
@@ -105,13 +114,15 @@ SurfaceSample<L> sample_surface(FragmentInvocation<Lanes>& f) {
   const Sampler& samp = f.bindings->sampler(0, 5);
   Vec3<L> nGeom(in<L>(f.inputs[1][0]), in<L>(f.inputs[1][1]), in<L>(f.inputs[1][2]));
   Vec2<F> uv(f.inputs[2][0], f.inputs[2][1]);
-  Vec4<L> tangent(in<L>(f.inputs[3][0]), in<L>(f.inputs[3][1]), in<L>(f.inputs[3][2]), in<L>(f.inputs[3][3]));
+  Vec4<L> tangent(in<L>(f.inputs[3][0]), in<L>(f.inputs[3][1]), in<L>(f.inputs[3][2]),
+                  in<L>(f.inputs[3][3]));
   if (!f.frontFacing) nGeom = -nGeom;
   Vec4<F> albedo = textureSample(f.bindings->texture(0, 2), samp, uv);
   Vec4<F> nTexel = textureSample(f.bindings->texture(0, 3), samp, uv);
   Vec4<F> mr = textureSample(f.bindings->texture(0, 4), samp, uv);
   SurfaceSample<L> s;
-  s.baseColor = Vec3<L>(in<L>(albedo.x) * L(mat.baseColorFactor.x), in<L>(albedo.y) * L(mat.baseColorFactor.y),
+  s.baseColor = Vec3<L>(in<L>(albedo.x) * L(mat.baseColorFactor.x),
+                        in<L>(albedo.y) * L(mat.baseColorFactor.y),
                         in<L>(albedo.z) * L(mat.baseColorFactor.z));
   s.alpha = in<L>(albedo.w) * L(mat.baseColorFactor.w);
   s.roughness = clamp(in<L>(mr.y) * L(mat.roughness), L(0.0f), L(1.0f));
@@ -131,11 +142,13 @@ struct FsMain {
     const auto& mat = f.bindings->template uniform<MaterialUniforms>(0, 1);
     SurfaceSample<L> s = sample_surface<L>(f);
     Vec3<L> worldPos(in<L>(f.inputs[0][0]), in<L>(f.inputs[0][1]), in<L>(f.inputs[0][2]));
-    Vec3<L> toCam = Vec3<L>(L(frame.cameraPos.x), L(frame.cameraPos.y), L(frame.cameraPos.z)) - worldPos;
+    Vec3<L> toCam =
+        Vec3<L>(L(frame.cameraPos.x), L(frame.cameraPos.y), L(frame.cameraPos.z)) - worldPos;
     Vec3<L> V = toCam * inverseSqrt(max(dot(toCam, toCam), L(1e-20f)));
     Vec3<L> color = shade_lights(frame, s.baseColor, s.metallic, s.roughness, s.N, V, worldPos);
     // The guide's ambient term: ambient * albedo * occlusion.
-    color = color + Vec3<L>(L(frame.ambient.x), L(frame.ambient.y), L(frame.ambient.z)) * s.baseColor * s.occlusion;
+    color = color + Vec3<L>(L(frame.ambient.x), L(frame.ambient.y), L(frame.ambient.z)) *
+                        s.baseColor * s.occlusion;
     color = color + Vec3<L>(L(mat.emissive.x), L(mat.emissive.y), L(mat.emissive.z));
     write(f, 0, color, s.alpha);
   }
@@ -176,28 +189,35 @@ struct FsDeferred {
     const LaneMask sky = ~lessThan(depthF, F(1.0f));
     if ((f.activeMask & ~sky) == 0) return write(f, 0, Vec3<L>(L(0.0f)), L(1.0f));
     const L depth = in<L>(depthF), u = in<L>(f.inputs[0][0]), v = in<L>(f.inputs[0][1]);
-    Vec4<L> wh = du.invViewProj * Vec4<L>(u * L(2.0f) - L(1.0f), L(1.0f) - v * L(2.0f), depth, L(1.0f));
+    Vec4<L> wh =
+        du.invViewProj * Vec4<L>(u * L(2.0f) - L(1.0f), L(1.0f) - v * L(2.0f), depth, L(1.0f));
     Vec3<L> worldPos = Vec3<L>(wh.x, wh.y, wh.z) / wh.w;
     Vec4<L> nw = du.invView * Vec4<L>(in3<L>(textureLoad(b.texture(2, 0), px, py)), L(0.0f));
     Vec3<L> N = normalize(Vec3<L>(nw.x, nw.y, nw.z));
     Vec3<L> baseColor = in3<L>(textureLoad(b.texture(2, 1), px, py));
     Vec4<F> mF = textureLoad(b.texture(2, 2), px, py);
     Vec3<L> m = in3<L>(mF); // occlusion, roughness, metallic
-    Vec3<L> toCam = Vec3<L>(L(frame.cameraPos.x), L(frame.cameraPos.y), L(frame.cameraPos.z)) - worldPos;
+    Vec3<L> toCam =
+        Vec3<L>(L(frame.cameraPos.x), L(frame.cameraPos.y), L(frame.cameraPos.z)) - worldPos;
     Vec3<L> V = toCam * inverseSqrt(max(dot(toCam, toCam), L(1e-20f)));
     Vec3<L> color = shade_lights(frame, baseColor, m.z, m.y, N, V, worldPos);
     L ao = du.useAo > 0.5f ? in<L>(textureLoad(b.texture(2, 5), px, py).x) : L(1.0f);
-    color = color + Vec3<L>(L(frame.ambient.x), L(frame.ambient.y), L(frame.ambient.z)) * baseColor * (m.x * ao);
+    color = color + Vec3<L>(L(frame.ambient.x), L(frame.ambient.y), L(frame.ambient.z)) *
+                        baseColor * (m.x * ao);
     color = color + in3<L>(textureLoad(b.texture(2, 3), px, py));
     const L zero(0.0f);
-    write(f, 0, Vec3<L>(select(color.x, zero, sky), select(color.y, zero, sky), select(color.z, zero, sky)), L(1.0f));
+    write(
+        f, 0,
+        Vec3<L>(select(color.x, zero, sky), select(color.y, zero, sky), select(color.z, zero, sky)),
+        L(1.0f));
   }
 };
 
 template <class A>
-void addFragmentEntries(ShaderModuleDescriptor& m, const EntryPoint& fsTemplate, const EntryPoint& gbTemplate,
-                        const EntryPoint& defTemplate) {
-  EntryPoint fs = fragmentEntry<FsMain<A>>("fs_main"), gb = fragmentEntry<FsGBuffer<A>>("fs_gbuffer"),
+void addFragmentEntries(ShaderModuleDescriptor& m, const EntryPoint& fsTemplate,
+                        const EntryPoint& gbTemplate, const EntryPoint& defTemplate) {
+  EntryPoint fs = fragmentEntry<FsMain<A>>("fs_main"),
+             gb = fragmentEntry<FsGBuffer<A>>("fs_gbuffer"),
              def = fragmentEntry<FsDeferred<A>>("fs_deferred");
   for (auto [e, t] : {std::pair{&fs, &fsTemplate}, {&gb, &gbTemplate}, {&def, &defTemplate}}) {
     e->bindings = t->bindings, e->textureSamplerPairs = t->textureSamplerPairs;
@@ -210,15 +230,19 @@ void addFragmentEntries(ShaderModuleDescriptor& m, const EntryPoint& fsTemplate,
 
 std::string_view toString(ShadingArithmetic a) {
   switch (a) {
-  case ShadingArithmetic::Exact: return "exact";
-  case ShadingArithmetic::Fast: return "fast";
-  case ShadingArithmetic::Reference: return "reference";
+  case ShadingArithmetic::Exact:
+    return "exact";
+  case ShadingArithmetic::Fast:
+    return "fast";
+  case ShadingArithmetic::Reference:
+    return "reference";
   }
   return "exact";
 }
 
 std::optional<ShadingArithmetic> parseShadingArithmetic(std::string_view s) {
-  for (ShadingArithmetic a : {ShadingArithmetic::Exact, ShadingArithmetic::Fast, ShadingArithmetic::Reference})
+  for (ShadingArithmetic a :
+       {ShadingArithmetic::Exact, ShadingArithmetic::Fast, ShadingArithmetic::Reference})
     if (s == toString(a)) return a;
   return std::nullopt;
 }
@@ -232,9 +256,13 @@ ShaderModuleDescriptor pbrShaderModule(ShadingArithmetic arithmetic) {
   vs.vertex = &vs_main;
   vs.bindings = {{0, 0, K::UniformBuffer, {}, {}, sizeof(FrameUniforms)},
                  {1, 0, K::UniformBuffer, {}, {}, sizeof(ObjectUniforms)}};
-  vs.inputs = {{0, ShaderBaseType::F32, 3}, {1, ShaderBaseType::F32, 3}, {2, ShaderBaseType::F32, 2},
+  vs.inputs = {{0, ShaderBaseType::F32, 3},
+               {1, ShaderBaseType::F32, 3},
+               {2, ShaderBaseType::F32, 2},
                {3, ShaderBaseType::F32, 4}};
-  vs.outputs = {{0, ShaderBaseType::F32, 3}, {1, ShaderBaseType::F32, 3}, {2, ShaderBaseType::F32, 2},
+  vs.outputs = {{0, ShaderBaseType::F32, 3},
+                {1, ShaderBaseType::F32, 3},
+                {2, ShaderBaseType::F32, 2},
                 {3, ShaderBaseType::F32, 4}};
   // Reflection of the three fragment entry points (the same for every arithmetic).
   EntryPoint fs;
@@ -251,20 +279,35 @@ ShaderModuleDescriptor pbrShaderModule(ShadingArithmetic arithmetic) {
   gb.bindings = fs.bindings;
   gb.textureSamplerPairs = fs.textureSamplerPairs;
   gb.inputs = fs.inputs;
-  gb.outputs = {{0, ShaderBaseType::F32, 4}, {1, ShaderBaseType::F32, 4}, {2, ShaderBaseType::F32, 4}, {3, ShaderBaseType::F32, 4}};
+  gb.outputs = {{0, ShaderBaseType::F32, 4},
+                {1, ShaderBaseType::F32, 4},
+                {2, ShaderBaseType::F32, 4},
+                {3, ShaderBaseType::F32, 4}};
   EntryPoint def;
   auto tex = [](uint32_t b, BindingReflection::Kind k = BindingReflection::Kind::Texture) {
     return BindingReflection{2, b, k, TextureViewDimension::D2, TextureSampleType::Float, 0};
   };
-  def.bindings = {{0, 0, K::UniformBuffer, {}, {}, sizeof(FrameUniforms)}, tex(0), tex(1), tex(2), tex(3),
-                  tex(4, K::DepthTexture), tex(5), {2, 6, K::UniformBuffer, {}, {}, sizeof(DeferredUniforms)}};
+  def.bindings = {{0, 0, K::UniformBuffer, {}, {}, sizeof(FrameUniforms)},
+                  tex(0),
+                  tex(1),
+                  tex(2),
+                  tex(3),
+                  tex(4, K::DepthTexture),
+                  tex(5),
+                  {2, 6, K::UniformBuffer, {}, {}, sizeof(DeferredUniforms)}};
   def.inputs = {{0, ShaderBaseType::F32, 2}};
   def.outputs = {{0, ShaderBaseType::F32, 4}};
   m.entryPoints = {vs, fullscreenVertexEntry()};
   switch (arithmetic) {
-  case ShadingArithmetic::Exact: addFragmentEntries<ExactArithmetic>(m, fs, gb, def); break;
-  case ShadingArithmetic::Fast: addFragmentEntries<FastArithmetic>(m, fs, gb, def); break;
-  case ShadingArithmetic::Reference: addFragmentEntries<ReferenceArithmetic>(m, fs, gb, def); break;
+  case ShadingArithmetic::Exact:
+    addFragmentEntries<ExactArithmetic>(m, fs, gb, def);
+    break;
+  case ShadingArithmetic::Fast:
+    addFragmentEntries<FastArithmetic>(m, fs, gb, def);
+    break;
+  case ShadingArithmetic::Reference:
+    addFragmentEntries<ReferenceArithmetic>(m, fs, gb, def);
+    break;
   }
   return m;
 }

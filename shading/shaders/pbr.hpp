@@ -4,10 +4,10 @@
 // R occlusion, G roughness, B metallic), 5 a filtering sampler; group 1 binding 0 the object's
 // model matrices. Vertex buffer 0: position f32x3, normal f32x3, uv f32x2, tangent f32x4.
 #pragma once
-#include <optional>
-#include <string_view>
 #include "core/shader.hpp"
 #include "shading/wgsl_math.hpp"
+#include <optional>
+#include <string_view>
 
 namespace tessera::shaders {
 
@@ -27,23 +27,23 @@ struct GpuLight {
 // uniform buffer at 400 bytes.
 constexpr int kMaxLights = 4;
 
-struct FrameUniforms {      // @group(0) @binding(0)
+struct FrameUniforms { // @group(0) @binding(0)
   mat4x4f viewProj;
   mat4x4f view;
-  vec4f cameraPos;          // xyz world position
-  vec4f ambient;            // rgb ambient radiance, w = light count
+  vec4f cameraPos; // xyz world position
+  vec4f ambient;   // rgb ambient radiance, w = light count
   GpuLight lights[kMaxLights];
 };
 
-struct MaterialUniforms {   // @group(0) @binding(1)
+struct MaterialUniforms { // @group(0) @binding(1)
   vec4f baseColorFactor;
-  vec4f emissive;           // rgb emissive (linear), w unused
+  vec4f emissive; // rgb emissive (linear), w unused
   float metallic, roughness, normalScale, occlusionStrength;
 };
 
-struct ObjectUniforms {     // @group(1) @binding(0)
+struct ObjectUniforms { // @group(1) @binding(0)
   mat4x4f model;
-  mat4x4f normalMatrix;     // inverse transpose of model (upper 3x3 used)
+  mat4x4f normalMatrix; // inverse transpose of model (upper 3x3 used)
 };
 
 static_assert(sizeof(FrameUniforms) == 416);

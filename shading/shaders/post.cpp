@@ -68,9 +68,12 @@ struct FsToneMap {
     const auto& u = f.bindings->template uniform<ToneMapUniforms>(0, 2);
     Vec2<L> uv(f.inputs[0][0], f.inputs[0][1]);
     Vec4<L> c = textureSample(f.bindings->texture(0, 0), f.bindings->sampler(0, 1), uv);
-    L r = sanitize(c.x) * L(u.exposure), g = sanitize(c.y) * L(u.exposure), b = sanitize(c.z) * L(u.exposure);
+    L r = sanitize(c.x) * L(u.exposure), g = sanitize(c.y) * L(u.exposure),
+      b = sanitize(c.z) * L(u.exposure);
     switch (ToneMapOperator(u.op)) {
-    case ToneMapOperator::AcesFit: r = acesFit(r), g = acesFit(g), b = acesFit(b); break;
+    case ToneMapOperator::AcesFit:
+      r = acesFit(r), g = acesFit(g), b = acesFit(b);
+      break;
     case ToneMapOperator::KhronosPbrNeutral:
       for (int i = 0; i < N; ++i) {
         float rgb[3] = {r[i], g[i], b[i]};
@@ -78,7 +81,8 @@ struct FsToneMap {
         r[i] = rgb[0], g[i] = rgb[1], b[i] = rgb[2];
       }
       break;
-    case ToneMapOperator::None: break;
+    case ToneMapOperator::None:
+      break;
     }
     f.color[0][0] = r, f.color[0][1] = g, f.color[0][2] = b, f.color[0][3] = L(1.0f);
   }
@@ -86,9 +90,11 @@ struct FsToneMap {
 
 } // namespace
 
-EntryPoint postFragmentEntry(EntryPoint e, uint64_t uniformSize, std::vector<uint32_t> extraTextures) {
+EntryPoint postFragmentEntry(EntryPoint e, uint64_t uniformSize,
+                             std::vector<uint32_t> extraTextures) {
   using K = BindingReflection::Kind;
-  e.bindings = {{0, 0, K::Texture, TextureViewDimension::D2, TextureSampleType::Float, 0}, {0, 1, K::Sampler, {}, {}, 0}};
+  e.bindings = {{0, 0, K::Texture, TextureViewDimension::D2, TextureSampleType::Float, 0},
+                {0, 1, K::Sampler, {}, {}, 0}};
   if (uniformSize) e.bindings.push_back({0, 2, K::UniformBuffer, {}, {}, uniformSize});
   e.textureSamplerPairs = {{0, 0, 0, 1}};
   for (uint32_t b : extraTextures) {
@@ -100,7 +106,9 @@ EntryPoint postFragmentEntry(EntryPoint e, uint64_t uniformSize, std::vector<uin
   return e;
 }
 
-float acesFit(float x) { return acesFit<float>(x); }
+float acesFit(float x) {
+  return acesFit<float>(x);
+}
 
 // Khronos PBR Neutral tone mapper (Khronos 3D Commerce, 2024 reference implementation).
 void pbrNeutral(float c[3]) {
@@ -119,12 +127,16 @@ void pbrNeutral(float c[3]) {
 }
 
 ShaderModuleDescriptor fullscreenShaderModule() {
-  return {"fullscreen", "fullscreen.wgsl", {fullscreenVertexEntry(), postFragmentEntry(fragmentEntry<FsBlit>("fs_blit"), 0)}};
+  return {"fullscreen",
+          "fullscreen.wgsl",
+          {fullscreenVertexEntry(), postFragmentEntry(fragmentEntry<FsBlit>("fs_blit"), 0)}};
 }
 
 ShaderModuleDescriptor toneMapShaderModule() {
-  return {"tonemap", "tonemap.wgsl",
-          {fullscreenVertexEntry(), postFragmentEntry(fragmentEntry<FsToneMap>("fs_tonemap"), sizeof(ToneMapUniforms))}};
+  return {"tonemap",
+          "tonemap.wgsl",
+          {fullscreenVertexEntry(),
+           postFragmentEntry(fragmentEntry<FsToneMap>("fs_tonemap"), sizeof(ToneMapUniforms))}};
 }
 
 } // namespace tessera::shaders

@@ -44,8 +44,10 @@ struct PerPixel {
   template <int N>
   static void run(FragmentInvocation<N>& f) {
     for (int i = 0; i < N; ++i) {
-      vec4f c = Body::shade(*f.bindings, int(f.position[0][i]), int(f.position[1][i]), f.inputs[0][0][i], f.inputs[0][1][i]);
-      f.color[0][0][i] = c.x, f.color[0][1][i] = c.y, f.color[0][2][i] = c.z, f.color[0][3][i] = c.w;
+      vec4f c = Body::shade(*f.bindings, int(f.position[0][i]), int(f.position[1][i]),
+                            f.inputs[0][0][i], f.inputs[0][1][i]);
+      f.color[0][0][i] = c.x, f.color[0][1][i] = c.y, f.color[0][2][i] = c.z,
+      f.color[0][3][i] = c.w;
     }
   }
 };
@@ -71,19 +73,21 @@ F32<N> clampedTexel(const F32<N>& t, int offset, float size) {
 } // namespace
 
 template <int N>
-LaneMask ssaoSampleTexels(const F32<N>& w, const F32<N>& su, const F32<N>& sv, float width, float height, F32<N>& qx,
-                          F32<N>& qy) {
+LaneMask ssaoSampleTexels(const F32<N>& w, const F32<N>& su, const F32<N>& sv, float width,
+                          float height, F32<N>& qx, F32<N>& qy) {
   using L = F32<N>;
   // Off screen: any(suv < 0) or any(suv >= 1) (so a NaN coordinate is on screen, as in the WGSL).
-  const LaneMask off = lessThan(su, L(0.0f)) | lessThan(sv, L(0.0f)) | lessEqual(L(1.0f), su) | lessEqual(L(1.0f), sv);
+  const LaneMask off = lessThan(su, L(0.0f)) | lessThan(sv, L(0.0f)) | lessEqual(L(1.0f), su) |
+                       lessEqual(L(1.0f), sv);
   const LaneMask in = lessThan(L(0.0f), w) & ~off;
   qx = select(L(0.0f), clampedTexel(su * L(width), 0, width), in);
   qy = select(L(0.0f), clampedTexel(sv * L(height), 0, height), in);
   return in;
 }
-template LaneMask ssaoSampleTexels<4>(const F32<4>&, const F32<4>&, const F32<4>&, float, float, F32<4>&, F32<4>&);
-template LaneMask ssaoSampleTexels<16>(const F32<16>&, const F32<16>&, const F32<16>&, float, float, F32<16>&,
-                                       F32<16>&);
+template LaneMask ssaoSampleTexels<4>(const F32<4>&, const F32<4>&, const F32<4>&, float, float,
+                                      F32<4>&, F32<4>&);
+template LaneMask ssaoSampleTexels<16>(const F32<16>&, const F32<16>&, const F32<16>&, float, float,
+                                       F32<16>&, F32<16>&);
 
 namespace {
 
@@ -138,7 +142,8 @@ struct FsSsao {
         const L sd = select(L(1.0f), loaded[j], in[j]);
         const LaneMask valid = in[j] & lessThan(sd, L(1.0f));
         const L sceneZ = view_position(p.inverseProjection, su[j], sv[j], sd).z;
-        const L rangeCheck = smoothstep(L(0.0f), L(1.0f), L(p.radius) / max(abs(P.z - sceneZ), L(1e-6f)));
+        const L rangeCheck =
+            smoothstep(L(0.0f), L(1.0f), L(p.radius) / max(abs(P.z - sceneZ), L(1e-6f)));
         const L hit = select(L(0.0f), L(1.0f), ~lessThan(sceneZ, sz[j] + L(p.bias)));
         occlusion += select(L(0.0f), hit * rangeCheck, valid);
       }
@@ -171,8 +176,11 @@ struct FsSsaoBlur {
       textureLoadTapsX(depthTex, qx, qy, dq, n);
       textureLoadTapsX(aoTex, qx, qy, aq, n);
       for (int k = 0; k < n; ++k) {
-        const L zq = view_position(p.inverseProjection, (qx[k] + L(0.5f)) / L(p.width), (qy[k] + L(0.5f)) / L(p.height), dq[k]).z;
-        const LaneMask near = lessThan(dq[k], L(1.0f)) & ~greaterThan(abs(zq - zc), L(0.1f) * abs(zc));
+        const L zq = view_position(p.inverseProjection, (qx[k] + L(0.5f)) / L(p.width),
+                                   (qy[k] + L(0.5f)) / L(p.height), dq[k])
+                         .z;
+        const LaneMask near =
+            lessThan(dq[k], L(1.0f)) & ~greaterThan(abs(zq - zc), L(0.1f) * abs(zc));
         const L w = select(L(0.0f), L(1.0f), near);
         sum += aq[k] * w;
         weight += w;
@@ -182,7 +190,8 @@ struct FsSsaoBlur {
     for (int y = -r; y < r; ++y)
       for (int x = -r; x < r; ++x) {
         // clamp(pix + vec2i(x, y), 0, size - 1), pix the pixel centre's integer part.
-        qx[n] = clampedTexel(f.position[0], x, p.width), qy[n] = clampedTexel(f.position[1], y, p.height);
+        qx[n] = clampedTexel(f.position[0], x, p.width),
+        qy[n] = clampedTexel(f.position[1], y, p.height);
         if (++n == kChunk) sumTaps();
       }
     if (n) sumTaps();
@@ -238,11 +247,20 @@ struct FsSsr {
 };
 
 BindingReflection tex(uint32_t b, bool depth = false) {
-  return {0, b, depth ? BindingReflection::Kind::DepthTexture : BindingReflection::Kind::Texture, TextureViewDimension::D2,
-          TextureSampleType::Float, 0};
+  return {0,
+          b,
+          depth ? BindingReflection::Kind::DepthTexture : BindingReflection::Kind::Texture,
+          TextureViewDimension::D2,
+          TextureSampleType::Float,
+          0};
 }
 BindingReflection ubo(uint32_t b, uint64_t size) {
-  return {0, b, BindingReflection::Kind::UniformBuffer, TextureViewDimension::D2, TextureSampleType::Float, size};
+  return {0,
+          b,
+          BindingReflection::Kind::UniformBuffer,
+          TextureViewDimension::D2,
+          TextureSampleType::Float,
+          size};
 }
 
 EntryPoint screenEntry(EntryPoint e, std::vector<BindingReflection> bindings) {
@@ -261,17 +279,17 @@ std::vector<vec4f> ssaoKernel(uint32_t count) {
   count = std::min(count, kMaxSsaoSamples);
   for (uint32_t i = 0; i < count; ++i) {
     float t = (float(i) + 0.5f) / float(count);
-    float z = 1.0f - t;                               // cos(theta), hemisphere z >= 0
+    float z = 1.0f - t; // cos(theta), hemisphere z >= 0
     float rxy = std::sqrt(maxNum(0.0f, 1.0f - z * z));
-    float phi = float(i) * 2.39996323f;               // golden angle
-    uint32_t bits = i;                                // base-2 radical inverse
+    float phi = float(i) * 2.39996323f; // golden angle
+    uint32_t bits = i;                  // base-2 radical inverse
     bits = (bits << 16u) | (bits >> 16u);
     bits = ((bits & 0x55555555u) << 1u) | ((bits & 0xAAAAAAAAu) >> 1u);
     bits = ((bits & 0x33333333u) << 2u) | ((bits & 0xCCCCCCCCu) >> 2u);
     bits = ((bits & 0x0F0F0F0Fu) << 4u) | ((bits & 0xF0F0F0F0u) >> 4u);
     bits = ((bits & 0x00FF00FFu) << 8u) | ((bits & 0xFF00FF00u) >> 8u);
     float radial = (float(bits) + 0.5f) * 2.3283064365386963e-10f;
-    float scale = 0.1f + 0.9f * radial * radial;       // more samples near the origin
+    float scale = 0.1f + 0.9f * radial * radial; // more samples near the origin
     k[i] = {rxy * std::cos(phi) * scale, rxy * std::sin(phi) * scale, z * scale, 0.0f};
   }
   return k;
@@ -279,17 +297,20 @@ std::vector<vec4f> ssaoKernel(uint32_t count) {
 
 ShaderModuleDescriptor ssaoShaderModule() {
   uint64_t u = sizeof(SsaoUniforms);
-  return {"ssao",
-          "ssao.wgsl",
-          {fullscreenVertexEntry(), screenEntry(fragmentEntry<FsSsao>("fs_ssao"), {tex(0, true), tex(1), ubo(2, u)}),
-           screenEntry(fragmentEntry<FsSsaoBlur>("fs_ssao_blur"), {tex(0, true), ubo(2, u), tex(3)})}};
+  return {
+      "ssao",
+      "ssao.wgsl",
+      {fullscreenVertexEntry(),
+       screenEntry(fragmentEntry<FsSsao>("fs_ssao"), {tex(0, true), tex(1), ubo(2, u)}),
+       screenEntry(fragmentEntry<FsSsaoBlur>("fs_ssao_blur"), {tex(0, true), ubo(2, u), tex(3)})}};
 }
 
 ShaderModuleDescriptor ssrShaderModule() {
   return {"ssr",
           "ssr.wgsl",
-          {fullscreenVertexEntry(), screenEntry(fragmentEntry<PerPixel<FsSsr>>("fs_ssr"),
-                                                {tex(0), tex(1, true), tex(2), tex(3), ubo(4, sizeof(SsrUniforms))})}};
+          {fullscreenVertexEntry(),
+           screenEntry(fragmentEntry<PerPixel<FsSsr>>("fs_ssr"),
+                       {tex(0), tex(1, true), tex(2), tex(3), ubo(4, sizeof(SsrUniforms))})}};
 }
 
 } // namespace tessera::shaders

@@ -34,8 +34,8 @@ std::vector<wgsl::vec4f> ssaoKernel(uint32_t count);
 // texel load_depth reads, clamp(vec2i(suv * size), 0, size - 1), as floats (0 elsewhere).
 // Exposed for tests/shading/ssao_test.cpp.
 template <int N>
-LaneMask ssaoSampleTexels(const F32<N>& w, const F32<N>& su, const F32<N>& sv, float width, float height, F32<N>& qx,
-                          F32<N>& qy);
+LaneMask ssaoSampleTexels(const F32<N>& w, const F32<N>& su, const F32<N>& sv, float width,
+                          float height, F32<N>& qx, F32<N>& qy);
 
 ShaderModuleDescriptor ssaoShaderModule();
 ShaderModuleDescriptor ssrShaderModule();

@@ -100,19 +100,23 @@ ShaderModuleDescriptor testShaderModule() {
   vsLinear.outputs = {{0, ShaderBaseType::F32, 4, InterpolationType::Linear}};
   EntryPoint vsi{"vs_color_instanced", ShaderStageKind::Vertex};
   vsi.vertex = &vs_color_instanced;
-  vsi.inputs = {{0, ShaderBaseType::F32, 4}, {1, ShaderBaseType::F32, 4}, {2, ShaderBaseType::F32, 4}};
+  vsi.inputs = {
+      {0, ShaderBaseType::F32, 4}, {1, ShaderBaseType::F32, 4}, {2, ShaderBaseType::F32, 4}};
   vsi.outputs = {{0, ShaderBaseType::F32, 4}};
   EntryPoint ones = fragmentEntry<FsOnes>("fs_ones");
   ones.outputs = {{0, ShaderBaseType::F32, 4}};
   EntryPoint tex = colorFs(fragmentEntry<FsSampleTexture>("fs_sample_texture"));
-  tex.bindings = {{0, 0, K::Texture, TextureViewDimension::D2, TextureSampleType::Float, 0}, {0, 1, K::Sampler, {}, {}, 0}};
+  tex.bindings = {{0, 0, K::Texture, TextureViewDimension::D2, TextureSampleType::Float, 0},
+                  {0, 1, K::Sampler, {}, {}, 0}};
   tex.textureSamplerPairs = {{0, 0, 0, 1}};
   EntryPoint depthTex = colorFs(fragmentEntry<FsSampleTexture>("fs_sample_depth"));
-  depthTex.bindings = {{0, 0, K::DepthTexture, TextureViewDimension::D2, TextureSampleType::Depth, 0},
-                       {0, 1, K::Sampler, {}, {}, 0}};
+  depthTex.bindings = {
+      {0, 0, K::DepthTexture, TextureViewDimension::D2, TextureSampleType::Depth, 0},
+      {0, 1, K::Sampler, {}, {}, 0}};
   depthTex.textureSamplerPairs = {{0, 0, 0, 1}};
   EntryPoint load = colorFs(fragmentEntry<FsLoadTexture>("fs_load_texture"));
-  load.bindings = {{0, 0, K::Texture, TextureViewDimension::D2, TextureSampleType::UnfilterableFloat, 0}};
+  load.bindings = {
+      {0, 0, K::Texture, TextureViewDimension::D2, TextureSampleType::UnfilterableFloat, 0}};
   EntryPoint fsDepth = colorFs(fragmentEntry<FsDepth>("fs_depth"));
   fsDepth.writesFragDepth = true;
   EntryPoint fsDiscard = colorFs(fragmentEntry<FsDiscard>("fs_discard"));
@@ -121,10 +125,11 @@ ShaderModuleDescriptor testShaderModule() {
   front.outputs = {{0, ShaderBaseType::F32, 4}};
   return {"test shaders",
           "test_shaders.wgsl",
-          {vs, vsFlat, vsLinear, vsi, shaders::fullscreenVertexEntry(), colorFs(fragmentEntry<FsColor>("fs_color")),
+          {vs, vsFlat, vsLinear, vsi, shaders::fullscreenVertexEntry(),
+           colorFs(fragmentEntry<FsColor>("fs_color")),
            colorFs(fragmentEntry<FsColor>("fs_color_flat"), InterpolationType::Flat),
-           colorFs(fragmentEntry<FsColor>("fs_color_linear"), InterpolationType::Linear), fsDiscard, fsDepth, front,
-           ones, tex, depthTex, load}};
+           colorFs(fragmentEntry<FsColor>("fs_color_linear"), InterpolationType::Linear), fsDiscard,
+           fsDepth, front, ones, tex, depthTex, load}};
 }
 
 } // namespace tessera::test

@@ -92,14 +92,18 @@ TEST_CASE("the explain flag prints the compiled graph without rendering", "[apps
   std::string out = tmp("explain.png");
   Run r = run("render ssao --explain -o " + out);
   REQUIRE(r.code == 0);
-  REQUIRE_THAT(r.out, Catch::Matchers::Contains("gbuffer") && Catch::Matchers::Contains("ssao blur") &&
+  REQUIRE_THAT(r.out, Catch::Matchers::Contains("gbuffer") &&
+                          Catch::Matchers::Contains("ssao blur") &&
                           Catch::Matchers::Contains("peak transient memory"));
   REQUIRE_FALSE(fs::exists(out));
 }
 
-TEST_CASE("EXR output is linear half float with AOV layers named per OpenEXR convention", "[apps][cli][exr]") {
+TEST_CASE("EXR output is linear half float with AOV layers named per OpenEXR convention",
+          "[apps][cli][exr]") {
   std::string out = tmp("aov.exr");
-  REQUIRE(run("render ssao --size 48x27 --effects ssao --aov depth,normal,albedo,ao --quiet -o " + out).code == 0);
+  REQUIRE(
+      run("render ssao --size 48x27 --effects ssao --aov depth,normal,albedo,ao --quiet -o " + out)
+          .code == 0);
   auto in = OIIO::ImageInput::open(out);
   REQUIRE(in);
   const auto& spec = in->spec();
@@ -119,11 +123,13 @@ TEST_CASE("output bytes do not depend on the thread count", "[apps][cli][determi
   REQUIRE(slurp(a) == slurp(c));
 }
 
-TEST_CASE("an interrupted render leaves no partial file and the old output untouched", "[apps][cli][signal]") {
+TEST_CASE("an interrupted render leaves no partial file and the old output untouched",
+          "[apps][cli][signal]") {
   std::string out = tmp("interrupted.png");
   std::ofstream(out) << "previous render";
   // A render long enough to interrupt: SIGINT after 300 ms.
-  std::string cmd = std::string("timeout -s INT 0.3 ") + TESSERA_CLI + " render ssao --size 2400x1600 --quiet -o " + out;
+  std::string cmd = std::string("timeout -s INT 0.3 ") + TESSERA_CLI +
+                    " render ssao --size 2400x1600 --quiet -o " + out;
   int status = std::system(cmd.c_str());
   REQUIRE(WIFEXITED(status));
   REQUIRE(WEXITSTATUS(status) != 0); // timeout reports the interrupted command
@@ -136,7 +142,8 @@ TEST_CASE("pixel history on the command line: a table and JSON", "[apps][cli][hi
   std::string out = tmp("hist.png"), json = tmp("hist.json");
   Run r = run("render demo --size 80x45 --pixel 40,22 --pixel-json " + json + " --quiet -o " + out);
   REQUIRE(r.code == 0);
-  REQUIRE_THAT(r.out, Catch::Matchers::Contains("pixel history of (40, 22)") && Catch::Matchers::Contains("written") &&
+  REQUIRE_THAT(r.out, Catch::Matchers::Contains("pixel history of (40, 22)") &&
+                          Catch::Matchers::Contains("written") &&
                           Catch::Matchers::Contains("after the pass"));
   REQUIRE_THAT(slurp(json), Catch::Matchers::Contains("\"fate\": \"written\""));
   REQUIRE(run("render --pixel 9999,1 -o " + out).code == 2);

@@ -39,8 +39,10 @@ TEST_CASE("every conformance case matches its Dawn golden", "[conformance][golde
       REQUIRE(fs::exists(bin));
       auto meta = nlohmann::json::parse(slurp(goldens / c.name / (t.name + ".json")));
       REQUIRE(meta["format"] == std::string(toString(t.texture->format())));
-      Image golden = conformance::decodeRaw(slurp(bin), t.texture->format(), meta["width"], meta["height"]);
-      Image ours = conformance::decodeRaw(conformance::rawBytes(*t.texture), t.texture->format(), t.texture->width(), t.texture->height());
+      Image golden =
+          conformance::decodeRaw(slurp(bin), t.texture->format(), meta["width"], meta["height"]);
+      Image ours = conformance::decodeRaw(conformance::rawBytes(*t.texture), t.texture->format(),
+                                          t.texture->width(), t.texture->height());
       ImageDiff d = compareImages(ours, golden, t.texture->format() != TextureFormat::RGBA16Float);
       Tolerance tol = c.group == "workload" ? conformance::smallFrameTolerance() : c.tolerance;
       INFO(d.summary() << "; tolerance " << tol.describe());
@@ -51,7 +53,8 @@ TEST_CASE("every conformance case matches its Dawn golden", "[conformance][golde
   REQUIRE(compared >= 50);
 }
 
-TEST_CASE("the public golden matcher accepts Tessera's sRGB output against Dawn's PNG", "[conformance][golden][testing-api]") {
+TEST_CASE("the public golden matcher accepts Tessera's sRGB output against Dawn's PNG",
+          "[conformance][golden][testing-api]") {
   const char* src = std::getenv("TESSERA_SOURCE_DIR");
   REQUIRE(src);
   for (const auto& c : conformance::allCases()) {
@@ -62,11 +65,15 @@ TEST_CASE("the public golden matcher accepts Tessera's sRGB output against Dawn'
     auto targets = c.run(*device);
     Image img = readTexture(*targets[0].texture);
     Tolerance tol; // within one 8-bit step
-    REQUIRE_THAT(img, testing::MatchesGolden((fs::path(src) / "tests/conformance/golden/srgb-encode/color.png").string(), tol));
+    REQUIRE_THAT(
+        img, testing::MatchesGolden(
+                 (fs::path(src) / "tests/conformance/golden/srgb-encode/color.png").string(), tol));
     // And it rejects a wrong image, writing the artifacts.
     img.pixel(3, 1)[0] += 0.5f;
-    REQUIRE_THAT(img, !testing::MatchesGolden((fs::path(src) / "tests/conformance/golden/srgb-encode/color.png").string(), tol,
-                                               (fs::temp_directory_path() / "tessera-golden-failures").string()));
+    REQUIRE_THAT(img,
+                 !testing::MatchesGolden(
+                     (fs::path(src) / "tests/conformance/golden/srgb-encode/color.png").string(),
+                     tol, (fs::temp_directory_path() / "tessera-golden-failures").string()));
     REQUIRE(fs::exists(fs::temp_directory_path() / "tessera-golden-failures" / "color.diff.png"));
   }
 }

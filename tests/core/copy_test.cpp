@@ -7,7 +7,8 @@
 using namespace tessera;
 using namespace tessera::test;
 
-TEST_CASE("writeTexture then copyTextureToBuffer returns the bytes with 256-byte row padding", "[copy]") {
+TEST_CASE("writeTexture then copyTextureToBuffer returns the bytes with 256-byte row padding",
+          "[copy]") {
   Harness h;
   TextureDescriptor d;
   d.size = {5, 3, 1};
@@ -48,7 +49,8 @@ TEST_CASE("copyBufferToTexture and copyTextureToTexture move texels exactly", "[
     for (int i = 0; i < 32; ++i) REQUIRE(bytes[y * 32 + i] == uint8_t(y * 32 + i));
 }
 
-TEST_CASE("depth24plus has no copyable depth aspect; depth32float copies out but not in", "[copy][validation]") {
+TEST_CASE("depth24plus has no copyable depth aspect; depth32float copies out but not in",
+          "[copy][validation]") {
   Harness h;
   TextureDescriptor d;
   d.size = {4, 4, 1};
@@ -71,10 +73,13 @@ TEST_CASE("depth24plus has no copyable depth aspect; depth32float copies out but
 
 TEST_CASE("a buffer mapped while submitted is a submit-time error", "[copy][validation]") {
   Harness h;
-  auto src = h.device->createBuffer({"staging", 256, BufferUsage::MapWrite | BufferUsage::CopySrc, true});
+  auto src =
+      h.device->createBuffer({"staging", 256, BufferUsage::MapWrite | BufferUsage::CopySrc, true});
   auto dst = h.device->createBuffer({"dst", 256, BufferUsage::CopyDst});
   auto enc = h.device->createCommandEncoder();
   enc->copyBufferToBuffer(src, 0, dst, 0, 256);
-  REQUIRE_THROWS_WITH(h.device->queue().submit({enc->finish()}), Catch::Matchers::Contains("'staging'") && Catch::Matchers::Contains("mapped"));
+  REQUIRE_THROWS_WITH(h.device->queue().submit({enc->finish()}),
+                      Catch::Matchers::Contains("'staging'") &&
+                          Catch::Matchers::Contains("mapped"));
   src->unmap();
 }

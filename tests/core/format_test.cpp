@@ -10,12 +10,17 @@
 using namespace tessera;
 
 namespace {
-std::byte* B(void* p) { return static_cast<std::byte*>(p); }
-double srgbDecodeSpec(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
+std::byte* B(void* p) {
+  return static_cast<std::byte*>(p);
+}
+double srgbDecodeSpec(double c) {
+  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
 } // namespace
 
 TEST_CASE("8-bit unorm formats round-trip every value", "[format]") {
-  for (TextureFormat f : {TextureFormat::R8Unorm, TextureFormat::RG8Unorm, TextureFormat::RGBA8Unorm, TextureFormat::BGRA8Unorm}) {
+  for (TextureFormat f : {TextureFormat::R8Unorm, TextureFormat::RG8Unorm,
+                          TextureFormat::RGBA8Unorm, TextureFormat::BGRA8Unorm}) {
     int n = formatInfo(f).components;
     for (int v = 0; v < 256; ++v) {
       uint8_t texel[4] = {uint8_t(v), uint8_t(255 - v), uint8_t(v / 2), uint8_t(v ^ 0x5a)};
@@ -89,11 +94,13 @@ TEST_CASE("sRGB encode picks the nearest code in sRGB space", "[format][srgb]") 
     uint8_t t[4];
     encodeTexel(TextureFormat::RGBA8UnormSrgb, rgba, B(t));
     INFO("linear " << l);
-    REQUIRE(std::abs(int(t[0]) - expected) <= (std::fabs(s * 255 - std::floor(s * 255) - 0.5) < 1e-4 ? 1 : 0));
+    REQUIRE(std::abs(int(t[0]) - expected) <=
+            (std::fabs(s * 255 - std::floor(s * 255) - 0.5) < 1e-4 ? 1 : 0));
   }
 }
 
-TEST_CASE("the table-driven sRGB encode equals the transfer function's rounding", "[format][srgb]") {
+TEST_CASE("the table-driven sRGB encode equals the transfer function's rounding",
+          "[format][srgb]") {
   // The definition: floatToUnorm(linearToSrgb(l), 8). Every 64th float in (0, 1) (about 16M),
   // plus each code's threshold and its neighbours, where a wrong table would first show.
   auto defined = [](float l) { return uint8_t(floatToUnorm(linearToSrgb(l), 8)); };
@@ -103,7 +110,8 @@ TEST_CASE("the table-driven sRGB encode equals the transfer function's rounding"
   }
   for (int k = 1; k < 256; ++k) {
     float t = srgb8EncodeThresholds()[k];
-    for (float l : {std::nextafter(t, 0.0f), t, std::nextafter(t, 2.0f)}) REQUIRE(linearToSrgb8(l) == defined(l));
+    for (float l : {std::nextafter(t, 0.0f), t, std::nextafter(t, 2.0f)})
+      REQUIRE(linearToSrgb8(l) == defined(l));
   }
 }
 
@@ -239,8 +247,10 @@ TEST_CASE("the sRGB tables equal the transfer-function formulas bit for bit", "[
 #include "core/sha256.hpp"
 
 TEST_CASE("SHA-256 matches the FIPS 180-4 test vectors", "[sha256]") {
-  REQUIRE(sha256Hex("abc", 3) == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  REQUIRE(sha256Hex("abc", 3) ==
+          "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
   REQUIRE(sha256Hex("", 0) == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
   std::string m = "abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq";
-  REQUIRE(sha256Hex(m.data(), m.size()) == "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  REQUIRE(sha256Hex(m.data(), m.size()) ==
+          "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
 }

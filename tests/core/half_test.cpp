@@ -9,7 +9,8 @@ using namespace tessera;
 namespace {
 double refHalf(uint16_t h) {
   int s = h >> 15, e = (h >> 10) & 31, f = h & 1023;
-  double v = e == 0 ? std::ldexp(double(f), -24) : (e == 31 ? (f ? NAN : INFINITY) : std::ldexp(double(f + 1024), e - 25));
+  double v = e == 0 ? std::ldexp(double(f), -24)
+                    : (e == 31 ? (f ? NAN : INFINITY) : std::ldexp(double(f + 1024), e - 25));
   return s ? -v : v;
 }
 } // namespace

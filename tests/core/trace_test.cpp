@@ -20,7 +20,8 @@ TEST_CASE("a captured frame reads back through the trace reader", "[core][trace]
   h.device->setRecorder(&rec);
   h.module = h.device->createShaderModule(testShaderModule()); // recreated under the recorder
   auto t = h.target(8, 8);
-  h.draw(t, h.colorPipeline(TextureFormat::RGBA8Unorm), h.vertices(quad(-1, -1, 1, 1, 0.5f, 1, 0, 0, 1)), 6);
+  h.draw(t, h.colorPipeline(TextureFormat::RGBA8Unorm),
+         h.vertices(quad(-1, -1, 1, 1, 0.5f, 1, 0, 0, 1)), 6);
   rec.readback(*t, "color");
   fs::path stem = fs::temp_directory_path() / ("tessera-trace-" + std::to_string(::getpid()));
   rec.write(stem.string());
@@ -39,7 +40,8 @@ TEST_CASE("a captured frame reads back through the trace reader", "[core][trace]
   REQUIRE_THROWS_WITH(readTrace(broken.dump(), blob), Contains("unknown operation 'teleport'"));
   broken = doc;
   broken["readback"][0]["texture"] = 999;
-  REQUIRE_THROWS_WITH(readTrace(broken.dump(), blob), Contains("/readback/0/texture") && Contains("999"));
+  REQUIRE_THROWS_WITH(readTrace(broken.dump(), blob),
+                      Contains("/readback/0/texture") && Contains("999"));
   for (auto& c : broken["commands"])
     if (c["op"] == "writeBuffer") c["data"]["size"] = blob + 1;
   REQUIRE_THROWS_WITH(readTrace(broken.dump(), blob), Contains("outside the blob file"));

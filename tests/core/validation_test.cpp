@@ -8,7 +8,6 @@ using namespace tessera;
 using namespace tessera::test;
 using Catch::Matchers::Contains;
 
-
 TEST_CASE("a texture with RENDER_ATTACHMENT needs a renderable format", "[validation]") {
   Harness h;
   TextureDescriptor d;
@@ -16,7 +15,8 @@ TEST_CASE("a texture with RENDER_ATTACHMENT needs a renderable format", "[valida
   d.size = {4, 4, 1};
   d.format = TextureFormat::RG11B10Ufloat;
   d.usage = TextureUsage::RenderAttachment;
-  REQUIRE_THROWS_WITH(h.device->createTexture(d), Contains("'hdr target'") && Contains("not renderable"));
+  REQUIRE_THROWS_WITH(h.device->createTexture(d),
+                      Contains("'hdr target'") && Contains("not renderable"));
 }
 
 TEST_CASE("buffers and textures need usage flags", "[validation]") {
@@ -27,7 +27,8 @@ TEST_CASE("buffers and textures need usage flags", "[validation]") {
   d.format = TextureFormat::RGBA8Unorm;
   REQUIRE_THROWS_WITH(h.device->createTexture(d), Contains("no usage"));
   // MAP_READ combines only with COPY_DST.
-  REQUIRE_THROWS_AS(h.device->createBuffer({"m", 16, BufferUsage::MapRead | BufferUsage::Vertex}), ValidationError);
+  REQUIRE_THROWS_AS(h.device->createBuffer({"m", 16, BufferUsage::MapRead | BufferUsage::Vertex}),
+                    ValidationError);
 }
 
 TEST_CASE("a render attachment without RENDER_ATTACHMENT usage fails at finish()", "[validation]") {
@@ -73,7 +74,8 @@ TEST_CASE("a bind group must match the pipeline's layout", "[validation]") {
   BindGroupLayoutEntry e;
   e.binding = 0, e.visibility = ShaderStage::Fragment, e.kind = BindGroupLayoutEntry::Kind::Sampler;
   auto otherLayout = h.device->createBindGroupLayout({"other layout", {e}});
-  auto group = h.device->createBindGroup({"mismatched group", otherLayout, {{0, nullptr, 0, {}, h.device->createSampler()}}});
+  auto group = h.device->createBindGroup(
+      {"mismatched group", otherLayout, {{0, nullptr, 0, {}, h.device->createSampler()}}});
   auto vb = h.vertices(quad(-1, -1, 1, 1, 0, 0, 0, 0, 1));
   auto enc = h.device->createCommandEncoder();
   RenderPassColorAttachment ca = clearStore(target);
@@ -83,7 +85,8 @@ TEST_CASE("a bind group must match the pipeline's layout", "[validation]") {
   pass->setVertexBuffer(0, vb);
   pass->draw(6);
   pass->end();
-  REQUIRE_THROWS_WITH(enc->finish(), Contains("'mismatched group'") && Contains("does not match layout"));
+  REQUIRE_THROWS_WITH(enc->finish(),
+                      Contains("'mismatched group'") && Contains("does not match layout"));
 }
 
 TEST_CASE("createBindGroup checks entries against the layout", "[validation]") {
@@ -92,7 +95,8 @@ TEST_CASE("createBindGroup checks entries against the layout", "[validation]") {
   e.binding = 0, e.visibility = ShaderStage::Fragment, e.kind = BindGroupLayoutEntry::Kind::Buffer;
   auto layout = h.device->createBindGroupLayout({"ubo layout", {e}});
   auto vertexOnly = h.device->createBuffer({"vertex data", 256, BufferUsage::Vertex});
-  REQUIRE_THROWS_WITH(h.device->createBindGroup({"g", layout, {{0, vertexOnly}}}), Contains("UNIFORM"));
+  REQUIRE_THROWS_WITH(h.device->createBindGroup({"g", layout, {{0, vertexOnly}}}),
+                      Contains("UNIFORM"));
   REQUIRE_THROWS_WITH(h.device->createBindGroup({"g", layout, {}}), Contains("entries"));
   // A depth texture cannot fill a 'float' texture slot.
   BindGroupLayoutEntry t;
@@ -106,14 +110,17 @@ TEST_CASE("createBindGroup checks entries against the layout", "[validation]") {
   auto depth = h.device->createTexture(d);
   BindGroupEntry be;
   be.binding = 0, be.textureView = depth->createView();
-  REQUIRE_THROWS_WITH(h.device->createBindGroup({"g", texLayout, {be}}), Contains("depth32float") && Contains("'shadow map'"));
+  REQUIRE_THROWS_WITH(h.device->createBindGroup({"g", texLayout, {be}}),
+                      Contains("depth32float") && Contains("'shadow map'"));
 }
 
-TEST_CASE("a depth texture sampled with a filtering sampler is rejected at pipeline creation", "[validation]") {
+TEST_CASE("a depth texture sampled with a filtering sampler is rejected at pipeline creation",
+          "[validation]") {
   Harness h;
   auto pd = h.colorPipeline(TextureFormat::RGBA8Unorm, "vs_color", "fs_sample_depth");
   pd.label = "ssao";
-  REQUIRE_THROWS_WITH(h.device->createRenderPipeline(pd), Contains("'ssao'") && Contains("filtering sampler"));
+  REQUIRE_THROWS_WITH(h.device->createRenderPipeline(pd),
+                      Contains("'ssao'") && Contains("filtering sampler"));
 }
 
 TEST_CASE("a texture is never sampled in the pass that has it as an attachment", "[validation]") {
@@ -169,13 +176,15 @@ TEST_CASE("the pipeline's targets must match the pass's attachments", "[validati
   Harness h;
   auto target = h.target(4, 4, TextureFormat::RGBA16Float);
   auto vb = h.vertices(quad(-1, -1, 1, 1, 0, 1, 1, 1, 1));
-  REQUIRE_THROWS_WITH(h.draw(target, h.colorPipeline(TextureFormat::RGBA8Unorm), vb, 6), Contains("rgba16float"));
+  REQUIRE_THROWS_WITH(h.draw(target, h.colorPipeline(TextureFormat::RGBA8Unorm), vb, 6),
+                      Contains("rgba16float"));
 }
 
 TEST_CASE("copies follow WebGPU's 256-byte bytesPerRow rule", "[validation][copy]") {
   Harness h;
   auto t = h.target(10, 4);
-  auto buf = h.device->createBuffer({"readback", 4096, BufferUsage::CopyDst | BufferUsage::MapRead});
+  auto buf =
+      h.device->createBuffer({"readback", 4096, BufferUsage::CopyDst | BufferUsage::MapRead});
   auto enc = h.device->createCommandEncoder();
   enc->copyTextureToBuffer({t}, {buf, 0, 40, 4}, {10, 4, 1});
   REQUIRE_THROWS_WITH(enc->finish(), Contains("multiple of 256"));
@@ -225,7 +234,8 @@ TEST_CASE("a vertex buffer bound for a full-screen pass warns once", "[validatio
   REQUIRE_THAT(seen[0].message, Contains("'post'"));
 }
 
-TEST_CASE("a layout-auto pipeline accepts only bind groups made from its own layouts", "[validation]") {
+TEST_CASE("a layout-auto pipeline accepts only bind groups made from its own layouts",
+          "[validation]") {
   Harness h;
   auto target = h.target(4, 4);
   auto pd = h.colorPipeline(TextureFormat::RGBA8Unorm, "vs_color", "fs_sample_texture");

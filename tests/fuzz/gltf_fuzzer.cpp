@@ -11,7 +11,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   limits.maxVertices = 1 << 16;
   limits.maxIndices = 1 << 18;
   try {
-    tessera::loadGltfBytes(std::string(reinterpret_cast<const char*>(data), size), "fuzz.gltf", "/nonexistent-fuzz-dir", limits);
+    tessera::loadGltfBytes(std::string(reinterpret_cast<const char*>(data), size), "fuzz.gltf",
+                           "/nonexistent-fuzz-dir", limits);
   } catch (const tessera::LoadError&) {
   }
   return 0;

@@ -26,7 +26,8 @@ Built build(const std::string& effects, uint32_t msaa = 1, AovRequest aovs = {})
   renderer.frameRenderer().build(g, gpu, fs, aovs, out);
   Built b;
   for (auto& p : g.compiledPasses()) (p.culled ? b.culled : b.passes).insert(p.name);
-  for (const char* r : {"gbuffer normal", "depth", "lit", "lit msaa", "ssao", "ssao raw", "post 0", "lit (before ssr)"})
+  for (const char* r : {"gbuffer normal", "depth", "lit", "lit msaa", "ssao", "ssao raw", "post 0",
+                        "lit (before ssr)"})
     if (g.resourceUsed(r)) b.resources.insert(r);
   return b;
 }
@@ -51,9 +52,11 @@ TEST_CASE("post effects add one full-screen pass each, chained", "[passes][effec
   REQUIRE_FALSE(bloom.passes.count("tonemap"));
 }
 
-TEST_CASE("SSAO and SSR bring the G-buffer and the deferred path; nothing else does", "[passes][effects]") {
+TEST_CASE("SSAO and SSR bring the G-buffer and the deferred path; nothing else does",
+          "[passes][effects]") {
   Built ssao = build("ssao");
-  REQUIRE(ssao.passes == std::set<std::string>{"gbuffer", "ssao", "ssao blur", "deferred lighting"});
+  REQUIRE(ssao.passes ==
+          std::set<std::string>{"gbuffer", "ssao", "ssao blur", "deferred lighting"});
   REQUIRE(ssao.resources.count("gbuffer normal"));
   Built ssr = build("ssr,tonemap");
   REQUIRE(ssr.passes == std::set<std::string>{"gbuffer", "deferred lighting", "ssr", "tonemap"});
@@ -62,7 +65,8 @@ TEST_CASE("SSAO and SSR bring the G-buffer and the deferred path; nothing else d
   REQUIRE(both.passes.count("ssao"));
   REQUIRE(both.passes.count("ssr"));
   REQUIRE(both.passes.count("copy")); // SSR without post: copied into the output
-  for (const char* e : {"none", "tonemap", "bloom,fxaa", "grade"}) REQUIRE_FALSE(build(e).resources.count("gbuffer normal"));
+  for (const char* e : {"none", "tonemap", "bloom,fxaa", "grade"})
+    REQUIRE_FALSE(build(e).resources.count("gbuffer normal"));
 }
 
 TEST_CASE("MSAA adds a multisampled target only when asked", "[passes][effects]") {

@@ -29,7 +29,8 @@ TEST_CASE("1000 small frames in one process do not grow memory", "[passes][soak]
   long before = rssKiB();
   for (int i = 0; i < 1000; ++i) r.render(gpu, fs);
   long after = rssKiB();
-  std::printf("soak: RSS %ld KiB before, %ld KiB after 1000 frames (%+ld KiB)\n", before, after, after - before);
+  std::printf("soak: RSS %ld KiB before, %ld KiB after 1000 frames (%+ld KiB)\n", before, after,
+              after - before);
   // A leak of even one 32x18 rgba16float target per frame would add 4.5 MiB.
   REQUIRE(after - before < 1024);
 }

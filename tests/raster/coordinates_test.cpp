@@ -14,7 +14,8 @@ int covered(const Image& img, uint32_t x0, uint32_t y0, uint32_t x1, uint32_t y1
     for (uint32_t x = x0; x < x1; ++x) n += img.pixel(x, y)[3] > 0.5f;
   return n;
 }
-std::shared_ptr<Texture> depthTarget(Harness& h, uint32_t w, uint32_t hgt, TextureFormat f = TextureFormat::Depth32Float) {
+std::shared_ptr<Texture> depthTarget(Harness& h, uint32_t w, uint32_t hgt,
+                                     TextureFormat f = TextureFormat::Depth32Float) {
   TextureDescriptor d;
   d.size = {w, hgt, 1};
   d.format = f;
@@ -27,13 +28,15 @@ TEST_CASE("clip space is Y-up and the framebuffer Y-down", "[raster][coordinates
   Harness h;
   auto t = h.target(16, 16);
   // A quad in the upper half of clip space (y in [0, 1]) must land in rows 0..7.
-  h.draw(t, h.colorPipeline(TextureFormat::RGBA8Unorm), h.vertices(quad(-1, 0, 1, 1, 0.5f, 1, 1, 1, 1)), 6);
+  h.draw(t, h.colorPipeline(TextureFormat::RGBA8Unorm),
+         h.vertices(quad(-1, 0, 1, 1, 0.5f, 1, 1, 1, 1)), 6);
   Image img = h.read(t);
   REQUIRE(covered(img, 0, 0, 16, 8) == 16 * 8);
   REQUIRE(covered(img, 0, 8, 16, 16) == 0);
 }
 
-TEST_CASE("the viewport maps NDC per the spec's formula and the scissor clips", "[raster][coordinates]") {
+TEST_CASE("the viewport maps NDC per the spec's formula and the scissor clips",
+          "[raster][coordinates]") {
   Harness h;
   auto t = h.target(32, 32);
   auto pd = h.colorPipeline(TextureFormat::RGBA8Unorm);
@@ -51,7 +54,8 @@ TEST_CASE("the viewport maps NDC per the spec's formula and the scissor clips", 
   REQUIRE(covered(img, 0, 0, 32, 32) == 8);
 }
 
-TEST_CASE("primitives are clipped to 0 <= z <= w unless unclippedDepth, which clamps depth", "[raster][clip]") {
+TEST_CASE("primitives are clipped to 0 <= z <= w unless unclippedDepth, which clamps depth",
+          "[raster][clip]") {
   Harness h;
   auto color = h.target(8, 8);
   auto depth = depthTarget(h, 8, 8);
@@ -83,15 +87,17 @@ TEST_CASE("a triangle crossing the near plane keeps exactly its z >= 0 part", "[
   Harness h;
   auto color = h.target(16, 4);
   // z runs from -0.5 at x = -1 to +0.5 at x = +1 (w = 1): only the right half survives.
-  std::vector<ColorVertex> v = {{-1, -1, -0.5f, 1, 1, 1, 1, 1}, {1, -1, 0.5f, 1, 1, 1, 1, 1}, {1, 1, 0.5f, 1, 1, 1, 1, 1},
-                                {-1, -1, -0.5f, 1, 1, 1, 1, 1}, {1, 1, 0.5f, 1, 1, 1, 1, 1}, {-1, 1, -0.5f, 1, 1, 1, 1, 1}};
+  std::vector<ColorVertex> v = {{-1, -1, -0.5f, 1, 1, 1, 1, 1}, {1, -1, 0.5f, 1, 1, 1, 1, 1},
+                                {1, 1, 0.5f, 1, 1, 1, 1, 1},    {-1, -1, -0.5f, 1, 1, 1, 1, 1},
+                                {1, 1, 0.5f, 1, 1, 1, 1, 1},    {-1, 1, -0.5f, 1, 1, 1, 1, 1}};
   h.draw(color, h.colorPipeline(TextureFormat::RGBA8Unorm), h.vertices(v), 6);
   Image img = h.read(color);
   REQUIRE(covered(img, 0, 0, 8, 4) == 0);
   REQUIRE(covered(img, 8, 0, 16, 4) == 32);
 }
 
-TEST_CASE("viewport depth range maps z to minDepth + z (maxDepth - minDepth)", "[raster][coordinates]") {
+TEST_CASE("viewport depth range maps z to minDepth + z (maxDepth - minDepth)",
+          "[raster][coordinates]") {
   Harness h;
   auto color = h.target(4, 4);
   auto depth = depthTarget(h, 4, 4);
@@ -102,12 +108,14 @@ TEST_CASE("viewport depth range maps z to minDepth + z (maxDepth - minDepth)", "
   REQUIRE(h.read(depth).pixel(1, 1)[0] == Approx(0.4f).epsilon(1e-6));
 }
 
-TEST_CASE("front faces are counter-clockwise in clip space, through the Y flip", "[raster][facing]") {
+TEST_CASE("front faces are counter-clockwise in clip space, through the Y flip",
+          "[raster][facing]") {
   Harness h;
   auto t = h.target(8, 8);
   auto pd = h.colorPipeline(TextureFormat::RGBA8Unorm, "vs_color", "fs_front");
   // Counter-clockwise in clip space (Y up): bottom-left, bottom-right, top.
-  std::vector<ColorVertex> ccw = {{-1, -1, 0.5f, 1, 0, 0, 0, 1}, {3, -1, 0.5f, 1, 0, 0, 0, 1}, {-1, 3, 0.5f, 1, 0, 0, 0, 1}};
+  std::vector<ColorVertex> ccw = {
+      {-1, -1, 0.5f, 1, 0, 0, 0, 1}, {3, -1, 0.5f, 1, 0, 0, 0, 1}, {-1, 3, 0.5f, 1, 0, 0, 0, 1}};
   std::vector<ColorVertex> cw = {ccw[0], ccw[2], ccw[1]};
   h.draw(t, pd, h.vertices(ccw), 3);
   REQUIRE(h.read(t).pixel(4, 4)[0] == 1.0f); // front: red

@@ -10,8 +10,9 @@
 using namespace tessera;
 
 namespace {
-std::vector<uint8_t> renderBytes(const std::string& scene, uint32_t threads, bool simd,
-                                 shaders::ShadingArithmetic arithmetic = shaders::ShadingArithmetic::Exact) {
+std::vector<uint8_t>
+renderBytes(const std::string& scene, uint32_t threads, bool simd,
+            shaders::ShadingArithmetic arithmetic = shaders::ShadingArithmetic::Exact) {
   RasterOptions o;
   o.threads = threads;
   o.simd = simd;
@@ -30,7 +31,8 @@ std::vector<uint8_t> renderBytes(const std::string& scene, uint32_t threads, boo
 }
 } // namespace
 
-TEST_CASE("frames are bit-identical with 1, 2 and 7 threads and across runs", "[raster][determinism]") {
+TEST_CASE("frames are bit-identical with 1, 2 and 7 threads and across runs",
+          "[raster][determinism]") {
   for (const char* scene : {"demo", "ssao"}) {
     auto one = renderBytes(scene, 1, true);
     INFO(scene);
@@ -40,14 +42,16 @@ TEST_CASE("frames are bit-identical with 1, 2 and 7 threads and across runs", "[
   }
 }
 
-TEST_CASE("the SIMD path and the scalar reference path agree bit for bit", "[raster][determinism][simd]") {
+TEST_CASE("the SIMD path and the scalar reference path agree bit for bit",
+          "[raster][determinism][simd]") {
   for (const std::string& scene : builtinSceneNames()) {
     INFO(scene);
     REQUIRE(renderBytes(scene, 2, true) == renderBytes(scene, 2, false));
   }
 }
 
-TEST_CASE("the fast and reference arithmetics also agree between the SIMD and scalar paths", "[raster][determinism][simd]") {
+TEST_CASE("the fast and reference arithmetics also agree between the SIMD and scalar paths",
+          "[raster][determinism][simd]") {
   for (auto a : {shaders::ShadingArithmetic::Fast, shaders::ShadingArithmetic::Reference})
     for (const char* scene : {"demo", "ssao"}) {
       INFO(scene << " " << shaders::toString(a));

@@ -10,7 +10,8 @@ using namespace tessera;
 using namespace tessera::test;
 
 namespace {
-RenderPipelineDescriptor additive(Harness& h, const std::string& vs = "vs_color", const std::string& fs = "fs_color") {
+RenderPipelineDescriptor additive(Harness& h, const std::string& vs = "vs_color",
+                                  const std::string& fs = "fs_color") {
   auto pd = h.colorPipeline(TextureFormat::RGBA16Float, vs, fs);
   BlendState b;
   b.color = {BlendOperation::Add, BlendFactor::One, BlendFactor::One};
@@ -31,7 +32,8 @@ TEST_CASE("a jittered grid mesh covers each interior pixel exactly once", "[rast
   for (int trial = 0; trial < 4; ++trial) {
     Harness h(trial % 2 ? 2 : 1);
     // Grid vertices with random subpixel offsets (interior only, so the hull is a rectangle).
-    std::vector<std::vector<std::pair<float, float>>> g(N + 1, std::vector<std::pair<float, float>>(N + 1));
+    std::vector<std::vector<std::pair<float, float>>> g(
+        N + 1, std::vector<std::pair<float, float>>(N + 1));
     for (uint32_t j = 0; j <= N; ++j)
       for (uint32_t i = 0; i <= N; ++i) {
         float x = 4 + i * 56.0f / N, y = 4 + j * 56.0f / N;
@@ -44,8 +46,12 @@ TEST_CASE("a jittered grid mesh covers each interior pixel exactly once", "[rast
       for (uint32_t i = 0; i < N; ++i) {
         auto p = [&](uint32_t a, uint32_t b) { return at(g[b][a].first, g[b][a].second, W, H); };
         bool flip = (i + j + trial) % 2;
-        if (flip) v.insert(v.end(), {p(i, j), p(i + 1, j), p(i + 1, j + 1), p(i, j), p(i + 1, j + 1), p(i, j + 1)});
-        else v.insert(v.end(), {p(i, j), p(i + 1, j), p(i, j + 1), p(i + 1, j), p(i + 1, j + 1), p(i, j + 1)});
+        if (flip)
+          v.insert(v.end(),
+                   {p(i, j), p(i + 1, j), p(i + 1, j + 1), p(i, j), p(i + 1, j + 1), p(i, j + 1)});
+        else
+          v.insert(v.end(),
+                   {p(i, j), p(i + 1, j), p(i, j + 1), p(i + 1, j), p(i + 1, j + 1), p(i, j + 1)});
       }
     auto t = h.target(W, H, TextureFormat::RGBA16Float);
     h.draw(t, additive(h), h.vertices(v), uint32_t(v.size()));
@@ -93,7 +99,8 @@ TEST_CASE("a triangle fan with a shared centre leaves no gap and no double hit",
   REQUIRE(hits > 600);
 }
 
-TEST_CASE("samples on an edge belong to the triangle only for top and left edges", "[raster][fill]") {
+TEST_CASE("samples on an edge belong to the triangle only for top and left edges",
+          "[raster][fill]") {
   // Rectangle with edges through pixel centres: x = 2.5 (left, inclusive), x = 5.5 (right,
   // exclusive), y = 2.5 (top, inclusive), y = 5.5 (bottom, exclusive) -> pixels 2..4 x 2..4.
   const uint32_t W = 8, H = 8;
@@ -111,7 +118,8 @@ TEST_CASE("samples on an edge belong to the triangle only for top and left edges
     }
 }
 
-TEST_CASE("the full-screen triangle from vertex_index covers every pixel exactly once", "[raster][fullscreen]") {
+TEST_CASE("the full-screen triangle from vertex_index covers every pixel exactly once",
+          "[raster][fullscreen]") {
   for (auto [W, H] : {std::pair<uint32_t, uint32_t>{37, 23}, {128, 72}, {1, 1}}) {
     Harness h;
     RenderPipelineDescriptor pd;

@@ -24,7 +24,9 @@ int lit(const Image& img) {
     for (uint32_t x = 0; x < img.width; ++x) n += img.pixel(x, y)[0] > 0.5f;
   return n;
 }
-ColorVertex P(float x, float y, float z, float w) { return {x, y, z, w, 1, 1, 1, 1}; }
+ColorVertex P(float x, float y, float z, float w) {
+  return {x, y, z, w, 1, 1, 1, 1};
+}
 } // namespace
 
 namespace {
@@ -38,12 +40,14 @@ std::shared_ptr<Texture> depth32(Harness& h) {
 }
 } // namespace
 
-TEST_CASE("zero-area and sliver triangles cover nothing or only what they contain", "[raster][hard]") {
+TEST_CASE("zero-area and sliver triangles cover nothing or only what they contain",
+          "[raster][hard]") {
   Harness h;
   auto t = h.target(32, 32);
   // Degenerate: all three vertices on a line; a sliver 1e-4 pixels thick between pixel rows.
-  std::vector<ColorVertex> v = {P(-1, -1, 0.5f, 1), P(0, 0, 0.5f, 1), P(1, 1, 0.5f, 1),
-                                P(-1, 0.01f, 0.5f, 1), P(1, 0.01f, 0.5f, 1), P(1, 0.01f + 2e-5f, 0.5f, 1)};
+  std::vector<ColorVertex> v = {P(-1, -1, 0.5f, 1),   P(0, 0, 0.5f, 1),
+                                P(1, 1, 0.5f, 1),     P(-1, 0.01f, 0.5f, 1),
+                                P(1, 0.01f, 0.5f, 1), P(1, 0.01f + 2e-5f, 0.5f, 1)};
   h.draw(t, h.colorPipeline(TextureFormat::RGBA8Unorm), h.vertices(v), 6);
   // The sliver sits between row centres (y = 0.01 in clip space is 15.84 px): no centre inside.
   REQUIRE(lit(h.read(t)) == 0);
@@ -54,7 +58,8 @@ TEST_CASE("huge triangles and huge world coordinates rasterize exactly", "[raste
   auto t = h.target(64, 64);
   // A triangle 1e4 pixels wide (clip coordinates up to 300 w) still covers exactly the quad's
   // half-plane: its hypotenuse passes through the target's diagonal.
-  std::vector<ColorVertex> v = {P(-313, -313, 0.5f, 1), P(313, -313, 0.5f, 1), P(-313, 313, 0.5f, 1)};
+  std::vector<ColorVertex> v = {P(-313, -313, 0.5f, 1), P(313, -313, 0.5f, 1),
+                                P(-313, 313, 0.5f, 1)};
   h.draw(t, h.colorPipeline(TextureFormat::RGBA8Unorm), h.vertices(v), 3);
   Image img = h.read(t);
   for (uint32_t y = 0; y < 64; ++y)
@@ -70,12 +75,14 @@ TEST_CASE("huge triangles and huge world coordinates rasterize exactly", "[raste
   REQUIRE(lit(h.read(t)) == 64 * 64);
 }
 
-TEST_CASE("vertices behind the camera and on the near plane are clipped, not wrapped", "[raster][hard]") {
+TEST_CASE("vertices behind the camera and on the near plane are clipped, not wrapped",
+          "[raster][hard]") {
   Harness h;
   auto t = h.target(32, 32);
   // One vertex with w < 0 (behind the eye), one with w ~ 0: the visible part is the clipped
   // polygon in front, never a triangle wrapped through infinity.
-  std::vector<ColorVertex> v = {P(-0.5f, -0.5f, 0.5f, 1), P(0.5f, -0.5f, 0.5f, 1), P(0.2f, 0.9f, -0.5f, -1)};
+  std::vector<ColorVertex> v = {P(-0.5f, -0.5f, 0.5f, 1), P(0.5f, -0.5f, 0.5f, 1),
+                                P(0.2f, 0.9f, -0.5f, -1)};
   h.draw(t, h.colorPipeline(TextureFormat::RGBA8Unorm), h.vertices(v), 3);
   Image img = h.read(t);
   REQUIRE(allFinite(img));
@@ -90,15 +97,18 @@ TEST_CASE("vertices behind the camera and on the near plane are clipped, not wra
   REQUIRE(lit(img) > 40);
   // A triangle whose apex lies behind the eye on the line through the base projects to a line:
   // y = -0.5 w along both sides, so it covers nothing.
-  std::vector<ColorVertex> flat = {P(-0.5f, -0.5f, 0.5f, 1), P(0.5f, -0.5f, 0.5f, 1), P(0.2f, 0.5f, -0.5f, -1)};
+  std::vector<ColorVertex> flat = {P(-0.5f, -0.5f, 0.5f, 1), P(0.5f, -0.5f, 0.5f, 1),
+                                   P(0.2f, 0.5f, -0.5f, -1)};
   h.draw(t, h.colorPipeline(TextureFormat::RGBA8Unorm), h.vertices(flat), 3);
   REQUIRE(lit(h.read(t)) == 0);
-  std::vector<ColorVertex> nearPlane = {P(-1, -1, 0, 1e-30f), P(1, -1, 0, 1e-30f), P(0, 1, 0.5f, 1)};
+  std::vector<ColorVertex> nearPlane = {P(-1, -1, 0, 1e-30f), P(1, -1, 0, 1e-30f),
+                                        P(0, 1, 0.5f, 1)};
   h.draw(t, h.colorPipeline(TextureFormat::RGBA8Unorm), h.vertices(nearPlane), 3);
   REQUIRE(allFinite(h.read(t)));
 }
 
-TEST_CASE("a 16384x16384 target: edge functions do not overflow at the far corner", "[raster][hard]") {
+TEST_CASE("a 16384x16384 target: edge functions do not overflow at the far corner",
+          "[raster][hard]") {
   Harness h;
   auto t = h.target(16384, 16384, TextureFormat::R8Unorm);
   // A 3-pixel triangle at the bottom-right corner.
@@ -143,7 +153,8 @@ TEST_CASE("depth bias extremes are clamped to the viewport depth range", "[raste
   }
 }
 
-TEST_CASE("additive blending that overflows rgba16float saturates to +Inf, not NaN", "[raster][hard][blend]") {
+TEST_CASE("additive blending that overflows rgba16float saturates to +Inf, not NaN",
+          "[raster][hard][blend]") {
   Harness h;
   auto t = h.target(2, 2, TextureFormat::RGBA16Float);
   auto pd = h.colorPipeline(TextureFormat::RGBA16Float);
@@ -158,7 +169,8 @@ TEST_CASE("additive blending that overflows rgba16float saturates to +Inf, not N
   REQUIRE(std::isinf(h.read(t).pixel(0, 0)[0]));
 }
 
-TEST_CASE("tone mapping and bloom turn Inf and NaN HDR input into finite output", "[shading][hard][post]") {
+TEST_CASE("tone mapping and bloom turn Inf and NaN HDR input into finite output",
+          "[shading][hard][post]") {
   // The scalar curves: sanitised input goes through each operator to [0, 1].
   for (float x : {0.0f, 1e-30f, 0.5f, 1e4f, 65504.0f}) {
     float a = shaders::acesFit(x);
@@ -179,7 +191,8 @@ TEST_CASE("tone mapping and bloom turn Inf and NaN HDR input into finite output"
   REQUIRE(allFinite(readTexture(*r.render(r.upload(s, fs), fs).color)));
 }
 
-TEST_CASE("SSAO and SSR handle sky pixels, screen borders and rays leaving the screen", "[passes][hard]") {
+TEST_CASE("SSAO and SSR handle sky pixels, screen borders and rays leaving the screen",
+          "[passes][hard]") {
   auto device = createDevice();
   SceneRenderer r(*device);
   for (const char* name : {"ssao", "reflections"}) {
@@ -187,7 +200,7 @@ TEST_CASE("SSAO and SSR handle sky pixels, screen borders and rays leaving the s
     FrameSettings fs = s.settings;
     fs.width = 96, fs.height = 54;
     fs.effects = parseEffects("ssao,ssr");
-    fs.ssao.radius = 50.0f; // samples far off screen and across every depth discontinuity
+    fs.ssao.radius = 50.0f;    // samples far off screen and across every depth discontinuity
     fs.ssr.maxDistance = 1e4f; // rays leave the screen
     fs.outputFormat = TextureFormat::RGBA16Float;
     AovRequest aov;
@@ -197,7 +210,8 @@ TEST_CASE("SSAO and SSR handle sky pixels, screen borders and rays leaving the s
     INFO(name);
     REQUIRE(allFinite(img));
     REQUIRE(allFinite(ao));
-    for (size_t i = 0; i < ao.rgba.size(); i += 4) REQUIRE((ao.rgba[i] >= 0.0f && ao.rgba[i] <= 1.0f));
+    for (size_t i = 0; i < ao.rgba.size(); i += 4)
+      REQUIRE((ao.rgba[i] >= 0.0f && ao.rgba[i] <= 1.0f));
     // Sky pixels (the top-left corner is sky in both scenes) keep AO 1 and the clear colour.
     REQUIRE(ao.pixel(0, 0)[0] == 1.0f);
   }

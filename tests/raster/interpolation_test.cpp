@@ -23,7 +23,9 @@ Expected analytic(const std::vector<ColorVertex>& v, uint32_t W, uint32_t H, dou
     sx[i] = std::round((v[i].x / v[i].w + 1) * 0.5 * W * 256.0) / 256.0;
     sy[i] = std::round((1 - v[i].y / v[i].w) * 0.5 * H * 256.0) / 256.0;
   }
-  auto edge = [&](int a, int b) { return (sx[b] - sx[a]) * (py - sy[a]) - (sy[b] - sy[a]) * (px - sx[a]); };
+  auto edge = [&](int a, int b) {
+    return (sx[b] - sx[a]) * (py - sy[a]) - (sy[b] - sy[a]) * (px - sx[a]);
+  };
   double area = (sx[1] - sx[0]) * (sy[2] - sy[0]) - (sy[1] - sy[0]) * (sx[2] - sx[0]);
   double l0 = edge(1, 2) / area, l1 = edge(2, 0) / area, l2 = edge(0, 1) / area;
   double q0 = l0 / v[0].w, q1 = l1 / v[1].w, q2 = l2 / v[2].w;
@@ -36,7 +38,8 @@ Expected analytic(const std::vector<ColorVertex>& v, uint32_t W, uint32_t H, dou
 }
 } // namespace
 
-TEST_CASE("interpolation is perspective-correct, linear or flat as declared", "[raster][interpolation]") {
+TEST_CASE("interpolation is perspective-correct, linear or flat as declared",
+          "[raster][interpolation]") {
   const uint32_t W = 48, H = 40;
   // Very different w per vertex so perspective correction matters.
   std::vector<ColorVertex> v = {{-0.9f, -0.8f, 0.1f, 1.0f, 0.0f, 0, 0, 1},

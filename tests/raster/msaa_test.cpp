@@ -41,7 +41,8 @@ TEST_CASE("4x MSAA covers exactly the standard sample positions", "[raster][msaa
     for (bool horizontal : {false, true}) {
       // Expected: samples of pixel (1,1) on the covered side of the edge at 1 + frac.
       int n = 0;
-      for (auto& p : kPos) n += horizontal ? (p[1] < frac) : (p[0] < frac); // covered side: above / left
+      for (auto& p : kPos)
+        n += horizontal ? (p[1] < frac) : (p[0] < frac); // covered side: above / left
       INFO("edge at " << frac << (horizontal ? " (horizontal)" : " (vertical)"));
       float expected = std::floor(n / 4.0 * 255.0 + 0.5) / 255.0f;
       REQUIRE(resolvedLeftOf(1.0 + frac, horizontal) == Approx(expected).margin(1e-6));

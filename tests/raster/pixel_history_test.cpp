@@ -15,7 +15,8 @@ std::vector<FragmentFate> fates(const PixelHistoryRecorder& h) {
 }
 } // namespace
 
-TEST_CASE("overlapping triangles with a depth test: one lands, one fails depth", "[raster][history]") {
+TEST_CASE("overlapping triangles with a depth test: one lands, one fails depth",
+          "[raster][history]") {
   Harness h;
   PixelHistoryRecorder hist(4, 4);
   rasterizerOf(*h.device)->setPixelHistory(&hist);
@@ -30,7 +31,8 @@ TEST_CASE("overlapping triangles with a depth test: one lands, one fails depth",
   auto near = quad(-1, -1, 1, 1, 0.25f, 1, 0, 0, 1), far = quad(-1, -1, 1, 1, 0.75f, 0, 1, 0, 1);
   near.insert(near.end(), far.begin(), far.end());
   h.draw(color, pd, h.vertices(near), 12, {}, depth, 1.0f);
-  REQUIRE(fates(hist) == std::vector<FragmentFate>{FragmentFate::Written, FragmentFate::DepthFailed});
+  REQUIRE(fates(hist) ==
+          std::vector<FragmentFate>{FragmentFate::Written, FragmentFate::DepthFailed});
   REQUIRE(hist.events()[0].depth == 0.25f);
   REQUIRE(hist.events()[0].storedDepth == 1.0f);
   REQUIRE(hist.events()[1].depth == 0.75f);
@@ -50,18 +52,22 @@ TEST_CASE("discarded, scissored and culled fragments say why", "[raster][history
   rasterizerOf(*h.device)->setPixelHistory(&hist);
   auto color = h.target(8, 8);
   // Discard: alpha 0.25 < 0.5.
-  h.draw(color, h.colorPipeline(TextureFormat::RGBA8Unorm, "vs_color", "fs_discard"), h.vertices(quad(-1, -1, 1, 1, 0.5f, 1, 1, 1, 0.25f)), 6);
+  h.draw(color, h.colorPipeline(TextureFormat::RGBA8Unorm, "vs_color", "fs_discard"),
+         h.vertices(quad(-1, -1, 1, 1, 0.5f, 1, 1, 1, 0.25f)), 6);
   // Scissored: the scissor excludes pixel (2, 2).
-  h.draw(color, h.colorPipeline(TextureFormat::RGBA8Unorm), h.vertices(quad(-1, -1, 1, 1, 0.5f, 1, 1, 1, 1)), 6, {}, nullptr, 1,
+  h.draw(color, h.colorPipeline(TextureFormat::RGBA8Unorm),
+         h.vertices(quad(-1, -1, 1, 1, 0.5f, 1, 1, 1, 1)), 6, {}, nullptr, 1,
          [](RenderPassEncoder& p) { p.setScissorRect(4, 4, 4, 4); });
   // Culled: a clockwise (back-facing) triangle with cullMode back.
   auto pd = h.colorPipeline(TextureFormat::RGBA8Unorm);
   pd.primitive.cullMode = CullMode::Back;
-  std::vector<ColorVertex> cw = {{-1, -1, 0.5f, 1, 1, 1, 1, 1}, {-1, 3, 0.5f, 1, 1, 1, 1, 1}, {3, -1, 0.5f, 1, 1, 1, 1, 1}};
+  std::vector<ColorVertex> cw = {
+      {-1, -1, 0.5f, 1, 1, 1, 1, 1}, {-1, 3, 0.5f, 1, 1, 1, 1, 1}, {3, -1, 0.5f, 1, 1, 1, 1, 1}};
   h.draw(color, pd, h.vertices(cw), 3);
   auto f = fates(hist);
   // The pixel lies in one of each quad's two triangles.
-  REQUIRE(f == std::vector<FragmentFate>{FragmentFate::Discarded, FragmentFate::Scissored, FragmentFate::Culled});
+  REQUIRE(f == std::vector<FragmentFate>{FragmentFate::Discarded, FragmentFate::Scissored,
+                                         FragmentFate::Culled});
   REQUIRE(hist.events()[0].shaded);
   REQUIRE_FALSE(hist.events()[1].shaded);
   REQUIRE(hist.passes().size() == 3);

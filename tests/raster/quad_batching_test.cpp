@@ -23,27 +23,37 @@ std::vector<ColorVertex> smallTriangles(bool twoDepths) {
   uint32_t state = 2024;
   auto next = [&] { return (state = state * 1664525u + 1013904223u) >> 8; };
   auto colour = [&](float x, float y, float z) {
-    return ColorVertex{x, y, z, 1.0f, float(next() % 256) / 255.0f, float(next() % 256) / 255.0f,
-                       float(next() % 256) / 255.0f, float(next() % 5 + 4) / 8.0f};
+    return ColorVertex{x,
+                       y,
+                       z,
+                       1.0f,
+                       float(next() % 256) / 255.0f,
+                       float(next() % 256) / 255.0f,
+                       float(next() % 256) / 255.0f,
+                       float(next() % 5 + 4) / 8.0f};
   };
   std::vector<ColorVertex> v;
   const float cell = 6.0f / float(kW) * 2.0f; // 6 pixels in clip units (x)
   for (float y = -0.8f; y < 0.0f; y += cell)
     for (float x = -0.9f; x < 0.9f; x += cell) {
       const float z = twoDepths ? float(next() % 2 + 1) / 4.0f : float(next() % 5) / 8.0f;
-      v.push_back(colour(x, y, z)), v.push_back(colour(x + cell, y, z)), v.push_back(colour(x, y + cell, z));
-      v.push_back(colour(x + cell, y, z)), v.push_back(colour(x + cell, y + cell, z)), v.push_back(colour(x, y + cell, z));
+      v.push_back(colour(x, y, z)), v.push_back(colour(x + cell, y, z)),
+          v.push_back(colour(x, y + cell, z));
+      v.push_back(colour(x + cell, y, z)), v.push_back(colour(x + cell, y + cell, z)),
+          v.push_back(colour(x, y + cell, z));
     }
   float cx = 0, cy = 0;
   for (int i = 0; i < 900; ++i) {
     // Three consecutive triangles around one centre: they overlap while one batch is pending.
-    if (i % 3 == 0) cx = float(next() % 2001) / 1000.0f - 1.0f, cy = float(next() % 2001) / 1000.0f - 1.0f;
+    if (i % 3 == 0)
+      cx = float(next() % 2001) / 1000.0f - 1.0f, cy = float(next() % 2001) / 1000.0f - 1.0f;
     const float z = twoDepths ? float(next() % 2 + 1) / 4.0f : float(next() % 9) / 8.0f;
     for (int k = 0; k < 3; ++k) {
       // Up to 3 pixels from the centre: tiny triangles, several to a batch.
       const float dx = float(int(next() % 601) - 300) / 300.0f * 6.0f / float(kW),
                   dy = float(int(next() % 601) - 300) / 300.0f * 6.0f / float(kH);
-      v.push_back(colour(cx + dx, cy + dy, i % 2 || twoDepths ? z : std::min(1.0f, z + 0.05f * float(k))));
+      v.push_back(
+          colour(cx + dx, cy + dy, i % 2 || twoDepths ? z : std::min(1.0f, z + 0.05f * float(k))));
     }
   }
   return v;
@@ -77,8 +87,8 @@ std::pair<std::vector<uint8_t>, std::vector<uint8_t>> render(const Variant& v, b
     depth = h.device->createTexture(d);
   }
   auto pd = v.bothFacings ? h.colorPipeline(TextureFormat::RGBA16Float, "vs_color", "fs_front")
-            : v.flat      ? h.colorPipeline(TextureFormat::RGBA16Float, "vs_color_flat", "fs_color_flat")
-                          : h.colorPipeline(TextureFormat::RGBA16Float);
+            : v.flat ? h.colorPipeline(TextureFormat::RGBA16Float, "vs_color_flat", "fs_color_flat")
+                     : h.colorPipeline(TextureFormat::RGBA16Float);
   pd.primitive.cullMode = v.bothFacings ? CullMode::None : CullMode::Back;
   pd.multisample.count = v.samples;
   if (v.depth) pd.depthStencil = DepthStencilState{TextureFormat::Depth32Float, true, v.compare};
@@ -94,7 +104,8 @@ std::pair<std::vector<uint8_t>, std::vector<uint8_t>> render(const Variant& v, b
   if (depth) {
     RenderPassDepthStencilAttachment da;
     da.view = depth->createView();
-    da.depthClearValue = v.clearDepth, da.depthLoadOp = LoadOp::Clear, da.depthStoreOp = StoreOp::Store;
+    da.depthClearValue = v.clearDepth, da.depthLoadOp = LoadOp::Clear,
+    da.depthStoreOp = StoreOp::Store;
     rp.depthStencilAttachment = da;
   }
   auto pass = enc->beginRenderPass(rp);
@@ -103,22 +114,26 @@ std::pair<std::vector<uint8_t>, std::vector<uint8_t>> render(const Variant& v, b
   pass->draw(uint32_t(vertices.size()));
   pass->end();
   h.device->queue().submit({enc->finish()});
-  return {h.readBytes(resolved ? resolved : color), depth && v.samples == 1 ? h.readBytes(depth) : std::vector<uint8_t>{}};
+  return {h.readBytes(resolved ? resolved : color),
+          depth && v.samples == 1 ? h.readBytes(depth) : std::vector<uint8_t>{}};
 }
 } // namespace
 
-TEST_CASE("quads of several triangles shaded as one batch give the triangle-by-triangle frame", "[raster][simd][batching]") {
-  Variant variants[] = {{"less"},
-                        {"less-equal", true, CompareFunction::LessEqual},
-                        // Not monotone: a pending quad's depth write can turn a later fragment's
-                        // failure into a pass, so a batch must not hold a pixel twice.
-                        {"not-equal", true, CompareFunction::NotEqual, 0.5f},
-                        {"not-equal, two depths", true, CompareFunction::NotEqual, 0.5f, false, false, false, 1, true},
-                        {"equal", true, CompareFunction::Equal, 0.5f},
-                        {"alpha blending, no depth", false, CompareFunction::Always, 1.0f, true},
-                        {"both facings", true, CompareFunction::LessEqual, 1.0f, false, true},
-                        {"flat interpolation", true, CompareFunction::Less, 1.0f, false, false, true},
-                        {"4x MSAA", true, CompareFunction::Less, 1.0f, false, false, false, 4}};
+TEST_CASE("quads of several triangles shaded as one batch give the triangle-by-triangle frame",
+          "[raster][simd][batching]") {
+  Variant variants[] = {
+      {"less"},
+      {"less-equal", true, CompareFunction::LessEqual},
+      // Not monotone: a pending quad's depth write can turn a later fragment's
+      // failure into a pass, so a batch must not hold a pixel twice.
+      {"not-equal", true, CompareFunction::NotEqual, 0.5f},
+      {"not-equal, two depths", true, CompareFunction::NotEqual, 0.5f, false, false, false, 1,
+       true},
+      {"equal", true, CompareFunction::Equal, 0.5f},
+      {"alpha blending, no depth", false, CompareFunction::Always, 1.0f, true},
+      {"both facings", true, CompareFunction::LessEqual, 1.0f, false, true},
+      {"flat interpolation", true, CompareFunction::Less, 1.0f, false, false, true},
+      {"4x MSAA", true, CompareFunction::Less, 1.0f, false, false, false, 4}};
   for (const Variant& v : variants) {
     INFO(v.name);
     const auto simd = render(v, true), scalar = render(v, false);

@@ -8,7 +8,9 @@ using namespace tessera;
 using namespace tessera::test;
 
 namespace {
-ColorVertex px(float fx, float fy, uint32_t W, uint32_t H) { return {fx / W * 2 - 1, 1 - fy / H * 2, 0.5f, 1, 1, 1, 1, 1}; }
+ColorVertex px(float fx, float fy, uint32_t W, uint32_t H) {
+  return {fx / W * 2 - 1, 1 - fy / H * 2, 0.5f, 1, 1, 1, 1, 1};
+}
 int count(const Image& img) {
   int n = 0;
   for (uint32_t y = 0; y < img.height; ++y)
@@ -40,7 +42,8 @@ TEST_CASE("lines are one pixel wide along their minor axis", "[raster][topology]
   REQUIRE(count(img) == 10); // pixels 2..11 of row 3
   for (uint32_t x = 2; x < 12; ++x) REQUIRE(img.pixel(x, 3)[0] == 1.0f);
   pd.primitive.topology = PrimitiveTopology::LineStrip;
-  h.draw(t, pd, h.vertices({px(1.5f, 1.0f, 16, 8), px(1.5f, 7.0f, 16, 8), px(9.0f, 6.5f, 16, 8)}), 3);
+  h.draw(t, pd, h.vertices({px(1.5f, 1.0f, 16, 8), px(1.5f, 7.0f, 16, 8), px(9.0f, 6.5f, 16, 8)}),
+         3);
   img = h.read(t);
   for (uint32_t y = 1; y < 7; ++y) REQUIRE(img.pixel(1, y)[0] == 1.0f);
   REQUIRE(img.pixel(5, 6)[0] == 1.0f);
@@ -50,7 +53,7 @@ TEST_CASE("triangle strips restart at 0xFFFF with stripIndexFormat uint16", "[ra
   Harness h;
   const uint32_t W = 16, H = 8;
   auto t = h.target(W, H);
-  std::vector<ColorVertex> v = {px(0, 0, W, H), px(0, 8, W, H), px(4, 0, W, H), px(4, 8, W, H),
+  std::vector<ColorVertex> v = {px(0, 0, W, H), px(0, 8, W, H), px(4, 0, W, H),  px(4, 8, W, H),
                                 px(8, 0, W, H), px(8, 8, W, H), px(12, 0, W, H), px(12, 8, W, H)};
   uint16_t idx[] = {0, 1, 2, 3, 0xFFFF, 4, 5, 6, 7, 0};
   auto pd = h.colorPipeline(TextureFormat::RGBA8Unorm);
@@ -74,7 +77,8 @@ TEST_CASE("triangle strips restart at 0xFFFF with stripIndexFormat uint16", "[ra
   Image img = h.read(t);
   // Quads [0,4) and [8,12) are filled; the gap [4,8) is not (the restart broke the strip).
   for (uint32_t y = 0; y < H; ++y)
-    for (uint32_t x = 0; x < W; ++x) REQUIRE((img.pixel(x, y)[0] == 1.0f) == (x < 4 || (x >= 8 && x < 12)));
+    for (uint32_t x = 0; x < W; ++x)
+      REQUIRE((img.pixel(x, y)[0] == 1.0f) == (x < 4 || (x >= 8 && x < 12)));
 }
 
 TEST_CASE("drawIndexed applies baseVertex and firstIndex", "[raster][topology]") {

@@ -33,7 +33,8 @@ TEST_CASE("vertex formats convert per the spec's rules", "[raster][vertex]") {
   REQUIRE(out[1] == -2.0f);
 }
 
-TEST_CASE("instance-step attributes advance per instance from firstInstance", "[raster][vertex][instancing]") {
+TEST_CASE("instance-step attributes advance per instance from firstInstance",
+          "[raster][vertex][instancing]") {
   Harness h;
   auto t = h.target(8, 2);
   auto pd = h.colorPipeline(TextureFormat::RGBA8Unorm, "vs_color_instanced", "fs_color");

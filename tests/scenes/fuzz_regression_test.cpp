@@ -19,7 +19,8 @@ TEST_CASE("fuzzer-found inputs are rejected with a clear error", "[scenes][fuzz]
     if (e.path().extension() == ".json")
       REQUIRE_THROWS_AS(tessera::loadSceneFileBytes(bytes, e.path().string()), tessera::LoadError);
     else
-      REQUIRE_THROWS_AS(tessera::loadGltfBytes(bytes, e.path().string(), "/nonexistent"), tessera::LoadError);
+      REQUIRE_THROWS_AS(tessera::loadGltfBytes(bytes, e.path().string(), "/nonexistent"),
+                        tessera::LoadError);
     ++n;
   }
   REQUIRE(n >= 2);

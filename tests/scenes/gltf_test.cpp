@@ -1,10 +1,10 @@
 // glTF loading of files the tests write themselves: data URIs, external buffers and images,
 // .glb, node hierarchies, cameras, lights, generated tangents; and clear errors for bad input.
+#include "core/image.hpp"
+#include "raster/rasterizer.hpp"
 #include "scenes/gltf_writer.hpp"
 #include "scenes/scene_loader.hpp"
 #include "scenes/scene_renderer.hpp"
-#include "raster/rasterizer.hpp"
-#include "core/image.hpp"
 
 #include <catch2/catch.hpp>
 #include <filesystem>
@@ -16,7 +16,8 @@ using Catch::Matchers::Contains;
 namespace fs = std::filesystem;
 
 namespace {
-std::string write(const std::string& name, GltfQuad q, const std::function<void(nlohmann::json&)>& edit = {}) {
+std::string write(const std::string& name, GltfQuad q,
+                  const std::function<void(nlohmann::json&)>& edit = {}) {
   std::string dir = tempDir(name);
   GltfFile f = makeQuad(q, dir);
   if (edit) edit(f.doc);
@@ -43,7 +44,8 @@ TEST_CASE("a glTF with a data-URI buffer loads meshes, hierarchy and camera", "[
   REQUIRE_FALSE(s.settings.effects.any());
 }
 
-TEST_CASE("missing tangents are generated from the UVs with glTF handedness", "[scenes][gltf][tangents]") {
+TEST_CASE("missing tangents are generated from the UVs with glTF handedness",
+          "[scenes][gltf][tangents]") {
   Scene s = loadGltf(write("tangents", {}));
   const MeshData& m = s.meshes[0];
   REQUIRE(m.tangents.size() == 4);
@@ -57,27 +59,34 @@ TEST_CASE("missing tangents are generated from the UVs with glTF handedness", "[
   REQUIRE(given.meshes[0].tangents[0].w == 1.0f);
 }
 
-TEST_CASE("external buffers, external and embedded PNG images, and .glb all load", "[scenes][gltf]") {
+TEST_CASE("external buffers, external and embedded PNG images, and .glb all load",
+          "[scenes][gltf]") {
   Scene ext = loadGltf(write("external", {.texture = true, .buffer = GltfQuad::Buffer::External}));
   REQUIRE(ext.textures.size() == 1);
   REQUIRE(ext.textures[0].width == 2);
-  REQUIRE(ext.textures[0].srgb); // base colour: sRGB
+  REQUIRE(ext.textures[0].srgb);            // base colour: sRGB
   REQUIRE(ext.textures[0].rgba8[0] == 255); // red texel first
   REQUIRE(ext.textures[0].rgba8[5] == 255); // green second
   REQUIRE(ext.materials[0].sampler.magFilter == FilterMode::Nearest);
   REQUIRE(ext.materials[0].sampler.addressModeU == AddressMode::ClampToEdge);
-  Scene glb = loadGltf(write("glb", {.texture = true, .textureInBuffer = true, .buffer = GltfQuad::Buffer::Glb}));
+  Scene glb = loadGltf(
+      write("glb", {.texture = true, .textureInBuffer = true, .buffer = GltfQuad::Buffer::Glb}));
   REQUIRE(glb.textures.size() == 1);
   REQUIRE(glb.textures[0].rgba8[8 + 2] == 255); // blue third
   REQUIRE(glb.instances.size() == 2);
 }
 
-TEST_CASE("KHR_lights_punctual lights take their node's position and -Z direction", "[scenes][gltf][lights]") {
+TEST_CASE("KHR_lights_punctual lights take their node's position and -Z direction",
+          "[scenes][gltf][lights]") {
   Scene s = loadGltf(write("lights", {}, [](nlohmann::json& d) {
     d["extensionsUsed"] = {"KHR_lights_punctual"};
-    d["extensions"]["KHR_lights_punctual"]["lights"] = {{{"type", "spot"}, {"intensity", 20}, {"color", {1, 0.5, 0.25}},
-                                                         {"spot", {{"innerConeAngle", 0.1}, {"outerConeAngle", 0.5}}}}};
-    d["nodes"].push_back({{"translation", {1, 2, 3}}, {"rotation", {-0.7071068, 0, 0, 0.7071068}},
+    d["extensions"]["KHR_lights_punctual"]["lights"] = {
+        {{"type", "spot"},
+         {"intensity", 20},
+         {"color", {1, 0.5, 0.25}},
+         {"spot", {{"innerConeAngle", 0.1}, {"outerConeAngle", 0.5}}}}};
+    d["nodes"].push_back({{"translation", {1, 2, 3}},
+                          {"rotation", {-0.7071068, 0, 0, 0.7071068}},
                           {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
     d["scenes"][0]["nodes"].push_back(3);
   }));
@@ -101,29 +110,48 @@ TEST_CASE("a loaded glTF renders with its own camera", "[scenes][gltf]") {
   REQUIRE(img.pixel(16, 16)[3] > 0.5f); // the quad fills the centre
 }
 
-TEST_CASE("bad glTF input gets one clear error naming the file and JSON location", "[scenes][gltf][errors]") {
+TEST_CASE("bad glTF input gets one clear error naming the file and JSON location",
+          "[scenes][gltf][errors]") {
   using J = nlohmann::json;
   struct Case {
     const char* name;
     std::function<void(J&)> edit;
     std::vector<std::string> expect;
   } cases[] = {
-      {"unsupported-ext", [](J& d) { d["extensionsRequired"] = {"KHR_draco_mesh_compression"}; },
+      {"unsupported-ext",
+       [](J& d) { d["extensionsRequired"] = {"KHR_draco_mesh_compression"}; },
        {"/extensionsRequired/0", "KHR_draco_mesh_compression", "not supported"}},
-      {"index-range", [](J& d) { d["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = 42; },
+      {"index-range",
+       [](J& d) { d["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = 42; },
        {"/meshes/0/primitives/0/attributes/POSITION", "out of range"}},
-      {"wrong-type", [](J& d) { d["accessors"][0]["count"] = "four"; }, {"/accessors/0/count", "unsigned integer"}},
+      {"wrong-type",
+       [](J& d) { d["accessors"][0]["count"] = "four"; },
+       {"/accessors/0/count", "unsigned integer"}},
       {"missing-field", [](J& d) { d["accessors"][0].erase("type"); }, {"/accessors/0", "'type'"}},
-      {"accessor-overrun", [](J& d) { d["accessors"][0]["count"] = 400; }, {"/accessors/0", "past the end"}},
-      {"huge-count", [](J& d) { d["accessors"][0]["count"] = 1ull << 40; }, {"/accessors/0/count", "limit"}},
-      {"view-overrun", [](J& d) { d["bufferViews"][0]["byteLength"] = 1 << 20; }, {"/bufferViews/0", "outside its buffer"}},
+      {"accessor-overrun",
+       [](J& d) { d["accessors"][0]["count"] = 400; },
+       {"/accessors/0", "past the end"}},
+      {"huge-count",
+       [](J& d) { d["accessors"][0]["count"] = 1ull << 40; },
+       {"/accessors/0/count", "limit"}},
+      {"view-overrun",
+       [](J& d) { d["bufferViews"][0]["byteLength"] = 1 << 20; },
+       {"/bufferViews/0", "outside its buffer"}},
       // Indices read from the position floats: 0x0000, 0xBF80 (-1.0f's high half) = 49024.
-      {"bad-index", [](J& d) { d["accessors"][3]["bufferView"] = 0; },
+      {"bad-index",
+       [](J& d) { d["accessors"][3]["bufferView"] = 0; },
        {"/meshes/0/primitives/0/indices", ">= the vertex count"}},
-      {"traversal", [](J& d) { d["buffers"][0]["uri"] = "../../etc/passwd"; }, {"/buffers/0/uri", "'..'"}},
-      {"absolute", [](J& d) { d["buffers"][0]["uri"] = "/etc/passwd"; }, {"/buffers/0/uri", "absolute"}},
-      {"remote", [](J& d) { d["buffers"][0]["uri"] = "https://example.invalid/x.bin"; }, {"/buffers/0/uri", "not a relative path"}},
-      {"bad-data-uri", [](J& d) { d["buffers"][0]["uri"] = "data:application/octet-stream;base64,@@@@"; },
+      {"traversal",
+       [](J& d) { d["buffers"][0]["uri"] = "../../etc/passwd"; },
+       {"/buffers/0/uri", "'..'"}},
+      {"absolute",
+       [](J& d) { d["buffers"][0]["uri"] = "/etc/passwd"; },
+       {"/buffers/0/uri", "absolute"}},
+      {"remote",
+       [](J& d) { d["buffers"][0]["uri"] = "https://example.invalid/x.bin"; },
+       {"/buffers/0/uri", "not a relative path"}},
+      {"bad-data-uri",
+       [](J& d) { d["buffers"][0]["uri"] = "data:application/octet-stream;base64,@@@@"; },
        {"/buffers/0/uri", "malformed data URI"}},
       {"version", [](J& d) { d["asset"]["version"] = "1.0"; }, {"/asset/version", "not 2.x"}},
   };

@@ -10,7 +10,8 @@ namespace tessera::test {
 namespace fs = std::filesystem;
 
 std::string tempDir(const std::string& name) {
-  fs::path p = fs::temp_directory_path() / ("tessera-test-" + name + "-" + std::to_string(::getpid()));
+  fs::path p =
+      fs::temp_directory_path() / ("tessera-test-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(p);
   fs::create_directories(p);
   return p.string();
@@ -43,7 +44,8 @@ void append(std::string& bin, const std::vector<T>& v) {
 std::string pngBytes() {
   // 2x2 RGBA: red, green / blue, white.
   uint8_t px[16] = {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255};
-  std::string path = (fs::temp_directory_path() / ("tessera-png-" + std::to_string(::getpid()) + ".png")).string();
+  std::string path =
+      (fs::temp_directory_path() / ("tessera-png-" + std::to_string(::getpid()) + ".png")).string();
   auto out = OIIO::ImageOutput::create(path);
   OIIO::ImageSpec spec(2, 2, 4, OIIO::TypeDesc::UINT8);
   out->open(path, spec);
@@ -68,26 +70,37 @@ GltfFile makeQuad(const GltfQuad& q, const std::string& dir) {
   auto add = [&](const auto& data, const char* type, int comp, int count, bool index) {
     size_t off = f.bin.size();
     append(f.bin, data);
-    views.push_back({{"buffer", 0}, {"byteOffset", off}, {"byteLength", data.size() * sizeof(data[0])}});
-    json a = {{"bufferView", views.size() - 1}, {"componentType", comp}, {"count", count}, {"type", type}};
+    views.push_back(
+        {{"buffer", 0}, {"byteOffset", off}, {"byteLength", data.size() * sizeof(data[0])}});
+    json a = {{"bufferView", views.size() - 1},
+              {"componentType", comp},
+              {"count", count},
+              {"type", type}};
     if (!index && std::string(type) == "VEC3") a["min"] = {-1, -1, 0}, a["max"] = {1, 1, 0};
     accessors.push_back(a);
     return int(accessors.size() - 1);
   };
-  json attrs = {{"POSITION", add(pos, "VEC3", 5126, 4, false)}, {"NORMAL", add(nrm, "VEC3", 5126, 4, false)},
+  json attrs = {{"POSITION", add(pos, "VEC3", 5126, 4, false)},
+                {"NORMAL", add(nrm, "VEC3", 5126, 4, false)},
                 {"TEXCOORD_0", add(uv, "VEC2", 5126, 4, false)}};
   if (q.tangents) attrs["TANGENT"] = add(tan, "VEC4", 5126, 4, false);
   int indices = add(idx, "SCALAR", 5123, 6, true);
-  f.doc = {{"asset", {{"version", "2.0"}}},
-           {"scene", 0},
-           {"scenes", {{{"nodes", {0, 1}}}}},
-           {"nodes",
-            {{{"mesh", 0}, {"translation", {0, 0, -3}}, {"children", {2}}},
-             {{"camera", 0}, {"translation", {0, 0, 1}}},
-             {{"mesh", 0}, {"translation", {0.5, 0, 0}}, {"scale", {0.25, 0.25, 0.25}}}}},
-           {"cameras", {{{"type", "perspective"}, {"perspective", {{"yfov", 0.9}, {"znear", 0.1}}}}}},
-           {"meshes", {{{"primitives", {{{"attributes", attrs}, {"indices", indices}, {"material", 0}}}}}}},
-           {"materials", {{{"pbrMetallicRoughness", {{"baseColorFactor", {1, 1, 1, 1}}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.5}}}}}}};
+  f.doc = {
+      {"asset", {{"version", "2.0"}}},
+      {"scene", 0},
+      {"scenes", {{{"nodes", {0, 1}}}}},
+      {"nodes",
+       {{{"mesh", 0}, {"translation", {0, 0, -3}}, {"children", {2}}},
+        {{"camera", 0}, {"translation", {0, 0, 1}}},
+        {{"mesh", 0}, {"translation", {0.5, 0, 0}}, {"scale", {0.25, 0.25, 0.25}}}}},
+      {"cameras", {{{"type", "perspective"}, {"perspective", {{"yfov", 0.9}, {"znear", 0.1}}}}}},
+      {"meshes",
+       {{{"primitives", {{{"attributes", attrs}, {"indices", indices}, {"material", 0}}}}}}},
+      {"materials",
+       {{{"pbrMetallicRoughness",
+          {{"baseColorFactor", {1, 1, 1, 1}},
+           {"metallicFactor", 0.0},
+           {"roughnessFactor", 0.5}}}}}}};
   if (q.texture) {
     std::string png = pngBytes();
     if (q.textureInBuffer) {
@@ -100,7 +113,8 @@ GltfFile makeQuad(const GltfQuad& q, const std::string& dir) {
       std::ofstream(fs::path(dir) / "albedo.png", std::ios::binary) << png;
       f.doc["images"] = {{{"uri", "albedo.png"}}};
     }
-    f.doc["samplers"] = {{{"magFilter", 9728}, {"minFilter", 9728}, {"wrapS", 33071}, {"wrapT", 33071}}};
+    f.doc["samplers"] = {
+        {{"magFilter", 9728}, {"minFilter", 9728}, {"wrapS", 33071}, {"wrapT", 33071}}};
     f.doc["textures"] = {{{"source", 0}, {"sampler", 0}}};
     f.doc["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", 0}};
   }
@@ -113,7 +127,8 @@ GltfFile makeQuad(const GltfQuad& q, const std::string& dir) {
 void writeGltf(const std::string& path, GltfFile f, GltfQuad::Buffer mode) {
   // A uri set by the caller (error-case edits) is kept.
   bool keep = f.doc["buffers"][0].contains("uri");
-  if (mode == GltfQuad::Buffer::DataUri && !keep) f.doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64(f.bin);
+  if (mode == GltfQuad::Buffer::DataUri && !keep)
+    f.doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64(f.bin);
   if (mode == GltfQuad::Buffer::External && !keep) {
     f.doc["buffers"][0]["uri"] = "quad.bin";
     std::ofstream(fs::path(path).parent_path() / "quad.bin", std::ios::binary) << f.bin;

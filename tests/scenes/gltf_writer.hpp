@@ -9,7 +9,7 @@ namespace tessera::test {
 
 struct GltfQuad {
   bool tangents = false;
-  bool texture = false;   // a 2x2 PNG referenced by the material's baseColorTexture
+  bool texture = false;         // a 2x2 PNG referenced by the material's baseColorTexture
   bool textureInBuffer = false; // PNG in a bufferView (else a file next to the .gltf)
   enum class Buffer { DataUri, External, Glb } buffer = Buffer::DataUri;
 };

@@ -10,7 +10,8 @@ using namespace tessera;
 using namespace tessera::test;
 using Catch::Matchers::Contains;
 
-TEST_CASE("a scene file places primitives and glTF models and sets the frame", "[scenes][scenefile]") {
+TEST_CASE("a scene file places primitives and glTF models and sets the frame",
+          "[scenes][scenefile]") {
   std::string dir = tempDir("scenefile");
   GltfFile f = makeQuad({}, dir);
   writeGltf(dir + "/quad.gltf", f, GltfQuad::Buffer::DataUri);
@@ -60,7 +61,8 @@ TEST_CASE("scene file errors name the JSON location", "[scenes][scenefile][error
   check(R"({"effects": ["ssao", "sparkle"]})", {"/effects", "sparkle"});
   check(R"({"objects": [{"primitive": "torus"}]})", {"/objects/0/primitive", "torus"});
   check(R"({"objects": [{"gltf": "../x.gltf"}]})", {"/objects/0/gltf", "'..'"});
-  check(R"({"camera": {"position": [0, 0], "target": [0, 0, 1]}})", {"/camera/position", "3 numbers"});
+  check(R"({"camera": {"position": [0, 0], "target": [0, 0, 1]}})",
+        {"/camera/position", "3 numbers"});
   check(R"({"output": {"msaa": 2}})", {"/output/msaa"});
   check(R"({"lights": [{"type": "area"}]})", {"/lights/0/type"});
   check(R"([1, 2, 3])", {"expected an object"});

@@ -8,9 +8,9 @@
 #include "scenes/scene_renderer.hpp"
 #include "shading/fast_math.hpp"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <algorithm>
 #include <cstring>
 #include <limits>
 #include <vector>
@@ -152,12 +152,14 @@ TEST_CASE("lane sinCos is within an ulp of double-precision sin and cos", "[shad
     const float m = float(double(k) * 1.5707963267948966);
     xs.insert(xs.end(), {m, std::nextafter(m, 1e9f), std::nextafter(m, -1e9f)});
   }
-  xs.insert(xs.end(), {0.0f, -0.0f, 1e-30f, -1e-30f, 1e-45f, 3e-8f, 1e5f, 1.5e5f, -3e7f, 1e30f, INFINITY, -INFINITY, NAN});
+  xs.insert(xs.end(), {0.0f, -0.0f, 1e-30f, -1e-30f, 1e-45f, 3e-8f, 1e5f, 1.5e5f, -3e7f, 1e30f,
+                       INFINITY, -INFINITY, NAN});
   while (xs.size() % 16) xs.push_back(1.0f);
   const auto ulps = [](float got, double exact) {
     const float want = float(exact);
     if (std::isnan(want)) return std::isnan(got) ? 0.0 : 1e9;
-    return std::fabs(double(got) - double(want)) / double(std::nextafter(std::fabs(want), INFINITY) - std::fabs(want));
+    return std::fabs(double(got) - double(want)) /
+           double(std::nextafter(std::fabs(want), INFINITY) - std::fabs(want));
   };
   double worst = 0;
   size_t inexact = 0, count = 0;
@@ -178,7 +180,8 @@ TEST_CASE("lane sinCos is within an ulp of double-precision sin and cos", "[shad
       inexact += (us != 0) + (uc != 0), count += 2;
     }
   }
-  INFO("worst " << worst << " ulp, " << inexact << " of " << count << " not the correctly rounded value");
+  INFO("worst " << worst << " ulp, " << inexact << " of " << count
+                << " not the correctly rounded value");
   REQUIRE(worst <= 1.0);
   REQUIRE(double(inexact) <= double(count) * 1e-5);
 }

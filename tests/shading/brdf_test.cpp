@@ -22,8 +22,8 @@ struct Ref {
            (std::fabs(NdotV) + std::sqrt(a2 + (1 - a2) * NdotV * NdotV));
   }
   // Returns one channel of the material BRDF for base colour c.
-  static double f(double c, double metallic, double roughness, double NdotL, double NdotV, double NdotH, double HdotL,
-                  double HdotV) {
+  static double f(double c, double metallic, double roughness, double NdotL, double NdotV,
+                  double NdotH, double HdotL, double HdotV) {
     double a = std::max(roughness * roughness, double(wgsl::kMinAlpha));
     double spec = V(NdotL, NdotV, HdotL, HdotV, a) * D(NdotH, a);
     double fw = std::pow(1 - std::fabs(HdotV), 5);
@@ -39,15 +39,18 @@ struct Dirs {
 };
 Dirs dirs(double thetaV, double thetaL, double phi) {
   double v[3] = {std::sin(thetaV), 0, std::cos(thetaV)};
-  double l[3] = {std::sin(thetaL) * std::cos(phi), std::sin(thetaL) * std::sin(phi), std::cos(thetaL)};
+  double l[3] = {std::sin(thetaL) * std::cos(phi), std::sin(thetaL) * std::sin(phi),
+                 std::cos(thetaL)};
   double h[3] = {v[0] + l[0], v[1] + l[1], v[2] + l[2]};
   double hl = std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
   for (double& x : h) x /= hl;
-  return {l[2], v[2], h[2], h[0] * l[0] + h[1] * l[1] + h[2] * l[2], h[0] * v[0] + h[1] * v[1] + h[2] * v[2]};
+  return {l[2], v[2], h[2], h[0] * l[0] + h[1] * l[1] + h[2] * l[2],
+          h[0] * v[0] + h[1] * v[1] + h[2] * v[2]};
 }
 } // namespace
 
-TEST_CASE("the float BRDF matches the double-precision glTF reference on a grid", "[shading][brdf]") {
+TEST_CASE("the float BRDF matches the double-precision glTF reference on a grid",
+          "[shading][brdf]") {
   double worst = 0;
   for (double rough : {0.0, 0.05, 0.2, 0.5, 0.8, 1.0})
     for (double metal : {0.0, 0.3, 0.7, 1.0})
@@ -56,15 +59,17 @@ TEST_CASE("the float BRDF matches the double-precision glTF reference on a grid"
           for (double phi : {0.0, 1.0, 2.5}) {
             Dirs d = dirs(tv, tl, phi);
             wgsl::Vec3<float> base(0.9f, 0.5f, 0.1f);
-            auto got = wgsl::gltfBrdf(base, float(metal), float(rough), float(d.NdotL), float(d.NdotV), float(d.NdotH),
-                                      float(d.HdotL), float(d.HdotV));
+            auto got =
+                wgsl::gltfBrdf(base, float(metal), float(rough), float(d.NdotL), float(d.NdotV),
+                               float(d.NdotH), float(d.HdotL), float(d.HdotV));
             double c[3] = {0.9, 0.5, 0.1};
             float g[3] = {got.x, got.y, got.z};
             for (int k = 0; k < 3; ++k) {
               double e = Ref::f(c[k], metal, rough, d.NdotL, d.NdotV, d.NdotH, d.HdotL, d.HdotV);
               double rel = std::fabs(g[k] - e) / std::max(1e-3, std::fabs(e));
               worst = std::max(worst, rel);
-              INFO("rough " << rough << " metal " << metal << " thetaV " << tv << " thetaL " << tl << " phi " << phi);
+              INFO("rough " << rough << " metal " << metal << " thetaV " << tv << " thetaL " << tl
+                            << " phi " << phi);
               // Float evaluation of the same expression: relative error well under 1e-4, except
               // the sharpest peaks (alpha at its 1e-3 floor) where D spans 5 decades.
               REQUIRE(rel < (rough < 0.04 ? 2e-3 : 1e-4));
@@ -73,7 +78,8 @@ TEST_CASE("the float BRDF matches the double-precision glTF reference on a grid"
   std::printf("BRDF float vs double: worst relative error %.3g\n", worst);
 }
 
-TEST_CASE("white furnace: directional albedo is at most 1 for every roughness", "[shading][brdf][furnace]") {
+TEST_CASE("white furnace: directional albedo is at most 1 for every roughness",
+          "[shading][brdf][furnace]") {
   // Albedo(v) = integral over the hemisphere of f(l, v) cos(theta_l) dl, estimated on a stratified
   // 384x384 grid with a 50/50 mixture of cosine and GGX half-vector sampling (balance heuristic),
   // so sharp lobes are resolved. White base colour: the metal's Fresnel is 1 everywhere, the
@@ -94,7 +100,8 @@ TEST_CASE("white furnace: directional albedo is at most 1 for every roughness", 
               l[0] = r * std::cos(phi), l[1] = r * std::sin(phi), l[2] = std::sqrt(1 - u1);
             } else { // GGX half vector, reflected about it
               double th = std::atan(a * std::sqrt(u1 / (1 - u1))), phi = 2 * M_PI * u2;
-              double h[3] = {std::sin(th) * std::cos(phi), std::sin(th) * std::sin(phi), std::cos(th)};
+              double h[3] = {std::sin(th) * std::cos(phi), std::sin(th) * std::sin(phi),
+                             std::cos(th)};
               double vh = v[0] * h[0] + v[1] * h[1] + v[2] * h[2];
               for (int k = 0; k < 3; ++k) l[k] = 2 * vh * h[k] - v[k];
             }
@@ -107,14 +114,15 @@ TEST_CASE("white furnace: directional albedo is at most 1 for every roughness", 
             double pdfCos = l[2] / M_PI, pdfGgx = Ref::D(NdotH, a) * NdotH / (4 * std::fabs(VdotH));
             double pdf = 0.5 * pdfCos + 0.5 * pdfGgx;
             for (int m = 0; m < 2; ++m) {
-              auto f = wgsl::gltfBrdf(wgsl::Vec3<float>(1.0f), float(m), float(rough), float(l[2]), float(v[2]),
-                                      float(NdotH), float(HdotL), float(VdotH));
+              auto f = wgsl::gltfBrdf(wgsl::Vec3<float>(1.0f), float(m), float(rough), float(l[2]),
+                                      float(v[2]), float(NdotH), float(HdotL), float(VdotH));
               sum[m] += 0.5 * f.x * l[2] / pdf; // 0.5: each strategy draws half the samples
             }
           }
       double albedoDielectric = sum[0] / (double(n) * n), albedoMetal = sum[1] / (double(n) * n);
-      std::printf("furnace roughness %.2f theta_v %.1f: metal albedo %.4f (energy loss %.1f%%), dielectric %.4f\n", rough,
-                  tv, albedoMetal, 100 * (1 - albedoMetal), albedoDielectric);
+      std::printf("furnace roughness %.2f theta_v %.1f: metal albedo %.4f (energy loss %.1f%%), "
+                  "dielectric %.4f\n",
+                  rough, tv, albedoMetal, 100 * (1 - albedoMetal), albedoDielectric);
       INFO("roughness " << rough << " theta_v " << tv);
       REQUIRE(albedoMetal <= 1.003);
       // The spec's dielectric, mix(diffuse, specular, F(V.H)), weights diffuse by 1 - F per half

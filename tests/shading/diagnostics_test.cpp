@@ -6,7 +6,8 @@
 using namespace tessera;
 using namespace tessera::test;
 
-TEST_CASE("geometry in -1 <= z/w < 0 (a WebGL projection) warns about [0,1] clip-space Z", "[shading][diagnostics]") {
+TEST_CASE("geometry in -1 <= z/w < 0 (a WebGL projection) warns about [0,1] clip-space Z",
+          "[shading][diagnostics]") {
   Harness h;
   std::vector<Warning> w;
   h.device->errors().setWarningCallback([&](const Warning& x) { w.push_back(x); });
@@ -18,11 +19,13 @@ TEST_CASE("geometry in -1 <= z/w < 0 (a WebGL projection) warns about [0,1] clip
   h.draw(t, pd, h.vertices(quad(-1, -1, 1, 1, -0.5f, 1, 1, 1, 1)), 6);
   REQUIRE(w.size() == 1);
   REQUIRE(w[0].code == "near-plane-minus-one");
-  REQUIRE_THAT(w[0].message, Catch::Matchers::Contains("'webgl camera'") && Catch::Matchers::Contains("perspectiveZO"));
+  REQUIRE_THAT(w[0].message, Catch::Matchers::Contains("'webgl camera'") &&
+                                 Catch::Matchers::Contains("perspectiveZO"));
   // Geometry correctly in front of the near plane does not warn.
   Harness h2;
   std::vector<Warning> w2;
   h2.device->errors().setWarningCallback([&](const Warning& x) { w2.push_back(x); });
-  h2.draw(h2.target(8, 8), h2.colorPipeline(TextureFormat::RGBA8Unorm), h2.vertices(quad(-1, -1, 1, 1, 0.5f, 1, 1, 1, 1)), 6);
+  h2.draw(h2.target(8, 8), h2.colorPipeline(TextureFormat::RGBA8Unorm),
+          h2.vertices(quad(-1, -1, 1, 1, 0.5f, 1, 1, 1, 1)), 6);
   REQUIRE(w2.empty());
 }

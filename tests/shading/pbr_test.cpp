@@ -16,10 +16,12 @@ namespace {
 float litPlane(std::array<uint8_t, 3> normalTexel, glm::vec3 lightDir, bool srgbNormalMap = false,
                std::vector<Warning>* warnings = nullptr) {
   auto device = createDevice();
-  if (warnings) device->errors().setWarningCallback([&](const Warning& w) { warnings->push_back(w); });
+  if (warnings)
+    device->errors().setWarningCallback([&](const Warning& w) { warnings->push_back(w); });
   Scene s;
   s.meshes.push_back(makePlane(2, 2));
-  s.textures.push_back({"normal", 1, 1, {normalTexel[0], normalTexel[1], normalTexel[2], 255}, srgbNormalMap});
+  s.textures.push_back(
+      {"normal", 1, 1, {normalTexel[0], normalTexel[1], normalTexel[2], 255}, srgbNormalMap});
   MaterialData m;
   m.name = "test";
   m.metallic = 0, m.roughness = 1;
@@ -42,7 +44,8 @@ float litPlane(std::array<uint8_t, 3> normalTexel, glm::vec3 lightDir, bool srgb
 }
 } // namespace
 
-TEST_CASE("normal maps: green tilts towards image-up (-v), red towards +u", "[shading][pbr][normalmap]") {
+TEST_CASE("normal maps: green tilts towards image-up (-v), red towards +u",
+          "[shading][pbr][normalmap]") {
   const float s = 0.70710678f;
   // Flat normal: N.L = cos 45 for a light 45 degrees off the normal.
   float flat = litPlane({128, 128, 255}, {0, -s, s});
@@ -58,7 +61,8 @@ TEST_CASE("normal maps: green tilts towards image-up (-v), red towards +u", "[sh
   REQUIRE(redAway < flat * 0.1f);
 }
 
-TEST_CASE("a degenerate (0,0,0) normal-map texel falls back to the geometric normal", "[shading][pbr][robust]") {
+TEST_CASE("a degenerate (0,0,0) normal-map texel falls back to the geometric normal",
+          "[shading][pbr][robust]") {
   const float s = 0.70710678f;
   float flat = litPlane({128, 128, 255}, {0, -s, s});
   float zero = litPlane({0, 0, 0}, {0, -s, s});
@@ -69,10 +73,12 @@ TEST_CASE("a degenerate (0,0,0) normal-map texel falls back to the geometric nor
   REQUIRE(std::isfinite(mid));
 }
 
-TEST_CASE("a normal map bound as -srgb warns once, naming the texture and material", "[shading][pbr][diagnostics]") {
+TEST_CASE("a normal map bound as -srgb warns once, naming the texture and material",
+          "[shading][pbr][diagnostics]") {
   std::vector<Warning> w;
   litPlane({128, 128, 255}, {0, -1, 0}, true, &w);
   REQUIRE(w.size() == 1);
   REQUIRE(w[0].code == "srgb-data-texture");
-  REQUIRE_THAT(w[0].message, Catch::Matchers::Contains("'normal'") && Catch::Matchers::Contains("'test'"));
+  REQUIRE_THAT(w[0].message,
+               Catch::Matchers::Contains("'normal'") && Catch::Matchers::Contains("'test'"));
 }

@@ -5,8 +5,8 @@
 #include "shading/mipmaps.hpp"
 #include "shading/texture_builtins.hpp"
 
-#include <catch2/catch.hpp>
 #include <bit>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
 
@@ -17,8 +17,8 @@ namespace {
 struct Fixture {
   std::unique_ptr<Device> device = createDevice();
   // An r32float ramp: texel (x, y) of level l holds x + 1000 l (exact in float).
-  std::shared_ptr<TextureView> ramp(uint32_t width, uint32_t height = 1, TextureFormat f = TextureFormat::R32Float,
-                                    uint32_t mips = 1) {
+  std::shared_ptr<TextureView> ramp(uint32_t width, uint32_t height = 1,
+                                    TextureFormat f = TextureFormat::R32Float, uint32_t mips = 1) {
     TextureDescriptor d;
     d.size = {width, height, 1};
     d.format = f;
@@ -34,7 +34,8 @@ struct Fixture {
     }
     return t->createView();
   }
-  std::shared_ptr<Sampler> sampler(AddressMode mode, FilterMode filter, MipmapFilterMode mip = MipmapFilterMode::Nearest) {
+  std::shared_ptr<Sampler> sampler(AddressMode mode, FilterMode filter,
+                                   MipmapFilterMode mip = MipmapFilterMode::Nearest) {
     SamplerDescriptor d;
     d.addressModeU = d.addressModeV = mode;
     d.magFilter = d.minFilter = filter;
@@ -51,7 +52,9 @@ TEST_CASE("address modes at u = -0.25, 0.5 and 1.25", "[shading][sampling]") {
   struct Case {
     AddressMode mode;
     float expected[3];
-  } cases[] = {{AddressMode::ClampToEdge, {0, 2, 3}}, {AddressMode::Repeat, {3, 2, 1}}, {AddressMode::MirrorRepeat, {0, 2, 2}}};
+  } cases[] = {{AddressMode::ClampToEdge, {0, 2, 3}},
+               {AddressMode::Repeat, {3, 2, 1}},
+               {AddressMode::MirrorRepeat, {0, 2, 2}}};
   for (auto& c : cases) {
     auto s = fx.sampler(c.mode, FilterMode::Nearest);
     float us[3] = {-0.25f, 0.5f, 1.25f};
@@ -62,7 +65,8 @@ TEST_CASE("address modes at u = -0.25, 0.5 and 1.25", "[shading][sampling]") {
   }
 }
 
-TEST_CASE("bilinear weights are linear between texel centres and exact at them", "[shading][sampling]") {
+TEST_CASE("bilinear weights are linear between texel centres and exact at them",
+          "[shading][sampling]") {
   Fixture fx;
   auto tex = fx.ramp(8);
   auto s = fx.sampler(AddressMode::ClampToEdge, FilterMode::Linear);
@@ -77,7 +81,8 @@ TEST_CASE("bilinear weights are linear between texel centres and exact at them",
   REQUIRE(sampleLevel(*tex, *s, {1.0f, 0.5f, 0}, 0).x == 7.0f);
 }
 
-TEST_CASE("implicit LOD is log2 of the larger scaled derivative; mip filters select and blend", "[shading][sampling][lod]") {
+TEST_CASE("implicit LOD is log2 of the larger scaled derivative; mip filters select and blend",
+          "[shading][sampling][lod]") {
   Fixture fx;
   auto tex = fx.ramp(64, 64, TextureFormat::R32Float, 7); // level l adds 1000 * l
   // A derivative of k texels per pixel (du = k / 64) gives LOD log2(k).
@@ -89,33 +94,45 @@ TEST_CASE("implicit LOD is log2 of the larger scaled derivative; mip filters sel
   auto nearest = fx.device->createSampler(d);
   // Nearest mip: level = ceil(lod + 0.5) - 1 -> lod 1.4 picks 1, lod 1.6 picks 2.
   auto levelOf = [&](float v) { return int(v / 1000.0f); };
-  REQUIRE(levelOf(sampleGradScalar(*tex, *nearest, {0.5f, 0.5f, 0}, {std::exp2(1.4f) / 64, 0, 0, 0}, 0).x) == 1);
-  REQUIRE(levelOf(sampleGradScalar(*tex, *nearest, {0.5f, 0.5f, 0}, {std::exp2(1.6f) / 64, 0, 0, 0}, 0).x) == 2);
+  REQUIRE(
+      levelOf(sampleGradScalar(*tex, *nearest, {0.5f, 0.5f, 0}, {std::exp2(1.4f) / 64, 0, 0, 0}, 0)
+                  .x) == 1);
+  REQUIRE(
+      levelOf(sampleGradScalar(*tex, *nearest, {0.5f, 0.5f, 0}, {std::exp2(1.6f) / 64, 0, 0, 0}, 0)
+                  .x) == 2);
   // Bias and lodMaxClamp.
-  REQUIRE(levelOf(sampleGradScalar(*tex, *nearest, {0.5f, 0.5f, 0}, {std::exp2(1.0f) / 64, 0, 0, 0}, 2.0f).x) == 3);
+  REQUIRE(levelOf(sampleGradScalar(*tex, *nearest, {0.5f, 0.5f, 0}, {std::exp2(1.0f) / 64, 0, 0, 0},
+                                   2.0f)
+                      .x) == 3);
   d.lodMaxClamp = 1.0f;
   auto clamped = fx.device->createSampler(d);
-  REQUIRE(levelOf(sampleGradScalar(*tex, *clamped, {0.5f, 0.5f, 0}, {16.0f / 64, 0, 0, 0}, 0).x) == 1);
+  REQUIRE(levelOf(sampleGradScalar(*tex, *clamped, {0.5f, 0.5f, 0}, {16.0f / 64, 0, 0, 0}, 0).x) ==
+          1);
   // Linear mip filter blends the two levels by the LOD's fraction.
   d.lodMaxClamp = 32.0f;
   d.mipmapFilter = MipmapFilterMode::Linear;
   auto trilinear = fx.device->createSampler(d);
   float u = 0.5f; // texel 32 on level 0 -> 32 + 0; level 1: texel 16 -> 16 + 1000
-  float v0 = sampleLevel(*tex, *nearest, {u, 0.5f, 0}, 0.0f).x, v1 = sampleLevel(*tex, *nearest, {u, 0.5f, 0}, 1.0f).x;
-  REQUIRE(sampleLevel(*tex, *trilinear, {u, 0.5f, 0}, 0.25f).x == Approx(v0 * 0.75 + v1 * 0.25).margin(1e-3));
+  float v0 = sampleLevel(*tex, *nearest, {u, 0.5f, 0}, 0.0f).x,
+        v1 = sampleLevel(*tex, *nearest, {u, 0.5f, 0}, 1.0f).x;
+  REQUIRE(sampleLevel(*tex, *trilinear, {u, 0.5f, 0}, 0.25f).x ==
+          Approx(v0 * 0.75 + v1 * 0.25).margin(1e-3));
 }
 
-TEST_CASE("zero and infinite derivatives give finite, clamped LODs", "[shading][sampling][robust]") {
+TEST_CASE("zero and infinite derivatives give finite, clamped LODs",
+          "[shading][sampling][robust]") {
   Fixture fx;
   auto tex = fx.ramp(16, 16, TextureFormat::R32Float, 5);
   auto s = fx.sampler(AddressMode::Repeat, FilterMode::Linear, MipmapFilterMode::Linear);
   float inf = INFINITY, nan = NAN;
-  for (Footprint fp : {Footprint{0, 0, 0, 0}, Footprint{inf, 0, 0, inf}, Footprint{nan, nan, nan, nan}}) {
+  for (Footprint fp :
+       {Footprint{0, 0, 0, 0}, Footprint{inf, 0, 0, inf}, Footprint{nan, nan, nan, nan}}) {
     float v = sampleGradScalar(*tex, *s, {0.3f, 0.3f, 0}, fp, 0).x;
     REQUIRE(std::isfinite(v));
   }
   // NaN / Inf / huge coordinates stay finite too.
-  for (float u : {nan, inf, -inf, 1e6f, -1e6f, 3.4e38f}) REQUIRE(std::isfinite(sampleLevel(*tex, *s, {u, u, 0}, 0).x));
+  for (float u : {nan, inf, -inf, 1e6f, -1e6f, 3.4e38f})
+    REQUIRE(std::isfinite(sampleLevel(*tex, *s, {u, u, 0}, 0).x));
 }
 
 TEST_CASE("u = 1e6 with repeat wraps to the exact texel", "[shading][sampling][robust]") {
@@ -133,7 +150,8 @@ TEST_CASE("u = 1e6 with repeat wraps to the exact texel", "[shading][sampling][r
   }
 }
 
-TEST_CASE("anisotropic footprints take up to maxAnisotropy probes along the major axis", "[shading][sampling][aniso]") {
+TEST_CASE("anisotropic footprints take up to maxAnisotropy probes along the major axis",
+          "[shading][sampling][aniso]") {
   Fixture fx;
   auto tex = fx.ramp(64, 64, TextureFormat::R32Float, 7);
   SamplerDescriptor d;
@@ -153,7 +171,8 @@ TEST_CASE("anisotropic footprints take up to maxAnisotropy probes along the majo
   REQUIRE(a == Approx(sampleLevel(*tex, *iso, {0.5f, 0.5f, 0}, 0).x).margin(1e-3));
 }
 
-TEST_CASE("comparison sampling compares the reference against each texel, then filters", "[shading][sampling][compare]") {
+TEST_CASE("comparison sampling compares the reference against each texel, then filters",
+          "[shading][sampling][compare]") {
   auto device = createDevice();
   TextureDescriptor td;
   td.size = {2, 1, 1};
@@ -167,11 +186,14 @@ TEST_CASE("comparison sampling compares the reference against each texel, then f
   SamplerDescriptor sd;
   sd.compare = CompareFunction::Less;
   auto nearest = device->createSampler(sd);
-  REQUIRE(sampleCompareLevel(*view, *nearest, {0.25f, 0.5f, 0}, 0.5f, 0) == 0.0f); // 0.5 < 0.25 false
-  REQUIRE(sampleCompareLevel(*view, *nearest, {0.75f, 0.5f, 0}, 0.5f, 0) == 1.0f); // 0.5 < 0.75 true
+  REQUIRE(sampleCompareLevel(*view, *nearest, {0.25f, 0.5f, 0}, 0.5f, 0) ==
+          0.0f); // 0.5 < 0.25 false
+  REQUIRE(sampleCompareLevel(*view, *nearest, {0.75f, 0.5f, 0}, 0.5f, 0) ==
+          1.0f); // 0.5 < 0.75 true
   sd.magFilter = sd.minFilter = FilterMode::Linear;
   auto linear = device->createSampler(sd);
-  REQUIRE(sampleCompareLevel(*view, *linear, {0.5f, 0.5f, 0}, 0.5f, 0) == Approx(0.5f)); // half the taps pass
+  REQUIRE(sampleCompareLevel(*view, *linear, {0.5f, 0.5f, 0}, 0.5f, 0) ==
+          Approx(0.5f)); // half the taps pass
 }
 
 TEST_CASE("cube face selection follows the major axis", "[shading][sampling][cube]") {
@@ -195,8 +217,9 @@ TEST_CASE("1x1 and non-power-of-two textures sample and mip correctly", "[shadin
   Fixture fx;
   auto one = fx.ramp(1);
   auto s = fx.sampler(AddressMode::Repeat, FilterMode::Linear, MipmapFilterMode::Linear);
-  for (float u : {-3.7f, 0.0f, 0.5f, 12.25f}) REQUIRE(sampleLevel(*one, *s, {u, u, 0}, 0).x == 0.0f);
-  REQUIRE(mipLevelCountFor(5, 3) == 3);   // 5x3 -> 2x1 -> 1x1
+  for (float u : {-3.7f, 0.0f, 0.5f, 12.25f})
+    REQUIRE(sampleLevel(*one, *s, {u, u, 0}, 0).x == 0.0f);
+  REQUIRE(mipLevelCountFor(5, 3) == 3); // 5x3 -> 2x1 -> 1x1
   REQUIRE(mipLevelCountFor(1, 1) == 1);
   REQUIRE(mipLevelCountFor(640, 360) == 10);
   // Mip chain of a 3x1 texture: level 1 texel averages columns 0 and 1 (the box clamps at the edge).
@@ -210,7 +233,8 @@ TEST_CASE("1x1 and non-power-of-two textures sample and mip correctly", "[shadin
   REQUIRE(sampleLevel(*npot, *n, {1.01f, 0.5f, 0}, 0).x == 0.0f);
 }
 
-TEST_CASE("sRGB textures decode on sample and the mip chain averages in linear space", "[shading][sampling][srgb]") {
+TEST_CASE("sRGB textures decode on sample and the mip chain averages in linear space",
+          "[shading][sampling][srgb]") {
   auto device = createDevice();
   // A 2x1 sRGB texture of black and white: its 1x1 mip is linear 0.5, i.e. sRGB byte 188.
   uint8_t px[8] = {0, 0, 0, 255, 255, 255, 255, 255};
@@ -221,7 +245,8 @@ TEST_CASE("sRGB textures decode on sample and the mip chain averages in linear s
   SamplerDescriptor sd;
   auto s = device->createSampler(sd);
   // Byte 188 decodes to 0.50289 (the spec formula), not 188/255.
-  REQUIRE(sampleLevel(*view, *s, {0.5f, 0.5f, 0}, 1.0f).x == Approx(std::pow((188 / 255.0 + 0.055) / 1.055, 2.4)).margin(1e-6));
+  REQUIRE(sampleLevel(*view, *s, {0.5f, 0.5f, 0}, 1.0f).x ==
+          Approx(std::pow((188 / 255.0 + 0.055) / 1.055, 2.4)).margin(1e-6));
   REQUIRE(sampleLevel(*view, *s, {0.75f, 0.5f, 0}, 0.0f).x == 1.0f);
 }
 
@@ -235,13 +260,15 @@ std::shared_ptr<Texture> layered(Device& d, uint32_t layers, uint32_t size = 2) 
   auto t = d.createTexture(td);
   for (uint32_t l = 0; l < layers; ++l) {
     std::vector<float> v(size * size, float(l + 1));
-    d.queue().writeTexture({t, 0, {0, 0, l}}, v.data(), v.size() * 4, {0, size * 4, size}, {size, size, 1});
+    d.queue().writeTexture({t, 0, {0, 0, l}}, v.data(), v.size() * 4, {0, size * 4, size},
+                           {size, size, 1});
   }
   return t;
 }
 } // namespace
 
-TEST_CASE("texture_2d_array samples the requested layer; cube views pick the face", "[shading][sampling][array][cube]") {
+TEST_CASE("texture_2d_array samples the requested layer; cube views pick the face",
+          "[shading][sampling][array][cube]") {
   auto device = createDevice();
   auto s = device->createSampler();
   auto arr = layered(*device, 3);
@@ -255,7 +282,8 @@ TEST_CASE("texture_2d_array samples the requested layer; cube views pick the fac
   vd.dimension = TextureViewDimension::Cube;
   auto cv = cube->createView(vd);
   // +X, -X, +Y, -Y, +Z, -Z hold 1..6.
-  float dirs[6][3] = {{1, 0.1f, 0.2f}, {-1, 0.1f, 0.2f}, {0.1f, 1, 0.2f}, {0.1f, -1, 0.2f}, {0.1f, 0.2f, 1}, {0.1f, 0.2f, -1}};
+  float dirs[6][3] = {{1, 0.1f, 0.2f},  {-1, 0.1f, 0.2f}, {0.1f, 1, 0.2f},
+                      {0.1f, -1, 0.2f}, {0.1f, 0.2f, 1},  {0.1f, 0.2f, -1}};
   for (int f = 0; f < 6; ++f) {
     Vec3<F32<4>> d(F32<4>(dirs[f][0]), F32<4>(dirs[f][1]), F32<4>(dirs[f][2]));
     REQUIRE(textureSample(*cv, *s, d).x[0] == float(f + 1));
@@ -294,7 +322,8 @@ TEST_CASE("textureSampleCompare uses the implicit LOD's level", "[shading][sampl
   REQUIRE(textureSampleCompare(*view, *s, Vec2<F32<4>>(u, v), F32<4>(0.5f))[0] == 1.0f);
 }
 
-TEST_CASE("depth array and cube forms: load and compare pick the layer or face", "[shading][sampling][depth]") {
+TEST_CASE("depth array and cube forms: load and compare pick the layer or face",
+          "[shading][sampling][depth]") {
   auto device = createDevice();
   TextureDescriptor td;
   td.size = {2, 2, 6};
@@ -316,7 +345,8 @@ TEST_CASE("depth array and cube forms: load and compare pick the layer or face",
   auto s = device->createSampler(sd);
   Vec2<F32<4>> uv(F32<4>(0.5f), F32<4>(0.5f));
   REQUIRE(textureSampleCompareLevel(*arr, *s, uv, 2u, F32<4>(0.35f))[0] == 1.0f); // 0.35 > 0.3
-  REQUIRE(textureSampleCompareLevel(*arr, *s, uv, 3u, F32<4>(0.35f))[0] == 0.0f); // 0.35 > 0.4 fails
+  REQUIRE(textureSampleCompareLevel(*arr, *s, uv, 3u, F32<4>(0.35f))[0] ==
+          0.0f); // 0.35 > 0.4 fails
   vd.dimension = TextureViewDimension::Cube;
   auto cube = t->createView(vd);
   Vec3<F32<4>> minusY(F32<4>(0.1f), F32<4>(-1.0f), F32<4>(0.2f)); // face 3 holds 0.4
@@ -324,7 +354,8 @@ TEST_CASE("depth array and cube forms: load and compare pick the layer or face",
   REQUIRE(textureSampleCompareLevel(*cube, *s, minusY, F32<4>(0.35f))[0] == 0.0f);
 }
 
-TEST_CASE("the LOD's log2 is within one ulp of log2 in double and exact at powers of two", "[shading][sampling][lod]") {
+TEST_CASE("the LOD's log2 is within one ulp of log2 in double and exact at powers of two",
+          "[shading][sampling][lod]") {
   // One ulp of the float nearest to the exact value (for |log2 x| < 2^-126 it is the smallest
   // subnormal step; no float other than 1 has a log2 that small).
   auto ulpAt = [](double exact) {
@@ -368,41 +399,50 @@ bool sameBits(const vec4f& e, const float (&out)[4][16], int l) {
 }
 } // namespace
 
-TEST_CASE("textureLoad across lanes equals the scalar load in every lane, 0 out of bounds", "[shading][sampling]") {
+TEST_CASE("textureLoad across lanes equals the scalar load in every lane, 0 out of bounds",
+          "[shading][sampling]") {
   auto device = createDevice();
-  const float coords[] = {-1.5f, -0.0f, 0.0f, 0.5f, 2.99f, 3.0f, 4.999f, 5.0f, 1e10f, -1e10f, NAN, INFINITY, -INFINITY};
+  const float coords[] = {-1.5f, -0.0f, 0.0f,   0.5f, 2.99f,    3.0f,     4.999f,
+                          5.0f,  1e10f, -1e10f, NAN,  INFINITY, -INFINITY};
   constexpr int kCoords = int(sizeof coords / sizeof coords[0]);
-  for (TextureFormat f : {TextureFormat::RGBA8Unorm, TextureFormat::RGBA8UnormSrgb, TextureFormat::R8Unorm,
-                          TextureFormat::RGBA16Float, TextureFormat::R32Float, TextureFormat::Depth32Float,
-                          TextureFormat::RGBA32Float}) {
+  for (TextureFormat f :
+       {TextureFormat::RGBA8Unorm, TextureFormat::RGBA8UnormSrgb, TextureFormat::R8Unorm,
+        TextureFormat::RGBA16Float, TextureFormat::R32Float, TextureFormat::Depth32Float,
+        TextureFormat::RGBA32Float}) {
     auto t = texture2d(*device, 5, 3, f);
     // Distinct, finite bytes in every texel (for half, the exponent bits are kept below 0x7c00).
     for (uint32_t y = 0; y < 3; ++y)
       for (uint32_t x = 0; x < 5; ++x) {
         std::byte* p = t->texel(0, 0, x, y);
-        for (uint32_t b = 0; b < t->texelBytes(); ++b) p[b] = std::byte((x * 37 + y * 11 + b * 5 + 1) & 0x3f);
+        for (uint32_t b = 0; b < t->texelBytes(); ++b)
+          p[b] = std::byte((x * 37 + y * 11 + b * 5 + 1) & 0x3f);
       }
     auto view = t->createView();
     for (int n : {16, 5, 1})
       for (int shift = 0; shift < kCoords; ++shift) {
         float xs[16], ys[16], out[4][16];
-        for (int l = 0; l < 16; ++l) xs[l] = coords[(l + shift) % kCoords], ys[l] = coords[(l * 7 + shift) % kCoords];
+        for (int l = 0; l < 16; ++l)
+          xs[l] = coords[(l + shift) % kCoords], ys[l] = coords[(l * 7 + shift) % kCoords];
         // Lane pairs inside the texture, so every batch also loads real texels.
         xs[0] = 4.5f, ys[0] = 2.25f, xs[3] = 1.0f, ys[3] = 0.0f;
         loadLanes(*view, 0, 0, n, xs, ys, {out[0], out[1], out[2], out[3]});
         for (int l = 0; l < n; ++l) {
           const bool in = xs[l] >= 0 && xs[l] < 5 && ys[l] >= 0 && ys[l] < 3;
           const vec4f e = in ? loadTexel(*view, int(xs[l]), int(ys[l]), 0, 0) : vec4f{0, 0, 0, 0};
-          INFO("format " << int(f) << " n " << n << " lane " << l << " at " << xs[l] << ", " << ys[l]);
+          INFO("format " << int(f) << " n " << n << " lane " << l << " at " << xs[l] << ", "
+                         << ys[l]);
           REQUIRE(sameBits(e, out, l));
         }
       }
   }
 }
 
-TEST_CASE("sRGB and unorm8 texels of every byte value decode the same across 16 lanes as one at a time", "[shading][sampling]") {
+TEST_CASE(
+    "sRGB and unorm8 texels of every byte value decode the same across 16 lanes as one at a time",
+    "[shading][sampling]") {
   auto device = createDevice();
-  for (TextureFormat f : {TextureFormat::RGBA8UnormSrgb, TextureFormat::RGBA8Unorm, TextureFormat::R8Unorm}) {
+  for (TextureFormat f :
+       {TextureFormat::RGBA8UnormSrgb, TextureFormat::RGBA8Unorm, TextureFormat::R8Unorm}) {
     auto t = texture2d(*device, 16, 16, f);
     // Texel k = x + 16 y holds bytes k, 255 - k, 7k mod 256 and 3k + 1 mod 256 (r8unorm: k):
     // every byte value appears in every channel.
@@ -410,15 +450,18 @@ TEST_CASE("sRGB and unorm8 texels of every byte value decode the same across 16 
       std::byte* p = t->texel(0, 0, k % 16, k / 16);
       p[0] = std::byte(k);
       if (f != TextureFormat::R8Unorm)
-        p[1] = std::byte(255 - k), p[2] = std::byte((7 * k) & 255), p[3] = std::byte((3 * k + 1) & 255);
+        p[1] = std::byte(255 - k), p[2] = std::byte((7 * k) & 255),
+        p[3] = std::byte((3 * k + 1) & 255);
     }
     auto view = t->createView();
     SamplerDescriptor sd; // nearest
     auto s = device->createSampler(sd);
     for (uint32_t row = 0; row < 16; ++row) {
       float u[16], v[16], zero[16] = {}, out[4][16];
-      for (int l = 0; l < 16; ++l) u[l] = (float(l) + 0.5f) / 16.0f, v[l] = (float(row) + 0.5f) / 16.0f;
-      sampleGradLanes(*view, *s, 0, 16, u, v, zero, zero, zero, zero, 0.0f, {out[0], out[1], out[2], out[3]});
+      for (int l = 0; l < 16; ++l)
+        u[l] = (float(l) + 0.5f) / 16.0f, v[l] = (float(row) + 0.5f) / 16.0f;
+      sampleGradLanes(*view, *s, 0, 16, u, v, zero, zero, zero, zero, 0.0f,
+                      {out[0], out[1], out[2], out[3]});
       for (int l = 0; l < 16; ++l) {
         const vec4f e = decodeTexelInline(f, t->texel(0, 0, uint32_t(l), row));
         INFO("format " << int(f) << " texel " << l << ", " << row);
@@ -428,7 +471,8 @@ TEST_CASE("sRGB and unorm8 texels of every byte value decode the same across 16 
   }
 }
 
-TEST_CASE("every rgba16float bit pattern decodes the same across 16 lanes as one at a time", "[shading][sampling]") {
+TEST_CASE("every rgba16float bit pattern decodes the same across 16 lanes as one at a time",
+          "[shading][sampling]") {
   // 128 x 128 texels of 4 halves hold all 65536 patterns (NaNs, infinities, subnormals included).
   auto device = createDevice();
   auto t = texture2d(*device, 128, 128, TextureFormat::RGBA16Float);
@@ -444,24 +488,33 @@ TEST_CASE("every rgba16float bit pattern decodes the same across 16 lanes as one
   for (uint32_t row = 0; row < 128; ++row)
     for (uint32_t col = 0; col < 128; col += 16) {
       float u[16], v[16], zero[16] = {}, out[4][16];
-      for (int l = 0; l < 16; ++l) u[l] = (float(col + l) + 0.5f) / 128.0f, v[l] = (float(row) + 0.5f) / 128.0f;
-      sampleGradLanes(*view, *s, 0, 16, u, v, zero, zero, zero, zero, 0.0f, {out[0], out[1], out[2], out[3]});
+      for (int l = 0; l < 16; ++l)
+        u[l] = (float(col + l) + 0.5f) / 128.0f, v[l] = (float(row) + 0.5f) / 128.0f;
+      sampleGradLanes(*view, *s, 0, 16, u, v, zero, zero, zero, zero, 0.0f,
+                      {out[0], out[1], out[2], out[3]});
       for (int l = 0; l < 16; ++l) {
-        mismatches += !sameBits(decodeTexelInline(TextureFormat::RGBA16Float, t->texel(0, 0, col + uint32_t(l), row)), out, l);
+        mismatches += !sameBits(
+            decodeTexelInline(TextureFormat::RGBA16Float, t->texel(0, 0, col + uint32_t(l), row)),
+            out, l);
       }
     }
   REQUIRE(mismatches == 0);
 }
 
-TEST_CASE("a 1x1 texture samples as its texel in every lane, and as the full filter where that differs", "[shading][sampling]") {
+TEST_CASE(
+    "a 1x1 texture samples as its texel in every lane, and as the full filter where that differs",
+    "[shading][sampling]") {
   auto device = createDevice();
   auto t = texture2d(*device, 1, 1, TextureFormat::RGBA32Float);
   auto view = t->createView();
   const float coords[] = {0.5f, -3.7f, 12.25f, 1e30f, -0.0f, NAN, INFINITY};
   constexpr int kCoords = int(sizeof coords / sizeof coords[0]);
   // Texels where t + (t - t) w = t holds, then ones where it does not (-0, Inf, NaN).
-  const vec4f texels[] = {{0.25f, 1.0f, 0.0f, 0.5f}, {3.0e38f, 1e-40f, 7.0f, 1.0f},
-                          {-0.0f, 1.0f, 1.0f, 1.0f}, {INFINITY, 0.0f, 0.0f, 1.0f}, {NAN, 0.0f, 0.0f, 1.0f}};
+  const vec4f texels[] = {{0.25f, 1.0f, 0.0f, 0.5f},
+                          {3.0e38f, 1e-40f, 7.0f, 1.0f},
+                          {-0.0f, 1.0f, 1.0f, 1.0f},
+                          {INFINITY, 0.0f, 0.0f, 1.0f},
+                          {NAN, 0.0f, 0.0f, 1.0f}};
   for (const vec4f& texel : texels) {
     std::memcpy(t->texel(0, 0, 0, 0), &texel, sizeof texel);
     const bool identity = std::isfinite(texel.x) && !std::signbit(texel.x);
@@ -472,7 +525,9 @@ TEST_CASE("a 1x1 texture samples as its texel in every lane, and as the full fil
         sd.magFilter = sd.minFilter = filter;
         sd.mipmapFilter = MipmapFilterMode::Linear;
         sd.maxAnisotropy = aniso;
-        if (aniso > 1) sd.magFilter = sd.minFilter = FilterMode::Linear; // the spec requires linear filters with anisotropy
+        if (aniso > 1)
+          sd.magFilter = sd.minFilter =
+              FilterMode::Linear; // the spec requires linear filters with anisotropy
         auto s = device->createSampler(sd);
         for (int shift = 0; shift < kCoords; ++shift) {
           // Footprints 20 times longer along x than along y: anisotropic samplers take 4 probes.
@@ -483,14 +538,18 @@ TEST_CASE("a 1x1 texture samples as its texel in every lane, and as the full fil
             du2[l] = -dv[l] * 0.05f, dv2[l] = du[l] * 0.05f;
           }
           u[0] = v[0] = 0.5f; // one lane always in the identity's range
-          sampleGradLanes(*view, *s, 0, 16, u, v, du, dv, du2, dv2, 0.0f, {grad[0], grad[1], grad[2], grad[3]});
+          sampleGradLanes(*view, *s, 0, 16, u, v, du, dv, du2, dv2, 0.0f,
+                          {grad[0], grad[1], grad[2], grad[3]});
           sampleLevelLanes(*view, *s, 0, 16, u, v, lod, {level[0], level[1], level[2], level[3]});
           for (int l = 0; l < 16; ++l) {
-            INFO("texel " << texel.x << " filter " << int(filter) << " aniso " << aniso << " lane " << l << " at " << u[l]
-                          << ", " << v[l]);
-            REQUIRE(sameBits(sampleGradScalar(*view, *s, {u[l], v[l], 0}, {du[l], dv[l], du2[l], dv2[l]}, 0.0f), grad, l));
+            INFO("texel " << texel.x << " filter " << int(filter) << " aniso " << aniso << " lane "
+                          << l << " at " << u[l] << ", " << v[l]);
+            REQUIRE(sameBits(
+                sampleGradScalar(*view, *s, {u[l], v[l], 0}, {du[l], dv[l], du2[l], dv2[l]}, 0.0f),
+                grad, l));
             REQUIRE(sameBits(sampleLevel(*view, *s, {u[l], v[l], 0}, lod[l]), level, l));
-            if (identity && aniso == 1) { // non-finite coordinates included: texel space maps them to 0
+            if (identity &&
+                aniso == 1) { // non-finite coordinates included: texel space maps them to 0
               REQUIRE(sameBits(texel, grad, l));
               REQUIRE(sameBits(texel, level, l));
             }
@@ -500,12 +559,16 @@ TEST_CASE("a 1x1 texture samples as its texel in every lane, and as the full fil
   }
 }
 
-TEST_CASE("consecutive lane samples with equal derivatives still choose levels by their own sampler, size and bias", "[shading][sampling][lod]") {
+TEST_CASE("consecutive lane samples with equal derivatives still choose levels by their own "
+          "sampler, size and bias",
+          "[shading][sampling][lod]") {
   Fixture fx;
   // Level l of a ramp holds x + 1000 l, so a result shows the level it came from. The others
   // differ from a in one thing: level count, width, height (the larger side sets the LOD here).
-  auto a = fx.ramp(64, 64, TextureFormat::R32Float, 7), fewer = fx.ramp(64, 64, TextureFormat::R32Float, 4);
-  auto wide = fx.ramp(128, 64, TextureFormat::R32Float, 7), tall = fx.ramp(64, 128, TextureFormat::R32Float, 7);
+  auto a = fx.ramp(64, 64, TextureFormat::R32Float, 7),
+       fewer = fx.ramp(64, 64, TextureFormat::R32Float, 4);
+  auto wide = fx.ramp(128, 64, TextureFormat::R32Float, 7),
+       tall = fx.ramp(64, 128, TextureFormat::R32Float, 7);
   // Samplers that differ from trilinear in one thing each.
   SamplerDescriptor sd;
   sd.magFilter = sd.minFilter = FilterMode::Nearest, sd.mipmapFilter = MipmapFilterMode::Linear;
@@ -524,7 +587,8 @@ TEST_CASE("consecutive lane samples with equal derivatives still choose levels b
   float u[16], v[16], du[16], zero[16] = {};
   for (int l = 0; l < 16; ++l) {
     u[l] = v[l] = (float(l) + 0.3f) / 16.0f;
-    du[l] = std::exp2(float(l % 8) - 2.7f) / 64.0f; // LODs from -2.7 to 4.3: magnified and minified lanes
+    du[l] = std::exp2(float(l % 8) - 2.7f) /
+            64.0f; // LODs from -2.7 to 4.3: magnified and minified lanes
   }
   struct Call {
     const TextureView* view;
@@ -533,19 +597,26 @@ TEST_CASE("consecutive lane samples with equal derivatives still choose levels b
   };
   // Every call but the first repeats the previous one's derivatives and changes one input.
   std::vector<Call> calls = {{a.get(), trilinear.get(), 0.0f}};
-  for (const Call& c : std::vector<Call>{{wide.get(), trilinear.get(), 0.0f}, {tall.get(), trilinear.get(), 0.0f},
-                                         {fewer.get(), trilinear.get(), 0.0f}, {a.get(), lodMax.get(), 0.0f},
-                                         {a.get(), lodMin.get(), 0.0f},        {a.get(), mipNearest.get(), 0.0f},
-                                         {a.get(), minLinear.get(), 0.0f},     {a.get(), magLinear.get(), 0.0f},
+  for (const Call& c : std::vector<Call>{{wide.get(), trilinear.get(), 0.0f},
+                                         {tall.get(), trilinear.get(), 0.0f},
+                                         {fewer.get(), trilinear.get(), 0.0f},
+                                         {a.get(), lodMax.get(), 0.0f},
+                                         {a.get(), lodMin.get(), 0.0f},
+                                         {a.get(), mipNearest.get(), 0.0f},
+                                         {a.get(), minLinear.get(), 0.0f},
+                                         {a.get(), magLinear.get(), 0.0f},
                                          {a.get(), trilinear.get(), 1.5f}})
     calls.push_back(c), calls.push_back(calls.front());
   for (size_t i = 0; i < calls.size(); ++i) {
     const Call& c = calls[i];
     float out[4][16];
-    sampleGradLanes(*c.view, *c.sampler, 0, 16, u, v, du, zero, zero, du, c.bias, {out[0], out[1], out[2], out[3]});
+    sampleGradLanes(*c.view, *c.sampler, 0, 16, u, v, du, zero, zero, du, c.bias,
+                    {out[0], out[1], out[2], out[3]});
     for (int l = 0; l < 16; ++l) {
       INFO("call " << i << " lane " << l);
-      REQUIRE(sameBits(sampleGradScalar(*c.view, *c.sampler, {u[l], v[l], 0}, {du[l], 0, 0, du[l]}, c.bias), out, l));
+      REQUIRE(sameBits(
+          sampleGradScalar(*c.view, *c.sampler, {u[l], v[l], 0}, {du[l], 0, 0, du[l]}, c.bias), out,
+          l));
     }
   }
 }

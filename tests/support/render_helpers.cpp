@@ -13,7 +13,8 @@ Harness::Harness(uint32_t threads, bool simd) {
   module = device->createShaderModule(testShaderModule());
 }
 
-std::shared_ptr<Texture> Harness::target(uint32_t w, uint32_t h, TextureFormat f, uint32_t samples, uint32_t extra) {
+std::shared_ptr<Texture> Harness::target(uint32_t w, uint32_t h, TextureFormat f, uint32_t samples,
+                                         uint32_t extra) {
   TextureDescriptor d;
   d.label = "test target";
   d.size = {w, h, 1};
@@ -35,7 +36,8 @@ std::shared_ptr<Buffer> Harness::vertices(const std::vector<ColorVertex>& v) {
   return buffer(v.data(), v.size() * sizeof(ColorVertex), BufferUsage::Vertex);
 }
 
-RenderPipelineDescriptor Harness::colorPipeline(TextureFormat format, const std::string& vs, const std::string& fs) {
+RenderPipelineDescriptor Harness::colorPipeline(TextureFormat format, const std::string& vs,
+                                                const std::string& fs) {
   RenderPipelineDescriptor pd;
   pd.label = "test " + vs + "/" + fs;
   pd.vertex.module = module;
@@ -49,16 +51,19 @@ RenderPipelineDescriptor Harness::colorPipeline(TextureFormat format, const std:
 }
 
 void Harness::draw(const std::shared_ptr<Texture>& color, const RenderPipelineDescriptor& pd,
-                   const std::shared_ptr<Buffer>& vb, uint32_t count, Color clear, const std::shared_ptr<Texture>& depth,
-                   float depthClear, const std::function<void(RenderPassEncoder&)>& extra) {
+                   const std::shared_ptr<Buffer>& vb, uint32_t count, Color clear,
+                   const std::shared_ptr<Texture>& depth, float depthClear,
+                   const std::function<void(RenderPassEncoder&)>& extra) {
   auto pipeline = device->createRenderPipeline(pd);
   auto enc = device->createCommandEncoder();
   RenderPassDescriptor rp{"test pass", {clearStore(color, clear)}, {}};
   if (depth) {
     RenderPassDepthStencilAttachment da;
     da.view = depth->createView();
-    da.depthClearValue = depthClear, da.depthLoadOp = LoadOp::Clear, da.depthStoreOp = StoreOp::Store;
-    if (formatInfo(depth->format()).hasStencil) da.stencilLoadOp = LoadOp::Clear, da.stencilStoreOp = StoreOp::Store;
+    da.depthClearValue = depthClear, da.depthLoadOp = LoadOp::Clear,
+    da.depthStoreOp = StoreOp::Store;
+    if (formatInfo(depth->format()).hasStencil)
+      da.stencilLoadOp = LoadOp::Clear, da.stencilStoreOp = StoreOp::Store;
     rp.depthStencilAttachment = da;
   }
   auto pass = enc->beginRenderPass(rp);
@@ -74,14 +79,16 @@ std::vector<uint8_t> Harness::readBytes(const std::shared_ptr<Texture>& t) {
   uint32_t tb = formatInfo(t->format()).bytesPerTexel;
   uint32_t row = t->width() * tb;
   uint32_t padded = (row + 255) / 256 * 256; // WebGPU's bytesPerRow alignment
-  auto buf = device->createBuffer({"readback", uint64_t(padded) * t->height(), BufferUsage::CopyDst | BufferUsage::MapRead});
+  auto buf = device->createBuffer(
+      {"readback", uint64_t(padded) * t->height(), BufferUsage::CopyDst | BufferUsage::MapRead});
   auto enc = device->createCommandEncoder();
   enc->copyTextureToBuffer({t, 0}, {buf, 0, padded, t->height()}, {t->width(), t->height(), 1});
   device->queue().submit({enc->finish()});
   buf->mapAsync(MapMode::Read);
   const std::byte* p = buf->getMappedRange();
   std::vector<uint8_t> out(size_t(row) * t->height());
-  for (uint32_t y = 0; y < t->height(); ++y) std::memcpy(out.data() + size_t(y) * row, p + size_t(y) * padded, row);
+  for (uint32_t y = 0; y < t->height(); ++y)
+    std::memcpy(out.data() + size_t(y) * row, p + size_t(y) * padded, row);
   buf->unmap();
   return out;
 }
@@ -94,7 +101,8 @@ Image Harness::read(const std::shared_ptr<Texture>& t, uint32_t mip) {
   img.rgba.resize(size_t(img.width) * img.height * 4);
   uint32_t tb = formatInfo(t->format()).bytesPerTexel;
   for (size_t i = 0; i < size_t(img.width) * img.height; ++i)
-    decodeTexel(t->format(), reinterpret_cast<const std::byte*>(bytes.data() + i * tb), &img.rgba[i * 4]);
+    decodeTexel(t->format(), reinterpret_cast<const std::byte*>(bytes.data() + i * tb),
+                &img.rgba[i * 4]);
   return img;
 }
 
@@ -105,7 +113,8 @@ RenderPassColorAttachment clearStore(const std::shared_ptr<Texture>& t, Color cl
   return ca;
 }
 
-std::vector<ColorVertex> quad(float x0, float y0, float x1, float y1, float z, float r, float g, float b, float a) {
+std::vector<ColorVertex> quad(float x0, float y0, float x1, float y1, float z, float r, float g,
+                              float b, float a) {
   return {{x0, y0, z, 1, r, g, b, a}, {x1, y0, z, 1, r, g, b, a}, {x1, y1, z, 1, r, g, b, a},
           {x0, y0, z, 1, r, g, b, a}, {x1, y1, z, 1, r, g, b, a}, {x0, y1, z, 1, r, g, b, a}};
 }
