@@ -21,9 +21,7 @@ void CommandEncoder::fail(const std::string& message) {
   if (!error_) error_ = message;
 }
 
-void RenderPassEncoder::fail(const std::string& message) {
-  encoder_->fail(message);
-}
+void RenderPassEncoder::fail(const std::string& message) { encoder_->fail(message); }
 
 std::unique_ptr<RenderPassEncoder>
 CommandEncoder::beginRenderPass(const RenderPassDescriptor& desc) {
@@ -205,12 +203,8 @@ void RenderPassEncoder::setScissorRect(uint32_t x, uint32_t y, uint32_t w, uint3
   state_.scissor = {x, y, w, h};
 }
 
-void RenderPassEncoder::setBlendConstant(const Color& c) {
-  state_.blendConstant = c;
-}
-void RenderPassEncoder::setStencilReference(uint32_t r) {
-  state_.stencilReference = r;
-}
+void RenderPassEncoder::setBlendConstant(const Color& c) { state_.blendConstant = c; }
+void RenderPassEncoder::setStencilReference(uint32_t r) { state_.stencilReference = r; }
 
 void RenderPassEncoder::popDebugGroup() {
   if (debugGroups_.empty()) return fail("popDebugGroup: no debug group is open");

@@ -52,9 +52,7 @@ void store(std::byte* p, T v) {
 }
 } // namespace
 
-const FormatInfo& formatInfo(TextureFormat f) {
-  return kFormats[size_t(f)];
-}
+const FormatInfo& formatInfo(TextureFormat f) { return kFormats[size_t(f)]; }
 
 float srgbToLinear(float c) {
   return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
@@ -97,15 +95,9 @@ const SrgbTables& srgbTables() {
 }
 } // namespace
 
-float srgb8ToLinear(uint8_t v) {
-  return srgbTables().decode[v];
-}
-const float* srgb8DecodeTable() {
-  return srgbTables().decode;
-}
-const uint8_t (*srgb8DecodeBytePlanes())[256] {
-  return srgbTables().decodeBytes;
-}
+float srgb8ToLinear(uint8_t v) { return srgbTables().decode[v]; }
+const float* srgb8DecodeTable() { return srgbTables().decode; }
+const uint8_t (*srgb8DecodeBytePlanes())[256] { return srgbTables().decodeBytes; }
 const float* unorm8DecodeTable() {
   static const auto table = [] {
     std::array<float, 256> t{};
@@ -115,9 +107,7 @@ const float* unorm8DecodeTable() {
   return table.data();
 }
 
-const float* srgb8EncodeThresholds() {
-  return srgbTables().encodeThreshold;
-}
+const float* srgb8EncodeThresholds() { return srgbTables().encodeThreshold; }
 const uint8_t* srgb8EncodeBuckets() {
   static const auto buckets = [] {
     // 0x3f80 buckets: every float in (0, 1) has top 16 bits below 1.0f's 0x3f80.

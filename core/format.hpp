@@ -86,15 +86,11 @@ inline uint32_t floatToUnorm(float v, int bits) {
   const float c = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f; // NaN and negatives to 0
   return uint32_t(int32_t(double(c) * double((1u << bits) - 1u) + 0.5));
 }
-inline float unormToFloat(uint32_t v, int bits) {
-  return float(v) / float((1u << bits) - 1u);
-}
+inline float unormToFloat(uint32_t v, int bits) { return float(v) / float((1u << bits) - 1u); }
 // unormToFloat(v, 8) for v <= 255 in a form lane loops vectorize well: the IEEE quotient of two
 // exact floats is the correctly rounded v / 255 (tests/core/format_test.cpp checks all 256
 // values). A vector division measured 1.8x faster here than the double product with its
 // conversions that this replaced (same values).
-inline float unorm8ToFloat(uint32_t v) {
-  return float(int32_t(v)) / 255.0f;
-}
+inline float unorm8ToFloat(uint32_t v) { return float(int32_t(v)) / 255.0f; }
 
 } // namespace tessera

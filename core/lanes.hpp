@@ -298,11 +298,7 @@ Lanes<T, N, M> select(const Lanes<T, N, M>& f, const Lanes<T, N, M>& t, LaneMask
   }
   return r;
 }
-inline float select(float f, float t, bool cond) {
-  return cond ? t : f;
-}
-inline double select(double f, double t, bool cond) {
-  return cond ? t : f;
-}
+inline float select(float f, float t, bool cond) { return cond ? t : f; }
+inline double select(double f, double t, bool cond) { return cond ? t : f; }
 
 } // namespace tessera

@@ -33,9 +33,7 @@ const char* str(AddressMode m) {
          : m == AddressMode::Repeat    ? "repeat"
                                        : "mirror-repeat";
 }
-const char* str(FilterMode f) {
-  return f == FilterMode::Nearest ? "nearest" : "linear";
-}
+const char* str(FilterMode f) { return f == FilterMode::Nearest ? "nearest" : "linear"; }
 const char* str(MipmapFilterMode f) {
   return f == MipmapFilterMode::Nearest ? "nearest" : "linear";
 }
@@ -53,12 +51,8 @@ const char* str(PrimitiveTopology t) {
   const char* n[] = {"point-list", "line-list", "line-strip", "triangle-list", "triangle-strip"};
   return n[size_t(t)];
 }
-const char* str(IndexFormat f) {
-  return f == IndexFormat::Uint16 ? "uint16" : "uint32";
-}
-const char* str(FrontFace f) {
-  return f == FrontFace::CCW ? "ccw" : "cw";
-}
+const char* str(IndexFormat f) { return f == IndexFormat::Uint16 ? "uint16" : "uint32"; }
+const char* str(FrontFace f) { return f == FrontFace::CCW ? "ccw" : "cw"; }
 const char* str(CullMode c) {
   return c == CullMode::None ? "none" : c == CullMode::Front ? "front" : "back";
 }
@@ -88,12 +82,8 @@ const char* str(BlendFactor f) {
                      "one-minus-constant"};
   return n[size_t(f)];
 }
-const char* str(LoadOp o) {
-  return o == LoadOp::Clear ? "clear" : "load";
-}
-const char* str(StoreOp o) {
-  return o == StoreOp::Store ? "store" : "discard";
-}
+const char* str(LoadOp o) { return o == LoadOp::Clear ? "clear" : "load"; }
+const char* str(StoreOp o) { return o == StoreOp::Store ? "store" : "discard"; }
 const char* str(VertexFormat f) {
   const char* n[] = {"uint8x2",   "uint8x4",   "sint8x2",   "sint8x4",   "unorm8x2",  "unorm8x4",
                      "snorm8x2",  "snorm8x4",  "uint16x2",  "uint16x4",  "sint16x2",  "sint16x4",
@@ -102,9 +92,7 @@ const char* str(VertexFormat f) {
                      "uint32x3",  "uint32x4",  "sint32",    "sint32x2",  "sint32x3",  "sint32x4"};
   return n[size_t(f)];
 }
-std::string str(CompareFunction f) {
-  return std::string(toString(f));
-}
+std::string str(CompareFunction f) { return std::string(toString(f)); }
 
 } // namespace
 

@@ -29,9 +29,7 @@ T load(const std::byte* p, int i) {
 }
 } // namespace
 
-const VertexFormatInfo& vertexFormatInfo(VertexFormat f) {
-  return kInfo[size_t(f)];
-}
+const VertexFormatInfo& vertexFormatInfo(VertexFormat f) { return kInfo[size_t(f)]; }
 
 void fetchVertexAttribute(VertexFormat f, const std::byte* src, float out[4]) {
   const auto& info = vertexFormatInfo(f);

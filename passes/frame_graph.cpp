@@ -52,9 +52,7 @@ ResourceId FrameGraph::importTexture(std::string name, std::shared_ptr<Texture> 
   return ResourceId(resources_.size() - 1);
 }
 
-void FrameGraph::markOutput(ResourceId id) {
-  resources_.at(id).output = true;
-}
+void FrameGraph::markOutput(ResourceId id) { resources_.at(id).output = true; }
 
 void FrameGraph::addPass(std::string name, const std::function<void(PassBuilder&)>& setup,
                          std::function<void(const PassResources&)> execute) {

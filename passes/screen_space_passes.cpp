@@ -34,9 +34,7 @@ std::shared_ptr<RenderPipeline> ScreenSpacePasses::deferredPipeline(TextureForma
 }
 
 namespace {
-void copyMatrix(wgsl::mat4x4f& dst, const float* src) {
-  std::memcpy(&dst, src, 64);
-}
+void copyMatrix(wgsl::mat4x4f& dst, const float* src) { std::memcpy(&dst, src, 64); }
 } // namespace
 
 void ScreenSpacePasses::addDeferred(FrameGraph& g, const GpuScene& scene, const FrameSettings& s,

@@ -13,9 +13,7 @@ namespace tessera {
 namespace {
 constexpr float kPi = std::numbers::pi_v<float>;
 
-uint8_t toByte(float v, bool srgb) {
-  return uint8_t(floatToUnorm(srgb ? linearToSrgb(v) : v, 8));
-}
+uint8_t toByte(float v, bool srgb) { return uint8_t(floatToUnorm(srgb ? linearToSrgb(v) : v, 8)); }
 
 int addTexture(Scene& s, TextureData t) {
   s.textures.push_back(std::move(t));
@@ -86,12 +84,8 @@ TextureData bumpNormalMap(uint32_t size, uint32_t bumps, float strength) {
   return t;
 }
 
-TextureData flatNormalMap() {
-  return {"flat normal", 1, 1, {128, 128, 255, 255}, false};
-}
-TextureData whiteTexture(bool srgb) {
-  return {"white", 1, 1, {255, 255, 255, 255}, srgb};
-}
+TextureData flatNormalMap() { return {"flat normal", 1, 1, {128, 128, 255, 255}, false}; }
+TextureData whiteTexture(bool srgb) { return {"white", 1, 1, {255, 255, 255, 255}, srgb}; }
 
 Scene demoSpheresScene(uint32_t segments, uint32_t rings) {
   Scene s;

@@ -17,9 +17,7 @@ struct Ctx {
   }
 };
 
-inline std::string at(const std::string& ptr, const std::string& key) {
-  return ptr + "/" + key;
-}
+inline std::string at(const std::string& ptr, const std::string& key) { return ptr + "/" + key; }
 inline std::string at(const std::string& ptr, size_t index) {
   return ptr + "/" + std::to_string(index);
 }

@@ -15,9 +15,7 @@ namespace tessera::wgsl {
 constexpr float kMinAlpha = 1.0e-3f;
 constexpr float kPi = std::numbers::pi_v<float>;
 
-inline float heaviside(float x) {
-  return x > 0.0f ? 1.0f : 0.0f;
-}
+inline float heaviside(float x) { return x > 0.0f ? 1.0f : 0.0f; }
 template <class T, int N, class M>
 Lanes<T, N, M> heaviside(const Lanes<T, N, M>& x) {
   return Lanes<T, N, M>::map(x, [](T v) { return v > T(0) ? T(1) : T(0); });

@@ -65,8 +65,6 @@ inline float fastSqrt(float x) {
   return x * fastInverseSqrt(x);
 }
 
-inline float fastExp(float x) {
-  return fastExp2(x * 1.44269504f);
-}
+inline float fastExp(float x) { return fastExp2(x * 1.44269504f); }
 
 } // namespace tessera::wgsl

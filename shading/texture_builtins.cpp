@@ -20,9 +20,7 @@ namespace {
 
 // Coordinates that are NaN or infinite have no texel; the spec leaves the result undefined, and
 // Tessera maps them to 0 so output stays finite and deterministic.
-float finiteOr0(float v) {
-  return std::fabs(v) <= std::numeric_limits<float>::max() ? v : 0.0f;
-}
+float finiteOr0(float v) { return std::fabs(v) <= std::numeric_limits<float>::max() ? v : 0.0f; }
 
 // K lanes of src, of which the first n are real: src itself when n == K, else a copy in pad with
 // lane 0 repeated, so every lane's arithmetic in a fixed-count loop stays defined.

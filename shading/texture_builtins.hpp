@@ -230,8 +230,6 @@ F32<N> textureSampleCompareLevel(const TextureView& t, const Sampler& s, const V
 inline Vec2<float> textureDimensions(const TextureView& t, uint32_t level = 0) {
   return {float(t.width(level)), float(t.height(level))};
 }
-inline uint32_t textureNumLevels(const TextureView& t) {
-  return t.mipLevelCount();
-}
+inline uint32_t textureNumLevels(const TextureView& t) { return t.mipLevelCount(); }
 
 } // namespace tessera::wgsl

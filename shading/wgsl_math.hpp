@@ -9,65 +9,29 @@
 namespace tessera::wgsl {
 
 // --- scalar functions, for float and for lanes -------------------------------------------------
-inline float sqrt(float x) {
-  return std::sqrt(x);
-}
-inline float abs(float x) {
-  return std::fabs(x);
-}
-inline float floor(float x) {
-  return std::floor(x);
-}
-inline float fract(float x) {
-  return x - std::floor(x);
-}
-inline float exp(float x) {
-  return std::exp(x);
-}
-inline float exp2(float x) {
-  return std::exp2(x);
-}
-inline float log2(float x) {
-  return std::log2(x);
-}
-inline float pow(float x, float y) {
-  return std::pow(x, y);
-}
-inline float inverseSqrt(float x) {
-  return 1.0f / std::sqrt(x);
-}
-inline float sin(float x) {
-  return std::sin(x);
-}
-inline float cos(float x) {
-  return std::cos(x);
-}
+inline float sqrt(float x) { return std::sqrt(x); }
+inline float abs(float x) { return std::fabs(x); }
+inline float floor(float x) { return std::floor(x); }
+inline float fract(float x) { return x - std::floor(x); }
+inline float exp(float x) { return std::exp(x); }
+inline float exp2(float x) { return std::exp2(x); }
+inline float log2(float x) { return std::log2(x); }
+inline float pow(float x, float y) { return std::pow(x, y); }
+inline float inverseSqrt(float x) { return 1.0f / std::sqrt(x); }
+inline float sin(float x) { return std::sin(x); }
+inline float cos(float x) { return std::cos(x); }
 // WGSL min/max: IEEE minNum/maxNum semantics, so a NaN operand yields the other operand.
-inline float min(float a, float b) {
-  return minNum(a, b);
-}
-inline float max(float a, float b) {
-  return maxNum(a, b);
-}
-inline float clamp(float x, float lo, float hi) {
-  return min(max(x, lo), hi);
-}
-inline float saturate(float x) {
-  return clamp(x, 0.0f, 1.0f);
-}
-inline float mix(float a, float b, float t) {
-  return a * (1.0f - t) + b * t;
-}
-inline float step(float edge, float x) {
-  return x < edge ? 0.0f : 1.0f;
-}
+inline float min(float a, float b) { return minNum(a, b); }
+inline float max(float a, float b) { return maxNum(a, b); }
+inline float clamp(float x, float lo, float hi) { return min(max(x, lo), hi); }
+inline float saturate(float x) { return clamp(x, 0.0f, 1.0f); }
+inline float mix(float a, float b, float t) { return a * (1.0f - t) + b * t; }
+inline float step(float edge, float x) { return x < edge ? 0.0f : 1.0f; }
 inline float smoothstep(float lo, float hi, float x) {
   float t = clamp((x - lo) / (hi - lo), 0.0f, 1.0f);
   return t * t * (3.0f - 2.0f * t);
 }
-inline float sign(float x) {
-  return x > 0 ? 1.0f : (x < 0 ? -1.0f : 0.0f);
-}
+inline float sign(float x) { return x > 0 ? 1.0f : (x < 0 ? -1.0f : 0.0f); }
 
 // The transcendental functions per arithmetic policy (see ExactMath / FastMath in core/lanes.hpp).
 template <class M>

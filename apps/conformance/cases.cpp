@@ -119,9 +119,7 @@ Tolerance exact() {
   t.maxAbs = 1e-6;
   return t;
 }
-Tolerance oneStep() {
-  return Tolerance{};
-}
+Tolerance oneStep() { return Tolerance{}; }
 
 // A texture sampled by fs_sample_texture over a quad whose colour.xy is the UV.
 std::vector<Target> sampleCase(Device& dev, TextureFormat texFormat,
@@ -193,9 +191,7 @@ uint32_t gWorkloadW = 1920, gWorkloadH = 1080;
 
 } // namespace
 
-void setWorkloadSize(uint32_t w, uint32_t h) {
-  gWorkloadW = w, gWorkloadH = h;
-}
+void setWorkloadSize(uint32_t w, uint32_t h) { gWorkloadW = w, gWorkloadH = h; }
 
 Tolerance wholeFrameTolerance() {
   Tolerance t;

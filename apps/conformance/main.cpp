@@ -34,9 +34,7 @@ TextureFormat parseFormat(const std::string& s) {
   throw std::runtime_error("unknown format " + s);
 }
 // The image for viewing: depth shown as grey; float values clamped.
-void savePng(const fs::path& p, const Image& img) {
-  writeImage(p.string(), img);
-}
+void savePng(const fs::path& p, const Image& img) { writeImage(p.string(), img); }
 } // namespace
 
 int main(int argc, char** argv) {

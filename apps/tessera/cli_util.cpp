@@ -27,8 +27,6 @@ void parsePixel(const std::string& text, int& x, int& y, int& sample) {
     throw UsageError("pixel " + text + " is out of range");
 }
 
-bool stderrIsTerminal() {
-  return isatty(fileno(stderr)) != 0;
-}
+bool stderrIsTerminal() { return isatty(fileno(stderr)) != 0; }
 
 } // namespace tessera::cli

@@ -85,9 +85,7 @@ struct Grade {
 constexpr float kEdgeThresholdMin = 0.0312f, kEdgeThreshold = 0.125f, kSpanMax = 8.0f;
 constexpr float kReduceMul = 0.125f, kReduceMin = 0.0078125f;
 
-float luma(vec3f c) {
-  return c.x * 0.299f + c.y * 0.587f + c.z * 0.114f;
-}
+float luma(vec3f c) { return c.x * 0.299f + c.y * 0.587f + c.z * 0.114f; }
 
 struct Fxaa {
   static vec4f shade(const BindingTable& b, float u, float v) {

@@ -106,9 +106,7 @@ EntryPoint postFragmentEntry(EntryPoint e, uint64_t uniformSize,
   return e;
 }
 
-float acesFit(float x) {
-  return acesFit<float>(x);
-}
+float acesFit(float x) { return acesFit<float>(x); }
 
 // Khronos PBR Neutral tone mapper (Khronos 3D Commerce, 2024 reference implementation).
 void pbrNeutral(float c[3]) {

@@ -10,9 +10,7 @@
 using namespace tessera;
 
 namespace {
-std::byte* B(void* p) {
-  return static_cast<std::byte*>(p);
-}
+std::byte* B(void* p) { return static_cast<std::byte*>(p); }
 double srgbDecodeSpec(double c) {
   return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
 }

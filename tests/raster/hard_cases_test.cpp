@@ -24,9 +24,7 @@ int lit(const Image& img) {
     for (uint32_t x = 0; x < img.width; ++x) n += img.pixel(x, y)[0] > 0.5f;
   return n;
 }
-ColorVertex P(float x, float y, float z, float w) {
-  return {x, y, z, w, 1, 1, 1, 1};
-}
+ColorVertex P(float x, float y, float z, float w) { return {x, y, z, w, 1, 1, 1, 1}; }
 } // namespace
 
 namespace {
