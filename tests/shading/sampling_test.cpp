@@ -399,6 +399,33 @@ bool sameBits(const vec4f& e, const float (&out)[4][16], int l) {
 }
 } // namespace
 
+TEST_CASE("a view's baseMipLevel makes the texture's level base + l the view's level l",
+          "[shading][sampling][lod]") {
+  // Expected values from the ramp's contents (texel x of texture level l holds x + 1000 l) and
+  // the spec's view rule, not from the sampler: the view's level 0 is texture level 2 (16 texels
+  // wide), its level 1 is texture level 3 (8 wide).
+  Fixture fx;
+  auto full = fx.ramp(64, 64, TextureFormat::R32Float, 7);
+  TextureViewDescriptor vd;
+  vd.baseMipLevel = 2;
+  auto view = full->texture().createView(vd);
+  REQUIRE(view->width(0) == 16);
+  auto nearest = fx.sampler(AddressMode::ClampToEdge, FilterMode::Nearest);
+  CHECK(sampleLevel(*view, *nearest, {5.5f / 16, 0.5f, 0}, 0.0f).x == 2005.0f);
+  CHECK(sampleLevel(*view, *nearest, {3.5f / 8, 0.5f, 0}, 1.0f).x == 3003.0f);
+  // The lane paths: implicit LOD 1 from derivatives of 2 texels per pixel of the view's level 0
+  // (nearest mip: lod 1 picks level 1), and textureLoad of the view's level 1.
+  float u[16], v[16], du[16], zero[16] = {}, out[4][16], xs[16], ys[16];
+  for (int l = 0; l < 16; ++l)
+    u[l] = (float(l % 8) + 0.5f) / 8, v[l] = 0.5f, du[l] = 2.0f / 16, xs[l] = float(l % 8),
+    ys[l] = 1.0f;
+  sampleGradLanes(*view, *nearest, 0, 16, u, v, du, zero, zero, du, 0.0f,
+                  {out[0], out[1], out[2], out[3]});
+  for (int l = 0; l < 16; ++l) CHECK(out[0][l] == float(3000 + l % 8));
+  loadLanes(*view, 0, 1, 16, xs, ys, {out[0], out[1], out[2], out[3]});
+  for (int l = 0; l < 16; ++l) CHECK(out[0][l] == float(3000 + l % 8));
+}
+
 TEST_CASE("textureLoad across lanes equals the scalar load in every lane, 0 out of bounds",
           "[shading][sampling]") {
   auto device = createDevice();
