@@ -39,18 +39,10 @@ Vec3<F32<N>> hash_rotation(const F32<N>& px, const F32<N>& py) {
   return {c, s, F32<N>(0.0f)};
 }
 
-template <class Body>
-struct PerPixel {
-  template <int N>
-  static void run(FragmentInvocation<N>& f) {
-    for (int i = 0; i < N; ++i) {
-      vec4f c = Body::shade(*f.bindings, int(f.position[0][i]), int(f.position[1][i]),
-                            f.inputs[0][0][i], f.inputs[0][1][i]);
-      f.color[0][0][i] = c.x, f.color[0][1][i] = c.y, f.color[0][2][i] = c.z,
-      f.color[0][3][i] = c.w;
-    }
-  }
-};
+template <int N>
+void writeColor(FragmentInvocation<N>& f, const Vec4<F32<N>>& c) {
+  f.color[0][0] = c.x, f.color[0][1] = c.y, f.color[0][2] = c.z, f.color[0][3] = c.w;
+}
 
 // clamp(i32(t) + offset, 0, size - 1) per lane, as a float (size a texture size, exact in
 // float): the same int32 conversion and clamp as lane by lane, as vector operations.
@@ -201,48 +193,71 @@ struct FsSsaoBlur {
   }
 };
 
-float edge_fade(float u, float v) {
-  float d = minNum(minNum(u, 1.0f - u), minNum(v, 1.0f - v));
-  return smoothstep(0.0f, 0.1f, d);
+template <class T>
+T edge_fade(const T& u, const T& v) {
+  const T one(1.0f);
+  const T d = minNum(minNum(u, one - u), minNum(v, one - v));
+  return smoothstep(T(0.0f), T(0.1f), d);
 }
 
+// fs_ssr across lanes: every lane marches its own ray, the WGSL's per-lane exits become masks
+// (live: still marching), and the batch stops stepping once no active lane is live. A lane's
+// result depends only on its own steps, so each pixel gets what the WGSL computes for it; lane
+// by lane (one scalar lookup per load) the pass measured 368 ms at 1080p.
 struct FsSsr {
-  static vec4f shade(const BindingTable& b, int px, int py, float u, float v) {
+  template <int N>
+  static void run(FragmentInvocation<N>& f) {
+    using L = F32<N>;
+    const BindingTable& b = *f.bindings;
     const auto& p = b.uniform<SsrUniforms>(0, 4);
     const TextureView& litTex = b.texture(0, 0);
     const TextureView& depthTex = b.texture(0, 1);
-    vec4f lit = loadTexel(litTex, px, py, 0, 0);
-    float depth = loadTexel(depthTex, px, py, 0, 0).x;
-    if (depth >= 1.0f) return lit;
-    vec4f m = loadTexel(b.texture(0, 3), px, py, 0, 0);
-    float roughness = m.y;
-    float reflectance = mix(0.04f, 1.0f, m.z);
-    float gloss = 1.0f - roughness;
-    if (gloss <= 0.0f) return lit;
-    vec3f P = view_position(p.inverseProjection, u, v, depth);
-    vec3f N = normalize(loadTexel(b.texture(0, 2), px, py, 0, 0).xyz());
-    vec3f V = normalize(P);
-    vec3f R = reflect(V, N);
-    float stepLen = p.maxDistance / float(std::max(p.steps, 1u));
-    for (uint32_t i = 1; i <= p.steps; ++i) {
-      vec3f s = P + R * (stepLen * float(i));
-      vec4f c = p.projection * vec4f(s, 1.0f);
-      if (c.w <= 0.0f) break;
-      float su = c.x / c.w * 0.5f + 0.5f, sv = 0.5f - c.y / c.w * 0.5f;
-      if (su < 0.0f || sv < 0.0f || su >= 1.0f || sv >= 1.0f) break;
-      int qx = int(su * p.width), qy = int(sv * p.height);
-      float sd = loadTexel(depthTex, qx, qy, 0, 0).x;
-      if (sd >= 1.0f) continue;
-      float sceneZ = view_position(p.inverseProjection, su, sv, sd).z;
-      float behind = sceneZ - s.z;
-      if (behind > 0.0f && behind < p.thickness) {
-        float t = float(i) / float(p.steps);
-        float fade = gloss * (1.0f - t) * edge_fade(su, sv) * reflectance;
-        vec3f hit = loadTexel(litTex, qx, qy, 0, 0).xyz();
-        return {lit.x + hit.x * fade, lit.y + hit.y * fade, lit.z + hit.z * fade, lit.w};
-      }
+    const L &px = f.position[0], &py = f.position[1]; // pixel centres: textureLoad floors them
+    const Vec4<L> lit = textureLoad(litTex, px, py);
+    const L depth = textureLoad(depthTex, px, py).x;
+    const LaneMask all = LaneMask((uint64_t(1) << N) - 1);
+    LaneMask live = all & ~lessEqual(L(1.0f), depth); // depth >= 1 (sky) returns lit
+    if (!(live & f.activeMask)) return writeColor(f, lit);
+    const Vec4<L> m = textureLoad(b.texture(0, 3), px, py);
+    const L roughness = m.y;
+    const L reflectance = mix(L(0.04f), L(1.0f), m.z);
+    const L gloss = L(1.0f) - roughness;
+    live &= ~lessEqual(gloss, L(0.0f));
+    const Vec3<L> P = view_position(p.inverseProjection, f.inputs[0][0], f.inputs[0][1], depth);
+    const Vec4<L> n4 = textureLoad(b.texture(0, 2), px, py);
+    const Vec3<L> Nrm = normalize(Vec3<L>(n4.x, n4.y, n4.z));
+    const Vec3<L> V = normalize(P);
+    const Vec3<L> R = reflect(V, Nrm);
+    const float stepLen = p.maxDistance / float(std::max(p.steps, 1u));
+    LaneMask hit = 0;
+    L hitX(0.0f), hitY(0.0f), fade(0.0f);
+    for (uint32_t i = 1; i <= p.steps && (live & f.activeMask); ++i) {
+      const Vec3<L> s = P + R * L(stepLen * float(i));
+      const Vec4<L> c = p.projection * Vec4<L>(s, L(1.0f));
+      live &= ~lessEqual(c.w, L(0.0f)); // behind the camera: break
+      const L su = c.x / c.w * L(0.5f) + L(0.5f), sv = L(0.5f) - c.y / c.w * L(0.5f);
+      live &= ~(lessThan(su, L(0.0f)) | lessThan(sv, L(0.0f)) | lessEqual(L(1.0f), su) |
+                lessEqual(L(1.0f), sv)); // left the screen: break
+      if (!(live & f.activeMask)) break;
+      // vec2i(suv * size): suv is in [0, 1) on live lanes, so truncation is the floor that
+      // textureLoad takes of a float coordinate (a NaN reads 0 either way).
+      const L qx = su * L(p.width), qy = sv * L(p.height);
+      const L sd = textureLoad(depthTex, qx, qy).x;
+      const LaneMask valid = live & ~lessEqual(L(1.0f), sd); // sd >= 1: continue
+      const L sceneZ = view_position(p.inverseProjection, su, sv, sd).z;
+      const L behind = sceneZ - s.z;
+      const LaneMask now = valid & lessThan(L(0.0f), behind) & lessThan(behind, L(p.thickness));
+      if (!now) continue;
+      const float t = float(i) / float(p.steps);
+      fade = select(fade, gloss * L(1.0f - t) * edge_fade(su, sv) * reflectance, now);
+      hitX = select(hitX, qx, now), hitY = select(hitY, qy, now);
+      hit |= now, live &= ~now;
     }
-    return lit;
+    if (!hit) return writeColor(f, lit);
+    const Vec4<L> h = textureLoad(litTex, hitX, hitY);
+    writeColor(f, Vec4<L>(select(lit.x, lit.x + h.x * fade, hit),
+                          select(lit.y, lit.y + h.y * fade, hit),
+                          select(lit.z, lit.z + h.z * fade, hit), lit.w));
   }
 };
 
@@ -309,7 +324,7 @@ ShaderModuleDescriptor ssrShaderModule() {
   return {"ssr",
           "ssr.wgsl",
           {fullscreenVertexEntry(),
-           screenEntry(fragmentEntry<PerPixel<FsSsr>>("fs_ssr"),
+           screenEntry(fragmentEntry<FsSsr>("fs_ssr"),
                        {tex(0), tex(1, true), tex(2), tex(3), ubo(4, sizeof(SsrUniforms))})}};
 }
 
