@@ -24,7 +24,8 @@ add_test(NAME install.downstream_find_package
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install.downstream_find_package PROPERTIES TIMEOUT 600)
 tessera_test(test_shading shading/brdf_test.cpp shading/sampling_test.cpp shading/pbr_test.cpp
-  shading/diagnostics_test.cpp shading/arithmetic_test.cpp shading/ssao_test.cpp)
+  shading/diagnostics_test.cpp shading/arithmetic_test.cpp shading/ssao_test.cpp
+  shading/grade_test.cpp)
 # The sampling tests again with AVX-512 VBMI turned off (core/cpu_features.hpp): the sRGB decode
 # of x86-64-v4 CPUs without it, which this machine's CPU would otherwise never run.
 add_test(NAME shading.sampling_without_vbmi COMMAND test_shading "[sampling]")

@@ -90,19 +90,45 @@ struct FsBloomComposite {
   }
 };
 
-// fs_grade: the tap across lanes, the curve (pow per channel) lane by lane.
+// x^e by libm, lane by lane for lanes (pow has no lane form with the same bits).
+float powBy(float x, float e) { return std::pow(x, e); }
+template <int N>
+F32<N> powBy(const F32<N>& x, float e) {
+  return F32<N>::map(x, [e](float v) { return std::pow(v, e); });
+}
+
+// grade() of grade.wgsl for one pixel (T = float) or across lanes (T = F32<N>): the same
+// operations in the same order, so both give the same bits.
+template <class T>
+void gradeCurve(const GradeUniforms& p, T c[3]) {
+  const T zero(0.0f);
+  for (int i = 0; i < 3; ++i) {
+    T x = maxNum(c[i], zero);
+    x = T(p.gain[i]) * (x + T(p.lift[i]) * (T(1.0f) - x));
+    // A gamma of 1 (the default) makes the exponent exactly 1, and x^1 is x: skipped, since pow
+    // was most of the pass. glibc's powf returns x itself for every non-negative float
+    // (tests/shading/grade_test.cpp checks a sweep).
+    const float e = 1.0f / maxNum(p.gamma[i], 1e-4f);
+    x = maxNum(x, zero);
+    c[i] = e == 1.0f ? x : powBy(x, e);
+  }
+  const T l = c[0] * T(0.2126f) + c[1] * T(0.7152f) + c[2] * T(0.0722f);
+  for (int i = 0; i < 3; ++i) {
+    T x = l * T(1.0f - p.saturation) + c[i] * T(p.saturation);
+    x = (x - T(0.5f)) * T(p.contrast) + T(0.5f);
+    c[i] = maxNum(x, zero);
+  }
+}
+
 struct FsGrade {
   template <int N>
   static void run(FragmentInvocation<N>& f) {
     const auto& p = f.bindings->template uniform<GradeUniforms>(0, 2);
-    Vec4<F32<N>> c = tapLevel0(f.bindings->texture(0, 0), f.bindings->sampler(0, 1), f.inputs[0][0],
-                               f.inputs[0][1]);
-    for (int i = 0; i < N; ++i) {
-      float rgb[3] = {c.x[i], c.y[i], c.z[i]};
-      gradeColor(p, rgb);
-      c.x[i] = rgb[0], c.y[i] = rgb[1], c.z[i] = rgb[2];
-    }
-    writeColor(f, c);
+    const Vec4<F32<N>> c = tapLevel0(f.bindings->texture(0, 0), f.bindings->sampler(0, 1),
+                                     f.inputs[0][0], f.inputs[0][1]);
+    F32<N> rgb[3] = {c.x, c.y, c.z};
+    gradeCurve(p, rgb);
+    writeColor(f, Vec4<F32<N>>(rgb[0], rgb[1], rgb[2], c.w));
   }
 };
 
@@ -168,20 +194,7 @@ struct FsFxaa {
 
 } // namespace
 
-void gradeColor(const GradeUniforms& p, float c[3]) {
-  for (int i = 0; i < 3; ++i) {
-    float x = maxNum(c[i], 0.0f);
-    x = p.gain[i] * (x + p.lift[i] * (1.0f - x));
-    x = std::pow(maxNum(x, 0.0f), 1.0f / maxNum(p.gamma[i], 1e-4f));
-    c[i] = x;
-  }
-  float l = c[0] * 0.2126f + c[1] * 0.7152f + c[2] * 0.0722f;
-  for (int i = 0; i < 3; ++i) {
-    float x = l * (1.0f - p.saturation) + c[i] * p.saturation;
-    x = (x - 0.5f) * p.contrast + 0.5f;
-    c[i] = maxNum(x, 0.0f);
-  }
-}
+void gradeColor(const GradeUniforms& p, float c[3]) { gradeCurve(p, c); }
 
 ShaderModuleDescriptor bloomShaderModule() {
   uint64_t u = sizeof(BloomUniforms);
