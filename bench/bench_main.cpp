@@ -25,6 +25,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 #include <sys/resource.h>
 #include <thread>
 #include <unistd.h>
@@ -208,6 +209,7 @@ struct Measured {
   Stats tessera, swiftshader, llvmpipe;
   std::string agreement; // Tessera's output vs each Dawn backend's, under the conformance bound
   bool agrees = true;
+  std::string swiftshaderFailure, llvmpipeFailure; // Dawn's message where a backend did not render
 };
 
 // Tessera's output against the readback the replay wrote for a backend.
@@ -224,12 +226,25 @@ std::string agreementWith(const Texture& ours, const fs::path& readback, bool& a
                      ok ? "" : " **outside**");
 }
 
+// Dawn's timings of a trace on one backend; empty Stats and Dawn's own message in failure when
+// the replay fails (the report quotes it, so an n/a says why).
 Stats dawnTimes(const std::string& replay, const std::string& backend, const fs::path& trace,
-                const fs::path& out, int frames, const std::string& wgsl) {
+                const fs::path& out, int frames, const std::string& wgsl, std::string& failure) {
+  const fs::path log = out / (trace.stem().string() + ".stderr");
+  fs::create_directories(out);
   std::string cmd =
-      fmt::format("{} --backend {} --wgsl '{}' --out '{}' --repeat {} '{}' > /dev/null 2>&1",
-                  replay, backend, wgsl, out.string(), frames, trace.string());
-  if (std::system(cmd.c_str()) != 0) return {};
+      fmt::format("{} --backend {} --wgsl '{}' --out '{}' --repeat {} '{}' > /dev/null 2> '{}'",
+                  replay, backend, wgsl, out.string(), frames, trace.string(), log.string());
+  if (std::system(cmd.c_str()) != 0) {
+    // The replay reports a failed trace as "dawn-replay: TRACE: message", then Dawn's context
+    // lines (" - While ..."): the message is kept.
+    std::istringstream lines(fs::exists(log) ? slurp(log) : "");
+    const std::string prefix = "dawn-replay: " + trace.string() + ": ";
+    failure = "the replay failed";
+    for (std::string line; std::getline(lines, line);)
+      if (line.rfind(prefix, 0) == 0) failure = line.substr(prefix.size());
+    return {};
+  }
   auto j = nlohmann::json::parse(slurp(out / trace.stem() / "timing.json"));
   std::vector<double> v = j["ms"].get<std::vector<double>>();
   if (v.size() > 1) v.erase(v.begin()); // the first repeat warms up
@@ -243,6 +258,25 @@ std::string fmtMs(const Stats& s) {
 std::string ratio(const Stats& peer, const Stats& us) {
   if (std::isnan(peer.median) || std::isnan(us.median)) return "n/a";
   return fmt::format("{:.2f}x", peer.median / us.median);
+}
+
+// Why a peer shows n/a, in Dawn's words. llvmpipe is reached only through Dawn's OpenGL ES
+// backend, which Dawn offers at the compatibility feature level alone; that level forbids
+// textureLoad on depth textures and non-comparison samplers on them, which the screen-space
+// passes use as the guide writes them, so such frames cannot run there at all.
+std::string peerFailures(const std::vector<Measured>& results) {
+  std::string r;
+  for (const Measured& m : results)
+    for (const auto& [peer, why] : {std::pair{"SwiftShader", &m.swiftshaderFailure},
+                                    std::pair{"llvmpipe", &m.llvmpipeFailure}})
+      if (!why->empty())
+        r += fmt::format("- {} on Dawn + {}: n/a, Dawn said: `{}`\n", m.name, peer, *why);
+  if (r.empty()) return r;
+  return "\nWhere a peer could not render a workload (its n/a above):\n\n" + r +
+         "\nDawn reaches llvmpipe only through its OpenGL ES backend, which it offers at the "
+         "`compatibility` feature level alone; that level forbids textureLoad on depth textures "
+         "and non-comparison samplers on them, which the SSAO frame's passes use as the guide "
+         "writes them, so that frame has no llvmpipe time.\n";
 }
 
 // A horizontal bar chart (log scale) as SVG: one group of bars per workload.
@@ -500,10 +534,11 @@ int main(int argc, char** argv) {
     fs::create_directories(trace.parent_path());
     if (!replay.empty() && !skipDawn) {
       rec.write(trace.string());
-      m.swiftshader = dawnTimes(replay, "swiftshader", trace.string() + ".json",
-                                fs::path(out) / "swiftshader", frames + 1, wgsl);
+      m.swiftshader =
+          dawnTimes(replay, "swiftshader", trace.string() + ".json", fs::path(out) / "swiftshader",
+                    frames + 1, wgsl, m.swiftshaderFailure);
       m.llvmpipe = dawnTimes(replay, "llvmpipe", trace.string() + ".json",
-                             fs::path(out) / "llvmpipe", frames + 1, wgsl);
+                             fs::path(out) / "llvmpipe", frames + 1, wgsl, m.llvmpipeFailure);
       // The same frame, so the same image within the conformance bound: nobody wins by skipping work.
       m.agreement = "SwiftShader " +
                     agreementWith(*w.output(),
@@ -711,7 +746,7 @@ int main(int argc, char** argv) {
        << " frames after a warm-up (min–max in brackets), each frame submitted and awaited; Dawn "
           "replays the traces Tessera "
           "captured, with the same WGSL, so both render the same frame.\n\n"
-       << table << "\n![workloads](performance/workloads.svg)\n\n"
+       << table << peerFailures(results) << "\n![workloads](performance/workloads.svg)\n\n"
        << "The output column compares Tessera's final image with each Dawn backend's readback of "
           "the same frame under the "
           "conformance suite's whole-frame bound (PSNR >= 46.7 dB, <= 0.028% of pixels off by more "
