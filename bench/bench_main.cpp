@@ -260,23 +260,26 @@ std::string ratio(const Stats& peer, const Stats& us) {
   return fmt::format("{:.2f}x", peer.median / us.median);
 }
 
-// Why a peer shows n/a, in Dawn's words. llvmpipe is reached only through Dawn's OpenGL ES
-// backend, which Dawn offers at the compatibility feature level alone; that level forbids
-// textureLoad on depth textures and non-comparison samplers on them, which the screen-space
-// passes use as the guide writes them, so such frames cannot run there at all.
+// Why a peer shows n/a, in Dawn's words, and, where Dawn blames compatibility mode, what that is.
 std::string peerFailures(const std::vector<Measured>& results) {
-  std::string r;
-  for (const Measured& m : results)
+  std::string r, compat;
+  for (const Measured& m : results) {
     for (const auto& [peer, why] : {std::pair{"SwiftShader", &m.swiftshaderFailure},
                                     std::pair{"llvmpipe", &m.llvmpipeFailure}})
       if (!why->empty())
         r += fmt::format("- {} on Dawn + {}: n/a, Dawn said: `{}`\n", m.name, peer, *why);
+    if (m.llvmpipeFailure.find("compatibility mode") != std::string::npos)
+      compat += (compat.empty() ? "" : ", ") + m.name;
+  }
   if (r.empty()) return r;
-  return "\nWhere a peer could not render a workload (its n/a above):\n\n" + r +
-         "\nDawn reaches llvmpipe only through its OpenGL ES backend, which it offers at the "
+  r = "\nWhere a peer could not render a workload (its n/a above):\n\n" + r;
+  if (!compat.empty())
+    r += "\nDawn reaches llvmpipe only through its OpenGL ES backend, which it offers at the "
          "`compatibility` feature level alone; that level forbids textureLoad on depth textures "
-         "and non-comparison samplers on them, which the SSAO frame's passes use as the guide "
-         "writes them, so that frame has no llvmpipe time.\n";
+         "and non-comparison samplers on them, which the screen-space passes use as the guide "
+         "writes them, so " +
+         compat + " has no llvmpipe time.\n";
+  return r;
 }
 
 // A horizontal bar chart (log scale) as SVG: one group of bars per workload.
