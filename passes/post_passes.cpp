@@ -30,10 +30,10 @@ void PostPasses::addChain(FrameGraph& g, const FrameSettings& s, ResourceId hdr,
   if (fx.fxaa) steps.push_back(3);
   ResourceId current = hdr;
   auto linear = pipelines_.linearClamp();
-  // Tone map and grade read their input at the output's own texel centres (same size): a nearest
-  // sampler fetches exactly that texel, where a linear one blends in neighbours at weights of
-  // about 1e-4 (the centre's rounding error) for four times the taps.
-  auto nearest = pipelines_.nearestClamp();
+  // Tone map and grade read their same-size input with textureLoad at their own pixel (no
+  // sampler): a nearest sampler at the interpolated texel centre fetched that same texel, for the
+  // cost of the uv's interpolation and the sampler's coordinate arithmetic (1080p tone map:
+  // 12.0 -> 9.4 ms, medians of three alternated runs).
   for (size_t i = 0; i < steps.size(); ++i) {
     bool last = i + 1 == steps.size();
     ResourceId target =
@@ -99,7 +99,7 @@ void PostPasses::addChain(FrameGraph& g, const FrameSettings& s, ResourceId hdr,
       pipelines_.add(g, {"tonemap",
                          toneMap_,
                          "fs_tonemap",
-                         {{0, current}, {1, ~ResourceId(0), nearest}},
+                         {{0, current}},
                          uniformBytes(u),
                          2,
                          target,
@@ -111,14 +111,9 @@ void PostPasses::addChain(FrameGraph& g, const FrameSettings& s, ResourceId hdr,
       for (int c = 0; c < 3; ++c)
         u.lift[c] = s.grade.lift[c], u.gamma[c] = s.grade.gamma[c], u.gain[c] = s.grade.gain[c];
       u.contrast = s.grade.contrast, u.saturation = s.grade.saturation;
-      pipelines_.add(g, {"grade",
-                         grade_,
-                         "fs_grade",
-                         {{0, current}, {1, ~ResourceId(0), nearest}},
-                         uniformBytes(u),
-                         2,
-                         target,
-                         targetFormat});
+      pipelines_.add(
+          g,
+          {"grade", grade_, "fs_grade", {{0, current}}, uniformBytes(u), 2, target, targetFormat});
       break;
     }
     case 3: {
@@ -137,7 +132,9 @@ void PostPasses::addChain(FrameGraph& g, const FrameSettings& s, ResourceId hdr,
     current = target;
   }
   if (steps.empty()) {
-    // SSR without post: copy the composited image to the output.
+    // SSR without post: copy the composited image to the output (a nearest sampler at the
+    // texel centres fetches each texel as it is).
+    auto nearest = pipelines_.nearestClamp();
     pipelines_.add(g, {"copy",
                        blit_,
                        "fs_blit",

@@ -341,18 +341,23 @@ template <int N, bool OneTri>
     const int u = q < nQuads && q < N / 4 ? q : 0;
     qx[q] = quads[u].x, qy[q] = quads[u].y, tq[q] = triOf(u);
   }
-  // A per-triangle value, valueOf(triangle j), on every lane: one broadcast for a batch of one
-  // triangle, else each quad's value selected onto its lanes.
+  // A per-triangle value on every lane, valueOf(q) being quad q's triangle's: one broadcast for a
+  // batch of one triangle, else each quad's value selected onto its lanes (each a broadcast
+  // straight from the triangle's or the vertex's memory).
   const auto spread = [&](VF & out, const auto& valueOf) __attribute__((always_inline)) {
-    if constexpr (OneTri) {
-      out = VF{} + valueOf(0);
-      return;
-    }
-    float perTri[4];
-    for (int j = 0; j < b.nTris; ++j) perTri[j] = valueOf(j);
-    out = VF{} + perTri[tq[0]];
-    for (int q = 1; q < N / 4; ++q) out = quadOf == q ? VF{} + perTri[tq[q]] : out;
+    out = VF{} + valueOf(0);
+    if constexpr (!OneTri)
+      for (int q = 1; q < N / 4; ++q) out = quadOf == q ? VF{} + valueOf(q) : out;
   };
+  // Each quad's triangle's vertices (k = 0..2, then the provoking vertex), resolved once for all
+  // the inter-stage components below.
+  const float* quadVertex[4][4];
+  if (d.locations)
+    for (int q = 0; q < (OneTri ? 1 : 4); ++q) {
+      const Triangle& tri = *b.tris[tq[q]];
+      for (int k = 0; k < 3; ++k) quadVertex[k][q] = d.vertex(tri.v[k]);
+      quadVertex[3][q] = d.vertex(tri.provoking);
+    }
   for (int q = 0; q < nQuads; ++q) inv.quadX[q] = quads[q].x, inv.quadY[q] = quads[q].y;
   inv.activeMask = LaneMask((uint64_t(1) << (4 * nQuads)) - 1); // nQuads <= 4: at most 16 lanes
   inv.helperMask = inv.activeMask & ~laneCover;
@@ -408,8 +413,8 @@ template <int N, bool OneTri>
   // The triangles' per-vertex values on every lane.
   VF z[3], invW[3];
   for (int k = 0; k < 3; ++k) {
-    spread(z[k], [&](int j) { return b.tris[j]->z[k]; });
-    spread(invW[k], [&](int j) { return b.tris[j]->invW[k]; });
+    spread(z[k], [&](int q) { return b.tris[tq[q]]->z[k]; });
+    spread(invW[k], [&](int q) { return b.tris[tq[q]]->invW[k]; });
   }
   store(inv.position[2], lam[0] * z[0] + lam[1] * z[1] + lam[2] * z[2]);
   store(inv.position[3], lam[0] * invW[0] + lam[1] * invW[1] + lam[2] * invW[2]);
@@ -429,14 +434,14 @@ template <int N, bool OneTri>
       }
       if (it == InterpolationType::Flat) {
         VF v;
-        spread(v, [&](int j) { return d.vertex(b.tris[j]->provoking)[k]; });
+        spread(v, [&](int q) { return quadVertex[3][q][k]; });
         store(out, v);
         continue;
       }
       VF a0, a1, a2;
-      spread(a0, [&](int j) { return d.vertex(b.tris[j]->v[0])[k]; });
-      spread(a1, [&](int j) { return d.vertex(b.tris[j]->v[1])[k]; });
-      spread(a2, [&](int j) { return d.vertex(b.tris[j]->v[2])[k]; });
+      spread(a0, [&](int q) { return quadVertex[0][q][k]; });
+      spread(a1, [&](int q) { return quadVertex[1][q][k]; });
+      spread(a2, [&](int q) { return quadVertex[2][q][k]; });
       if (it == InterpolationType::Linear)
         store(out, lam[0] * a0 + lam[1] * a1 + lam[2] * a2);
       else

@@ -124,8 +124,8 @@ struct FsGrade {
   template <int N>
   static void run(FragmentInvocation<N>& f) {
     const auto& p = f.bindings->template uniform<GradeUniforms>(0, 2);
-    const Vec4<F32<N>> c = tapLevel0(f.bindings->texture(0, 0), f.bindings->sampler(0, 1),
-                                     f.inputs[0][0], f.inputs[0][1]);
+    // textureLoad(inputTex, vec2i(clip.xy), 0), as in FsToneMap.
+    const Vec4<F32<N>> c = textureLoad(f.bindings->texture(0, 0), f.position[0], f.position[1]);
     F32<N> rgb[3] = {c.x, c.y, c.z};
     gradeCurve(p, rgb);
     writeColor(f, Vec4<F32<N>>(rgb[0], rgb[1], rgb[2], c.w));
@@ -210,7 +210,7 @@ ShaderModuleDescriptor gradeShaderModule() {
   return {"grade",
           "grade.wgsl",
           {fullscreenVertexEntry(),
-           postFragmentEntry(fragmentEntry<FsGrade>("fs_grade"), sizeof(GradeUniforms))}};
+           pixelLoadFragmentEntry(fragmentEntry<FsGrade>("fs_grade"), sizeof(GradeUniforms))}};
 }
 ShaderModuleDescriptor fxaaShaderModule() {
   return {"fxaa",

@@ -66,8 +66,9 @@ struct FsToneMap {
   static void run(FragmentInvocation<N>& f) {
     using L = F32<N>;
     const auto& u = f.bindings->template uniform<ToneMapUniforms>(0, 2);
-    Vec2<L> uv(f.inputs[0][0], f.inputs[0][1]);
-    Vec4<L> c = textureSample(f.bindings->texture(0, 0), f.bindings->sampler(0, 1), uv);
+    // textureLoad(inputTex, vec2i(clip.xy), 0): the lane's pixel (the conversion truncates the
+    // pixel centre x + 0.5; textureLoad floors it, the same for these non-negative values).
+    Vec4<L> c = textureLoad(f.bindings->texture(0, 0), f.position[0], f.position[1]);
     L r = sanitize(c.x) * L(u.exposure), g = sanitize(c.y) * L(u.exposure),
       b = sanitize(c.z) * L(u.exposure);
     switch (ToneMapOperator(u.op)) {
@@ -106,6 +107,15 @@ EntryPoint postFragmentEntry(EntryPoint e, uint64_t uniformSize,
   return e;
 }
 
+EntryPoint pixelLoadFragmentEntry(EntryPoint e, uint64_t uniformSize) {
+  using K = BindingReflection::Kind;
+  e.bindings = {{0, 0, K::Texture, TextureViewDimension::D2, TextureSampleType::Float, 0},
+                {0, 2, K::UniformBuffer, {}, {}, uniformSize}};
+  e.inputs = {}; // @builtin(position) only
+  e.outputs = {{0, ShaderBaseType::F32, 4}};
+  return e;
+}
+
 float acesFit(float x) { return acesFit<float>(x); }
 
 // Khronos PBR Neutral tone mapper (Khronos 3D Commerce, 2024 reference implementation).
@@ -133,8 +143,8 @@ ShaderModuleDescriptor fullscreenShaderModule() {
 ShaderModuleDescriptor toneMapShaderModule() {
   return {"tonemap",
           "tonemap.wgsl",
-          {fullscreenVertexEntry(),
-           postFragmentEntry(fragmentEntry<FsToneMap>("fs_tonemap"), sizeof(ToneMapUniforms))}};
+          {fullscreenVertexEntry(), pixelLoadFragmentEntry(fragmentEntry<FsToneMap>("fs_tonemap"),
+                                                           sizeof(ToneMapUniforms))}};
 }
 
 } // namespace tessera::shaders

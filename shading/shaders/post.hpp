@@ -1,7 +1,7 @@
 // Full-screen passes (shading/wgsl/fullscreen.wgsl, tonemap.wgsl): a vertex shader that builds
 // one oversized triangle from vertex_index (no vertex buffer, draw(3)), and the post fragment
-// shaders. Bindings: @group(0) @binding(0) the input texture, @binding(1) its sampler,
-// @binding(2) the effect's uniforms.
+// shaders. Bindings: @group(0) @binding(0) the input texture, @binding(1) its sampler (fs_blit;
+// fs_tonemap reads its pixel with textureLoad and has none), @binding(2) the effect's uniforms.
 #pragma once
 #include "core/shader.hpp"
 

@@ -23,8 +23,8 @@ struct Grade {
   saturation: f32,
 };
 
+// Read with textureLoad at the fragment's own pixel, as tonemap.wgsl: same-size input and output.
 @group(0) @binding(0) var inputTex: texture_2d<f32>;
-@group(0) @binding(1) var inputSampler: sampler;
 @group(0) @binding(2) var<uniform> params: Grade;
 
 fn grade(cIn: vec3f) -> vec3f {
@@ -37,7 +37,7 @@ fn grade(cIn: vec3f) -> vec3f {
   return max(c, vec3f(0.0));
 }
 
-@fragment fn fs_grade(in: FullscreenOut) -> @location(0) vec4f {
-  let c = textureSampleLevel(inputTex, inputSampler, in.uv, 0.0);
+@fragment fn fs_grade(@builtin(position) clip: vec4f) -> @location(0) vec4f {
+  let c = textureLoad(inputTex, vec2i(clip.xy), 0);
   return vec4f(grade(c.rgb), c.a);
 }

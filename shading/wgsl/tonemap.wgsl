@@ -20,8 +20,9 @@ struct ToneMap {
   op: u32,   // 0 none, 1 ACES fit, 2 Khronos PBR Neutral
 };
 
+// Read with textureLoad at the fragment's own pixel: the input has the output's size, so each
+// pixel needs exactly its texel (no sampler, and no uv to interpolate).
 @group(0) @binding(0) var inputTex: texture_2d<f32>;
-@group(0) @binding(1) var inputSampler: sampler;
 @group(0) @binding(2) var<uniform> params: ToneMap;
 
 fn sanitize(c: vec3f) -> vec3f {
@@ -50,8 +51,8 @@ fn pbrNeutral(cIn: vec3f) -> vec3f {
   return mix(c, vec3f(newPeak), g);
 }
 
-@fragment fn fs_tonemap(in: FullscreenOut) -> @location(0) vec4f {
-  let hdr = sanitize(textureSample(inputTex, inputSampler, in.uv).rgb) * params.exposure;
+@fragment fn fs_tonemap(@builtin(position) clip: vec4f) -> @location(0) vec4f {
+  let hdr = sanitize(textureLoad(inputTex, vec2i(clip.xy), 0).rgb) * params.exposure;
   var rgb = hdr;
   if (params.op == 1u) { rgb = acesFit(hdr); }
   if (params.op == 2u) { rgb = pbrNeutral(hdr); }
