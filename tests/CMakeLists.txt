@@ -30,7 +30,8 @@ tessera_test(test_shading shading/brdf_test.cpp shading/sampling_test.cpp shadin
 # of x86-64-v4 CPUs without it, which this machine's CPU would otherwise never run.
 add_test(NAME shading.sampling_without_vbmi COMMAND test_shading "[sampling]")
 set_tests_properties(shading.sampling_without_vbmi PROPERTIES ENVIRONMENT "TESSERA_NO_VBMI=1;TESSERA_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-tessera_test(test_passes passes/frame_graph_test.cpp passes/effects_graph_test.cpp passes/soak_test.cpp)
+tessera_test(test_passes passes/frame_graph_test.cpp passes/effects_graph_test.cpp passes/post_passes_test.cpp
+             passes/soak_test.cpp)
 tessera_test(test_scenes scenes/gltf_test.cpp scenes/scene_file_test.cpp scenes/gltf_writer.cpp scenes/fuzz_regression_test.cpp)
 tessera_test(test_apps apps/cli_test.cpp)
 target_compile_definitions(test_apps PRIVATE TESSERA_CLI="$<TARGET_FILE:tessera_cli>")
