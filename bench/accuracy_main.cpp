@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
+#include <limits>
+#include <malloc.h>
 
 namespace fs = std::filesystem;
 using namespace tessera;
@@ -61,6 +63,13 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   fs::create_directories(out);
+  // Freed render targets stay in this process's heap (glibc would unmap allocations above its
+  // mmap threshold and trim the heap top), so the repeats after the first reuse pages already
+  // touched: the fastest run then times the rendering, not the kernel's first touch of a
+  // deferred frame's ~100 MiB of targets (on this VM about 2.7 ms per MiB, measured with a plain
+  // memset: 700 ms for 256 MiB, 9 ms the second time), which would hide what each knob costs.
+  mallopt(M_MMAP_MAX, 0); // no allocation gets its own mapping (unmapped again when freed)
+  mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max()); // the heap is never trimmed
 
   struct Knob {
     std::string name, scene, note;
@@ -184,7 +193,9 @@ int main(int argc, char** argv) {
           "1], higher is better) "
           "and maximum absolute error, next to the frame time (the fastest of "
        << repeats
-       << " runs, scene upload included).\n\n![error versus time](accuracy/accuracy.svg)\n\n";
+       << " runs in one process, scene upload included; memory freed by a run stays in the "
+          "process, so later runs do not pay the first touch of their targets' pages).\n\n![error "
+          "versus time](accuracy/accuracy.svg)\n\n";
     std::string current;
     for (auto& k : knobs) {
       md << "## " << k.name << " (" << k.scene << ")\n\n"
