@@ -124,8 +124,7 @@ struct FsGrade {
   template <int N>
   static void run(FragmentInvocation<N>& f) {
     const auto& p = f.bindings->template uniform<GradeUniforms>(0, 2);
-    // textureLoad(inputTex, vec2i(clip.xy), 0), as in FsToneMap.
-    const Vec4<F32<N>> c = textureLoad(f.bindings->texture(0, 0), f.position[0], f.position[1]);
+    const Vec4<F32<N>> c = inputAtPixel(f);
     F32<N> rgb[3] = {c.x, c.y, c.z};
     gradeCurve(p, rgb);
     writeColor(f, Vec4<F32<N>>(rgb[0], rgb[1], rgb[2], c.w));

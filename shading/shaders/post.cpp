@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace tessera::shaders {
 
@@ -66,9 +67,7 @@ struct FsToneMap {
   static void run(FragmentInvocation<N>& f) {
     using L = F32<N>;
     const auto& u = f.bindings->template uniform<ToneMapUniforms>(0, 2);
-    // textureLoad(inputTex, vec2i(clip.xy), 0): the lane's pixel (the conversion truncates the
-    // pixel centre x + 0.5; textureLoad floors it, the same for these non-negative values).
-    Vec4<L> c = textureLoad(f.bindings->texture(0, 0), f.position[0], f.position[1]);
+    Vec4<L> c = inputAtPixel(f);
     L r = sanitize(c.x) * L(u.exposure), g = sanitize(c.y) * L(u.exposure),
       b = sanitize(c.z) * L(u.exposure);
     switch (ToneMapOperator(u.op)) {
@@ -89,31 +88,33 @@ struct FsToneMap {
   }
 };
 
+using K = BindingReflection::Kind;
+// What every post entry point has: the input texture at binding 0, the uniforms at binding 2
+// (if uniformSize > 0), one vec4f output; no inter-stage input (@builtin(position) only).
+EntryPoint postEntryBase(EntryPoint e, uint64_t uniformSize) {
+  e.bindings = {{0, 0, K::Texture, TextureViewDimension::D2, TextureSampleType::Float, 0}};
+  if (uniformSize) e.bindings.push_back({0, 2, K::UniformBuffer, {}, {}, uniformSize});
+  e.inputs = {};
+  e.outputs = {{0, ShaderBaseType::F32, 4}};
+  return e;
+}
 } // namespace
 
 EntryPoint postFragmentEntry(EntryPoint e, uint64_t uniformSize,
                              std::vector<uint32_t> extraTextures) {
-  using K = BindingReflection::Kind;
-  e.bindings = {{0, 0, K::Texture, TextureViewDimension::D2, TextureSampleType::Float, 0},
-                {0, 1, K::Sampler, {}, {}, 0}};
-  if (uniformSize) e.bindings.push_back({0, 2, K::UniformBuffer, {}, {}, uniformSize});
+  e = postEntryBase(std::move(e), uniformSize);
+  e.bindings.insert(e.bindings.begin() + 1, {0, 1, K::Sampler, {}, {}, 0}); // binding order
   e.textureSamplerPairs = {{0, 0, 0, 1}};
   for (uint32_t b : extraTextures) {
     e.bindings.push_back({0, b, K::Texture, TextureViewDimension::D2, TextureSampleType::Float, 0});
     e.textureSamplerPairs.push_back({0, b, 0, 1});
   }
-  e.inputs = {{0, ShaderBaseType::F32, 2}};
-  e.outputs = {{0, ShaderBaseType::F32, 4}};
+  e.inputs = {{0, ShaderBaseType::F32, 2}}; // uv
   return e;
 }
 
 EntryPoint pixelLoadFragmentEntry(EntryPoint e, uint64_t uniformSize) {
-  using K = BindingReflection::Kind;
-  e.bindings = {{0, 0, K::Texture, TextureViewDimension::D2, TextureSampleType::Float, 0},
-                {0, 2, K::UniformBuffer, {}, {}, uniformSize}};
-  e.inputs = {}; // @builtin(position) only
-  e.outputs = {{0, ShaderBaseType::F32, 4}};
-  return e;
+  return postEntryBase(std::move(e), uniformSize);
 }
 
 float acesFit(float x) { return acesFit<float>(x); }
