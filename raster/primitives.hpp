@@ -46,6 +46,14 @@ struct DrawData {
   InterpolationType interpolation[kMaxInterStageLocations]{};
   uint8_t components
       [kMaxInterStageLocations]{}; // of each location the fragment stage reads (0: not read)
+  // How the output merge writes this draw's fragments, decided once per draw
+  // (raster/render_pass.cpp, planMerge) rather than per batch of 16 lanes.
+  struct MergePlan {
+    uint8_t packed = 0;  // bit i: target i takes the shader's output as is (encoded for all lanes)
+    bool direct = false; // the merge's fast path: every written target packed, one sample per
+                         // pixel, no stencil, no pixel history
+    bool depth = false, depthWrite = false; // the depth test runs; it writes the depth it tests
+  } merge;
   // Triangles wholly inside the x/y frustum with -w <= z < 0: visible under WebGL's [-1, 1] clip depth,
   // clipped by WebGPU's [0, 1]; counted for the "WebGL projection" diagnostic.
   uint32_t webglDepthTriangles = 0;

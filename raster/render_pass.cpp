@@ -377,7 +377,34 @@ template <int N, bool OneTri>
   for (int lane = 0; lane < H; ++lane)
     quadOfH[lane] = lane / 4, pxH[lane] = lane & 1, pyH[lane] = (lane >> 1) & 1;
   VF lam[3];
-  for (int i = 0; i < 3; ++i) {
+  // One triangle: each lane's edge value straight from its sample point, A X + B Y + C at
+  // X = x S + S/2 (and Y alike), three broadcasts per edge instead of per-quad values picked
+  // onto their lanes. The integer sums are exact, so each is the value the per-quad form below
+  // adds up (edgeAt at the quad's first pixel plus the steps to the lane's).
+  if constexpr (OneTri) {
+    const EdgeSetup& es = b.edges[0];
+    using VIH = typename VectorOf<int32_t, H>::type;
+    VFH piece[3][2];
+    for (int h = 0; h < N / H; ++h) {
+      VIH hx, hy;
+      std::memcpy(&hx, reinterpret_cast<const int32_t*>(&lx) + h * H, sizeof hx);
+      std::memcpy(&hy, reinterpret_cast<const int32_t*>(&ly) + h * H, sizeof hy);
+      const VLH X = __builtin_convertvector(hx, VLH) * S + S / 2,
+                Y = __builtin_convertvector(hy, VLH) * S + S / 2;
+      for (int i = 0; i < 3; ++i) {
+        const VLH e = X * es.A[i] + Y * es.B[i] + es.C[i];
+        piece[i][h] = __builtin_convertvector(__builtin_convertvector(e, VDH) * es.invArea, VFH);
+      }
+    }
+    for (int i = 0; i < 3; ++i) {
+      if constexpr (N == H)
+        lam[i] = piece[i][0];
+      else
+        lam[i] = __builtin_shufflevector(piece[i][0], piece[i][1], 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10,
+                                         11, 12, 13, 14, 15);
+    }
+  }
+  for (int i = 0; i < 3 && !OneTri; ++i) {
     int64_t e0[4], stepX[4], stepY[4];
     double invArea[4];
     for (int q = 0; q < 4; ++q) {
@@ -468,48 +495,25 @@ template <int N, bool OneTri>
     }
   }
 
-  // Output merge, per covered sample of every non-helper lane.
+  // Output merge, per covered sample of every non-helper lane. Targets written without blending
+  // or masks (and no pixel history, which needs each value) take the shader's output as is:
+  // their texels are encoded for all lanes at once (loops across lanes), then copied.
+  const DrawData::MergePlan& plan = d.merge;
   const auto& cmd = *d.cmd;
-  const float kConst[4] = {float(cmd.blendConstant.r), float(cmd.blendConstant.g),
-                           float(cmd.blendConstant.b), float(cmd.blendConstant.a)};
   const DepthStencilState* ds = desc.depthStencil ? &*desc.depthStencil : nullptr;
-  const auto* dsa = pc.pass->descriptor.depthStencilAttachment
-                        ? &*pc.pass->descriptor.depthStencilAttachment
-                        : nullptr;
-  const bool hasDepth = ds && pc.depthAspect;
-  const bool hasStencil = ds && pc.stencilAspect;
-  const StencilFaceState& sf =
-      ds ? (t0.front ? ds->stencilFront : ds->stencilBack) : StencilFaceState{};
-  const uint8_t sref = uint8_t(cmd.stencilReference);
-  const uint8_t readMask = ds ? uint8_t(ds->stencilReadMask) : 0xFF;
-  const uint8_t writeMaskS =
-      ds && !(dsa && dsa->stencilReadOnly) ? uint8_t(ds->stencilWriteMask) : 0;
-  const bool depthWrite = ds && ds->depthWriteEnabled && !(dsa && dsa->depthReadOnly);
   const uint32_t sampleMask = desc.multisample.mask;
   const size_t nTargets = desc.fragment ? desc.fragment->targets.size() : 0;
-
-  // Targets written without blending or masks (and no pixel history, which needs each value)
-  // take the shader's output as is: their texels are encoded for all lanes at once (loops across
-  // lanes), then copied.
   alignas(64) std::byte packed[kMaxColorAttachments][N * kMaxTexelBytes];
-  bool prePacked[kMaxColorAttachments] = {};
-  size_t packedBytes[kMaxColorAttachments] = {};
-  bool allPacked = true;
-  for (size_t i = 0; i < nTargets && i < pc.colorCount; ++i) {
-    const ColorTargetState& ts = desc.fragment->targets[i];
-    if (!pc.colors[i].tex || ts.writeMask == 0) continue;
-    if (ts.blend || ts.writeMask != ColorWrite::All || pc.history) {
-      allPacked = false;
-      continue;
-    }
-    prePacked[i] = true;
-    packedBytes[i] = pc.colors[i].texelBytes;
+  for (uint32_t m = plan.packed; m; m &= m - 1) {
+    const int i = std::countr_zero(m);
     encodeLanes<N>(pc.colors[i].format, inv.color[i], packed[i]);
   }
+  const auto prePacked = [&](size_t i) { return ((plan.packed >> i) & 1u) != 0; };
 
   // The common case: one sample per pixel, no stencil, no pixel history, every written target
   // pre-encoded. The same tests as the general loop below, without its per-sample branches.
-  if (allPacked && pc.samples == 1 && !hasStencil && !pc.history) {
+  if (plan.direct) {
+    const bool hasDepth = plan.depth, depthWrite = plan.depthWrite;
     const bool writesDepth = fs && fs->writesFragDepth;
     // The lanes written: covered, not discarded, sample 0 in the pipeline's mask, and through
     // the depth test (in lane order; a batch's quads are distinct pixels).
@@ -539,9 +543,9 @@ template <int N, bool OneTri>
       wholeRows = write == 0xFFFFu && quads[1].x == quads[0].x + 2 &&
                   quads[2].x == quads[0].x + 4 && quads[3].x == quads[0].x + 6 &&
                   quads[1].y == quads[0].y && quads[2].y == quads[0].y && quads[3].y == quads[0].y;
-    for (size_t i = 0; i < nTargets && i < pc.colorCount; ++i) {
-      if (!prePacked[i]) continue;
-      const size_t bytes = packedBytes[i];
+    for (uint32_t m = plan.packed; m; m &= m - 1) {
+      const int i = std::countr_zero(m);
+      const size_t bytes = pc.colors[i].texelBytes;
       if constexpr (N == 16)
         if (wholeRows && (bytes == 4 || bytes == 8)) {
           storeWholeRows(packed[i], bytes, pc.colors[i].at(quads[0].x, quads[0].y, 0),
@@ -567,6 +571,19 @@ template <int N, bool OneTri>
     return;
   }
 
+  const float kConst[4] = {float(cmd.blendConstant.r), float(cmd.blendConstant.g),
+                           float(cmd.blendConstant.b), float(cmd.blendConstant.a)};
+  const auto* dsa = pc.pass->descriptor.depthStencilAttachment
+                        ? &*pc.pass->descriptor.depthStencilAttachment
+                        : nullptr;
+  const bool hasDepth = plan.depth, depthWrite = plan.depthWrite;
+  const bool hasStencil = ds && pc.stencilAspect;
+  const StencilFaceState& sf =
+      ds ? (t0.front ? ds->stencilFront : ds->stencilBack) : StencilFaceState{};
+  const uint8_t sref = uint8_t(cmd.stencilReference);
+  const uint8_t readMask = ds ? uint8_t(ds->stencilReadMask) : 0xFF;
+  const uint8_t writeMaskS =
+      ds && !(dsa && dsa->stencilReadOnly) ? uint8_t(ds->stencilWriteMask) : 0;
   for (int q = 0; q < nQuads; ++q)
     for (int p = 0; p < 4; ++p) {
       const Triangle& t = *b.tris[triOf(q)];
@@ -627,8 +644,8 @@ template <int N, bool OneTri>
           if (!att.tex || ts.writeMask == 0) continue;
           anyWrite = true;
           std::byte* texel = att.at(px, py, s);
-          if (prePacked[i]) {
-            copyTexel(texel, packed[i] + size_t(lane) * packedBytes[i], packedBytes[i]);
+          if (prePacked(i)) {
+            copyTexel(texel, packed[i] + size_t(lane) * att.texelBytes, att.texelBytes);
             continue;
           }
           float src[4] = {inv.color[i][0][lane], inv.color[i][1][lane], inv.color[i][2][lane],
@@ -659,6 +676,32 @@ template <int N, bool OneTri>
                          s, z, storedZ, hasDepth);
       }
     }
+}
+
+// The output merge's plan for one draw of the pass (see DrawData::MergePlan): the same
+// decisions shadeQuads made per batch from the pipeline and the pass.
+DrawData::MergePlan planMerge(const PassContext& pc, const RenderPipeline& pipe) {
+  const auto& desc = pipe.descriptor();
+  const DepthStencilState* ds = desc.depthStencil ? &*desc.depthStencil : nullptr;
+  const auto* dsa = pc.pass->descriptor.depthStencilAttachment
+                        ? &*pc.pass->descriptor.depthStencilAttachment
+                        : nullptr;
+  DrawData::MergePlan plan;
+  plan.depth = ds && pc.depthAspect;
+  plan.depthWrite = ds && ds->depthWriteEnabled && !(dsa && dsa->depthReadOnly);
+  const size_t nTargets = desc.fragment ? desc.fragment->targets.size() : 0;
+  bool allPacked = true;
+  for (size_t i = 0; i < nTargets && i < pc.colorCount; ++i) {
+    const ColorTargetState& ts = desc.fragment->targets[i];
+    if (!pc.colors[i].tex || ts.writeMask == 0) continue;
+    if (ts.blend || ts.writeMask != ColorWrite::All || pc.history) {
+      allPacked = false;
+      continue;
+    }
+    plan.packed |= uint8_t(1u << i);
+  }
+  plan.direct = allPacked && pc.samples == 1 && !(ds && pc.stencilAspect) && !pc.history;
+  return plan;
 }
 
 template <int N>
@@ -1080,6 +1123,7 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
     DrawData& d = pc.draws[i];
     d.cmd = &pass.draws[i];
     d.pipeline = pass.draws[i].pipeline.get();
+    d.merge = planMerge(pc, *d.pipeline);
     auto tv = std::chrono::steady_clock::now();
     runVertexStage(d, workers_->threads, geo[i].prims);
     geo[i].vertexMs = msSince(tv);
