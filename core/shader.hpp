@@ -73,8 +73,6 @@ struct FragmentInvocation {
   F32<N> fragDepth;                      // written only if the entry point says so
   LaneMask discardMask = 0;              // lanes that executed `discard`
   const BindingTable* bindings = nullptr;
-  // Pixel coordinates of lane 0 of each quad, for the fragment-debugging hook.
-  int quadX[N / 4], quadY[N / 4];
 };
 
 using VertexEntryFn = void (*)(VertexInvocation&);

@@ -358,7 +358,6 @@ template <int N, bool OneTri>
       for (int k = 0; k < 3; ++k) quadVertex[k][q] = d.vertex(tri.v[k]);
       quadVertex[3][q] = d.vertex(tri.provoking);
     }
-  for (int q = 0; q < nQuads; ++q) inv.quadX[q] = quads[q].x, inv.quadY[q] = quads[q].y;
   inv.activeMask = LaneMask((uint64_t(1) << (4 * nQuads)) - 1); // nQuads <= 4: at most 16 lanes
   inv.helperMask = inv.activeMask & ~laneCover;
   // Each quad's value spread over its four lanes by selects of broadcasts (registers only).
