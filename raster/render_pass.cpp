@@ -507,7 +507,9 @@ template <int N, bool OneTri>
     const int i = std::countr_zero(m);
     encodeLanes<N>(pc.colors[i].format, inv.color[i], packed[i]);
   }
-  const auto prePacked = [&](size_t i) { return ((plan.packed >> i) & 1u) != 0; };
+  const auto prePacked = [&](size_t i) __attribute__((always_inline)) {
+    return ((plan.packed >> i) & 1u) != 0;
+  };
 
   // The common case: one sample per pixel, no stencil, no pixel history, every written target
   // pre-encoded. The same tests as the general loop below, without its per-sample branches.
