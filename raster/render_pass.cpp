@@ -372,9 +372,6 @@ template <int N, bool OneTri>
   using VDH = typename VectorOf<double, H>::type;
   using VLH = typename VectorOf<int64_t, H>::type;
   using VFH = typename VectorOf<float, H>::type;
-  VLH quadOfH, pxH, pyH;
-  for (int lane = 0; lane < H; ++lane)
-    quadOfH[lane] = lane / 4, pxH[lane] = lane & 1, pyH[lane] = (lane >> 1) & 1;
   VF lam[3];
   // One triangle: each lane's edge value straight from its sample point, A X + B Y + C at
   // X = x S + S/2 (and Y alike), three broadcasts per edge instead of per-quad values picked
@@ -402,36 +399,38 @@ template <int N, bool OneTri>
         lam[i] = __builtin_shufflevector(piece[i][0], piece[i][1], 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10,
                                          11, 12, 13, 14, 15);
     }
-  }
-  for (int i = 0; i < 3 && !OneTri; ++i) {
-    int64_t e0[4], stepX[4], stepY[4];
-    double invArea[4];
-    for (int q = 0; q < 4; ++q) {
-      const EdgeSetup& es = b.edges[tq[q]];
-      e0[q] = edgeAt(es, i, qx[q] * S + S / 2, qy[q] * S + S / 2);
-      stepX[q] = es.A[i] * S, stepY[q] = es.B[i] * S, invArea[q] = es.invArea;
-    }
-    VFH piece[2];
-    for (int h = 0; h < N / H; ++h) {
-      const int q0 = h * H / 4; // first quad of this piece
-      VLH e = VLH{} + e0[q0], ax = VLH{} + stepX[q0], by = VLH{} + stepY[q0];
-      VDH ia = VDH{} + invArea[q0];
-      for (int q = 1; q < H / 4; ++q) {
-        const auto mine = quadOfH == q;
-        e = mine ? VLH{} + e0[q0 + q] : e;
-        if constexpr (!OneTri)
-          ax = mine ? VLH{} + stepX[q0 + q] : ax, by = mine ? VLH{} + stepY[q0 + q] : by,
-          ia = mine ? VDH{} + invArea[q0 + q] : ia;
+  } else {
+    VLH quadOfH, pxH, pyH;
+    for (int lane = 0; lane < H; ++lane)
+      quadOfH[lane] = lane / 4, pxH[lane] = lane & 1, pyH[lane] = (lane >> 1) & 1;
+    for (int i = 0; i < 3; ++i) {
+      int64_t e0[4], stepX[4], stepY[4];
+      double invArea[4];
+      for (int q = 0; q < 4; ++q) {
+        const EdgeSetup& es = b.edges[tq[q]];
+        e0[q] = edgeAt(es, i, qx[q] * S + S / 2, qy[q] * S + S / 2);
+        stepX[q] = es.A[i] * S, stepY[q] = es.B[i] * S, invArea[q] = es.invArea;
       }
-      e += pxH * ax + pyH * by;
-      // weightOf for every lane: float(double(edge) * invArea).
-      piece[h] = __builtin_convertvector(__builtin_convertvector(e, VDH) * ia, VFH);
+      VFH piece[2];
+      for (int h = 0; h < N / H; ++h) {
+        const int q0 = h * H / 4; // first quad of this piece
+        VLH e = VLH{} + e0[q0], ax = VLH{} + stepX[q0], by = VLH{} + stepY[q0];
+        VDH ia = VDH{} + invArea[q0];
+        for (int q = 1; q < H / 4; ++q) {
+          const auto mine = quadOfH == q;
+          e = mine ? VLH{} + e0[q0 + q] : e, ax = mine ? VLH{} + stepX[q0 + q] : ax,
+          by = mine ? VLH{} + stepY[q0 + q] : by, ia = mine ? VDH{} + invArea[q0 + q] : ia;
+        }
+        e += pxH * ax + pyH * by;
+        // weightOf for every lane: float(double(edge) * invArea).
+        piece[h] = __builtin_convertvector(__builtin_convertvector(e, VDH) * ia, VFH);
+      }
+      if constexpr (N == H)
+        lam[i] = piece[0];
+      else
+        lam[i] = __builtin_shufflevector(piece[0], piece[1], 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11,
+                                         12, 13, 14, 15);
     }
-    if constexpr (N == H)
-      lam[i] = piece[0];
-    else
-      lam[i] = __builtin_shufflevector(piece[0], piece[1], 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12,
-                                       13, 14, 15);
   }
   const auto store = [](F32<N>& dst, const VF& v) { std::memcpy(dst.v, &v, sizeof v); };
   store(inv.position[0], __builtin_convertvector(lx, VF) + 0.5f);
@@ -507,14 +506,11 @@ template <int N, bool OneTri>
     const int i = std::countr_zero(m);
     encodeLanes<N>(pc.colors[i].format, inv.color[i], packed[i]);
   }
-  const auto prePacked = [&](size_t i) __attribute__((always_inline)) {
-    return ((plan.packed >> i) & 1u) != 0;
-  };
+  const bool hasDepth = plan.depth, depthWrite = plan.depthWrite;
 
   // The common case: one sample per pixel, no stencil, no pixel history, every written target
   // pre-encoded. The same tests as the general loop below, without its per-sample branches.
   if (plan.direct) {
-    const bool hasDepth = plan.depth, depthWrite = plan.depthWrite;
     const bool writesDepth = fs && fs->writesFragDepth;
     // The lanes written: covered, not discarded, sample 0 in the pipeline's mask, and through
     // the depth test (in lane order; a batch's quads are distinct pixels).
@@ -574,17 +570,12 @@ template <int N, bool OneTri>
 
   const float kConst[4] = {float(cmd.blendConstant.r), float(cmd.blendConstant.g),
                            float(cmd.blendConstant.b), float(cmd.blendConstant.a)};
-  const auto* dsa = pc.pass->descriptor.depthStencilAttachment
-                        ? &*pc.pass->descriptor.depthStencilAttachment
-                        : nullptr;
-  const bool hasDepth = plan.depth, depthWrite = plan.depthWrite;
-  const bool hasStencil = ds && pc.stencilAspect;
+  const bool hasStencil = plan.stencil;
   const StencilFaceState& sf =
       ds ? (t0.front ? ds->stencilFront : ds->stencilBack) : StencilFaceState{};
   const uint8_t sref = uint8_t(cmd.stencilReference);
   const uint8_t readMask = ds ? uint8_t(ds->stencilReadMask) : 0xFF;
-  const uint8_t writeMaskS =
-      ds && !(dsa && dsa->stencilReadOnly) ? uint8_t(ds->stencilWriteMask) : 0;
+  const uint8_t writeMaskS = plan.stencilWriteMask;
   for (int q = 0; q < nQuads; ++q)
     for (int p = 0; p < 4; ++p) {
       const Triangle& t = *b.tris[triOf(q)];
@@ -645,7 +636,7 @@ template <int N, bool OneTri>
           if (!att.tex || ts.writeMask == 0) continue;
           anyWrite = true;
           std::byte* texel = att.at(px, py, s);
-          if (prePacked(i)) {
+          if ((plan.packed >> i) & 1u) {
             copyTexel(texel, packed[i] + size_t(lane) * att.texelBytes, att.texelBytes);
             continue;
           }
@@ -690,6 +681,9 @@ DrawData::MergePlan planMerge(const PassContext& pc, const RenderPipeline& pipe)
   DrawData::MergePlan plan;
   plan.depth = ds && pc.depthAspect;
   plan.depthWrite = ds && ds->depthWriteEnabled && !(dsa && dsa->depthReadOnly);
+  plan.stencil = ds && pc.stencilAspect;
+  plan.stencilWriteMask =
+      ds && !(dsa && dsa->stencilReadOnly) ? uint8_t(ds->stencilWriteMask) : uint8_t(0);
   const size_t nTargets = desc.fragment ? desc.fragment->targets.size() : 0;
   bool allPacked = true;
   for (size_t i = 0; i < nTargets && i < pc.colorCount; ++i) {
@@ -701,7 +695,7 @@ DrawData::MergePlan planMerge(const PassContext& pc, const RenderPipeline& pipe)
     }
     plan.packed |= uint8_t(1u << i);
   }
-  plan.direct = allPacked && pc.samples == 1 && !(ds && pc.stencilAspect) && !pc.history;
+  plan.direct = allPacked && pc.samples == 1 && !plan.stencil && !pc.history;
   return plan;
 }
 
