@@ -123,7 +123,8 @@ halfChannelToFloats16(__m512i a, __m512i b, float* out) {
 // idx[l] + 1: the first texels' words into first, the second ones' into second (lane l each).
 // The 8-byte words go from their loads into two vectors of 8; two permutes take the even and the
 // odd halves. Only called where kCpuIsV4 holds.
-[[gnu::target("avx512f")]] inline void pairsToWords16(const std::byte* base, const int64_t* idx,
+template <class Index>
+[[gnu::target("avx512f")]] inline void pairsToWords16(const std::byte* base, const Index* idx,
                                                       Ints16& first, Ints16& second) {
   const auto pair = [&](int l) {
     int64_t w;
@@ -150,6 +151,36 @@ halfChannelToFloats16(__m512i a, __m512i b, float* out) {
   const __m512 v = _mm512_cvtepi32_ps(b), r = _mm512_set1_ps(1.0f / 255.0f);
   const __m512 q = _mm512_mul_ps(v, r);
   _mm512_storeu_ps(out, _mm512_fmadd_ps(_mm512_fnmadd_ps(q, _mm512_set1_ps(255.0f), v), r, q));
+}
+// One axis of 16 bilinear footprints in float arithmetic: each lane's first tap floor(x) (in
+// i0) and its weight float(x - floor(x)) (in a) for x = u size - 0.5, the values filterLanes
+// computes in double, where x is exact. p = fl(u size) and its rounding error e (exact, by the
+// FMA) split x into q + e with q = p - 0.5. For 0.5 <= p < 2^22, q is exact (no larger than p,
+// and 0.5 a multiple of p's ulp) and so is r = q - floor(q) (Sterbenz), and r + e rounds once,
+// to the float of x - floor(x), where it lies in [0, 1). An integer q with e < 0 (a texel centre
+// one rounding below it, as full-screen uvs are) has floor(x) = q - 1 and weight fl(1 + e),
+// again one rounding of the exact value. Any other lane (p below 0.5, where q - 0.5 can round,
+// huge or non-finite, or r + e rounding onto 1) returns false: the caller then runs the double
+// form. Only called where kCpuIsV4 holds.
+[[gnu::target("avx512f,avx512dq,fma"), gnu::always_inline]] inline bool
+tapAxis16(const float* u, float size, __m512i& i0, __m512& a) {
+  const __m512 c = _mm512_loadu_ps(u), s = _mm512_set1_ps(size), zero = _mm512_setzero_ps();
+  const __m512 p = _mm512_mul_ps(c, s), e = _mm512_fmsub_ps(c, s, p);
+  const __m512 q = _mm512_sub_ps(p, _mm512_set1_ps(0.5f));
+  const __m512 f = _mm512_roundscale_ps(q, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+  const __m512 r = _mm512_sub_ps(q, f), sum = _mm512_add_ps(r, e);
+  // Below 2^22, p's ulp is at most 1/4, so 0.5 is a multiple of it.
+  const __mmask16 plain = _mm512_cmp_ps_mask(p, _mm512_set1_ps(0.5f), _CMP_GE_OQ) &
+                          _mm512_cmp_ps_mask(p, _mm512_set1_ps(4194304.0f), _CMP_LT_OQ);
+  const __mmask16 inUnit = _mm512_cmp_ps_mask(sum, zero, _CMP_GE_OQ) &
+                           _mm512_cmp_ps_mask(sum, _mm512_set1_ps(1.0f), _CMP_LT_OQ);
+  const __mmask16 under =
+      _mm512_cmp_ps_mask(sum, zero, _CMP_LT_OQ) & _mm512_cmp_ps_mask(r, zero, _CMP_EQ_OQ);
+  if ((plain & (inUnit | under)) != 0xFFFF) return false;
+  a = _mm512_mask_add_ps(sum, under, _mm512_set1_ps(1.0f), e);
+  i0 = _mm512_mask_sub_epi32(_mm512_cvttps_epi32(f), under, _mm512_cvttps_epi32(f),
+                             _mm512_set1_epi32(1));
+  return true;
 }
 // vpermt2b (AVX-512 VBMI): byte j of the result is byte idx[j] & 127 of the 128-byte table
 // lo:hi. Written as inline assembly so that the functions using it can stay x86-64-v4 code and
@@ -336,6 +367,10 @@ public:
       decodeLanes<K>(level, idx[0], o);
       return;
     }
+#if defined(__GNUC__) && !defined(__clang__)
+    if constexpr (K == 16)
+      if (kCpuIsV4 && n == K && bilinearRgba8x16(level, u, v, o)) return;
+#endif
     texelSpaceLanes<K>(n, u, w, 0.5, x), texelSpaceLanes<K>(n, v, h, 0.5, y);
     float ax[K], ay[K];
     int64_t x0[K], x1[K], y0[K], y1[K];
@@ -478,6 +513,69 @@ public:
 
 private:
 #if defined(__GNUC__) && !defined(__clang__)
+  // The bilinear filter of 16 rgba8 lanes on one level with the footprints in registers, where
+  // every lane's footprint is plain: tapAxis16 holds on both axes, and after the address modes
+  // (clamp-to-edge or repeat on a power-of-two size; y may also mirror) each lane's x1 is its
+  // x0 + 1, as decodePairs needs. The same taps, decodes and lerps as filterLanes' loops, so the
+  // same values; false (nothing written) where those loops must run. Only called where kCpuIsV4
+  // holds. The loops keep every step in lane arrays in memory, and the footprint in double: the
+  // 1080p full-screen pass measured 2.5-11% slower through them (alternated runs' medians).
+  [[gnu::target("avx512f,avx512bw,avx512dq,fma")]] bool
+  bilinearRgba8x16(uint32_t level, const float* u, const float* v, LaneBlock& o) const {
+    if (format_ != TextureFormat::RGBA8Unorm && format_ != TextureFormat::RGBA8UnormSrgb)
+      return false;
+    const LevelRef& lv = levelRef(level);
+    const int64_t w = lv.w, h = lv.h;
+    const bool powU = (w & (w - 1)) == 0, powV = (h & (h - 1)) == 0;
+    const AddressMode mu = d_->addressModeU, mv = d_->addressModeV;
+    if (!(mu == AddressMode::ClampToEdge || (mu == AddressMode::Repeat && powU))) return false;
+    if (!(mv == AddressMode::ClampToEdge || powV)) return false;
+    __m512i x0, y0;
+    __m512 ax, ay;
+    if (!tapAxis16(u, float(w), x0, ax) || !tapAxis16(v, float(h), y0, ay)) return false;
+    const __m512i one = _mm512_set1_epi32(1), zero = _mm512_setzero_si512();
+    const __m512i wLast = _mm512_set1_epi32(int32_t(w - 1)),
+                  hLast = _mm512_set1_epi32(int32_t(h - 1));
+    // x: x1 = x0 + 1 after the mode, lane by lane (clamp: 0 <= x0 <= w - 2; repeat: the
+    // wrapped x0 is not the last column).
+    if (mu == AddressMode::Repeat) x0 = _mm512_and_si512(x0, wLast);
+    if (_mm512_cmp_epi32_mask(x0, zero, _MM_CMPINT_LT) |
+        _mm512_cmp_epi32_mask(x0, wLast, _MM_CMPINT_NLT))
+      return false;
+    // y: each row wrapped as wrapLanes wraps it.
+    __m512i y1 = _mm512_add_epi32(y0, one);
+    if (mv == AddressMode::ClampToEdge) {
+      y0 = _mm512_max_epi32(zero, _mm512_min_epi32(y0, hLast));
+      y1 = _mm512_max_epi32(zero, _mm512_min_epi32(y1, hLast));
+    } else if (mv == AddressMode::Repeat) {
+      y0 = _mm512_and_si512(y0, hLast), y1 = _mm512_and_si512(y1, hLast);
+    } else {
+      const __m512i period = _mm512_set1_epi32(int32_t(2 * h - 1));
+      const __m512i m0 = _mm512_and_si512(y0, period), m1 = _mm512_and_si512(y1, period);
+      y0 = _mm512_mask_sub_epi32(m0, _mm512_cmp_epi32_mask(m0, hLast, _MM_CMPINT_NLE), period, m0);
+      y1 = _mm512_mask_sub_epi32(m1, _mm512_cmp_epi32_mask(m1, hLast, _MM_CMPINT_NLE), period, m1);
+    }
+    // Linear indices fit int32: a level has at most 16384 x 16384 = 2^28 texels.
+    const __m512i wv = _mm512_set1_epi32(int32_t(w));
+    alignas(64) int32_t rows[2][16];
+    _mm512_store_si512(rows[0], _mm512_add_epi32(_mm512_mullo_epi32(y0, wv), x0));
+    _mm512_store_si512(rows[1], _mm512_add_epi32(_mm512_mullo_epi32(y1, wv), x0));
+    LaneBlock t[4];
+    for (int r = 0; r < 2; ++r) {
+      Ints16 first, second;
+      pairsToWords16(lv.base, rows[r], first, second);
+      rgba8ToFloats16(first, t[2 * r]), rgba8ToFloats16(second, t[2 * r + 1]);
+    }
+    // The lerps of filterLanes, operation for operation (no contraction).
+    for (int c = 0; c < 4; ++c) {
+      const __m512 t0 = _mm512_loadu_ps(t[0][c]), t1 = _mm512_loadu_ps(t[1][c]);
+      const __m512 t2 = _mm512_loadu_ps(t[2][c]), t3 = _mm512_loadu_ps(t[3][c]);
+      const __m512 top = _mm512_add_ps(t0, _mm512_mul_ps(_mm512_sub_ps(t1, t0), ax));
+      const __m512 bottom = _mm512_add_ps(t2, _mm512_mul_ps(_mm512_sub_ps(t3, t2), ax));
+      _mm512_storeu_ps(o[c], _mm512_add_ps(top, _mm512_mul_ps(_mm512_sub_ps(bottom, top), ay)));
+    }
+    return true;
+  }
   // 16 rgba8 texels (texel l in word l) decoded into o, in the view's format (rgba8unorm or its
   // sRGB form). Only called where kCpuIsV4 holds.
   [[gnu::always_inline]] void rgba8ToFloats16(const Ints16& words, LaneBlock& o) const {

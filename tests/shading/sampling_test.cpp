@@ -647,3 +647,87 @@ TEST_CASE("consecutive lane samples with equal derivatives still choose levels b
     }
   }
 }
+
+TEST_CASE("bilinear rgba8 lanes equal the scalar filter at texel centres, one ulp off them, at "
+          "edges and across address modes",
+          "[shading][sampling]") {
+  // The 16-lane bilinear filter of rgba8 texels splits each coordinate in float arithmetic on
+  // x86-64-v4 CPUs (tapAxis16); the scalar filter (sampleGradScalar) works in double, where
+  // u * size is exact. Texel centres one rounding off (as a full-screen pass's uvs are) are the
+  // split's hard case: there floor(u size - 0.5) is the centre's index or one less.
+  auto device = createDevice();
+  struct Size {
+    uint32_t w, h;
+  };
+  const Size sizes[] = {{1920, 1080}, {64, 32}, {48, 20}};
+  const AddressMode modes[][2] = {{AddressMode::ClampToEdge, AddressMode::ClampToEdge},
+                                  {AddressMode::Repeat, AddressMode::Repeat},
+                                  {AddressMode::MirrorRepeat, AddressMode::MirrorRepeat},
+                                  {AddressMode::Repeat, AddressMode::MirrorRepeat},
+                                  {AddressMode::ClampToEdge, AddressMode::Repeat}};
+  uint32_t seed = 12345, checked = 0, mismatches = 0;
+  const auto next = [&seed] { return seed = seed * 1664525u + 1013904223u; };
+  for (TextureFormat f : {TextureFormat::RGBA8UnormSrgb, TextureFormat::RGBA8Unorm})
+    for (const Size& sz : sizes) {
+      auto t = texture2d(*device, sz.w, sz.h, f);
+      for (uint32_t y = 0; y < sz.h; ++y)
+        for (uint32_t x = 0; x < sz.w; ++x)
+          for (int c = 0; c < 4; ++c) t->texel(0, 0, x, y)[c] = std::byte(next() >> 24);
+      auto view = t->createView();
+      for (const auto& mode : modes) {
+        SamplerDescriptor sd;
+        sd.addressModeU = mode[0], sd.addressModeV = mode[1];
+        sd.magFilter = sd.minFilter = FilterMode::Linear;
+        auto s = device->createSampler(sd);
+        const auto check = [&](const float* u, const float* v) {
+          float zero[16] = {}, out[4][16];
+          sampleGradLanes(*view, *s, 0, 16, u, v, zero, zero, zero, zero, 0.0f,
+                          {out[0], out[1], out[2], out[3]});
+          for (int l = 0; l < 16; ++l) {
+            ++checked;
+            const vec4f e = sampleGradScalar(*view, *s, {u[l], v[l], 0}, {0, 0, 0, 0}, 0.0f);
+            if (!sameBits(e, out, l)) {
+              ++mismatches;
+              UNSCOPED_INFO("format " << int(f) << " " << sz.w << "x" << sz.h << " lane " << l
+                                      << " modes " << int(mode[0]) << int(mode[1]) << " at " << u[l]
+                                      << ", " << v[l]);
+            }
+          }
+        };
+        // Rows of 16 texel centres (x + 0.5) / w: at the left and right edges, inside, and at the
+        // top and bottom rows; then the same one ulp below and above, lane by lane.
+        const uint32_t xs[] = {0, 7, sz.w / 2 - 3, sz.w - 16}, ys[] = {0, 1, sz.h / 2, sz.h - 1};
+        for (uint32_t x0 : xs)
+          for (uint32_t y0 : ys)
+            for (int offset : {0, 1, 2}) {
+              float u[16], v[16];
+              for (int l = 0; l < 16; ++l) {
+                u[l] = (float(x0 + uint32_t(l)) + 0.5f) / float(sz.w);
+                v[l] = (float(y0) + 0.5f) / float(sz.h);
+                if (offset == 1) u[l] = std::nextafter(u[l], l % 2 ? 2.0f : -2.0f);
+                if (offset == 2) v[l] = std::nextafter(v[l], l % 3 ? -2.0f : 2.0f);
+              }
+              check(u, v);
+            }
+        // Arbitrary footprints over [-2, 3) (every address mode's range), quarter-texel offsets
+        // (magnification), and lanes the split hands back to the double form: huge, non-finite,
+        // and just left of the first centre (u size - 0.5 in (-1, 0)).
+        for (int batch = 0; batch < 24; ++batch) {
+          float u[16], v[16];
+          for (int l = 0; l < 16; ++l) {
+            u[l] = float(next() >> 8) / 16777216.0f * 5.0f - 2.0f;
+            v[l] = float(next() >> 8) / 16777216.0f * 5.0f - 2.0f;
+            if (batch % 3 == 1)
+              u[l] = (float(l) + 3.25f) / float(sz.w), v[l] = (float(batch) + 0.75f) / float(sz.h);
+          }
+          if (batch % 3 == 2) {
+            const float odd[] = {1e7f, -3e4f, NAN, INFINITY, -INFINITY, 0.1f / float(sz.w), 0.0f};
+            u[batch % 16] = odd[batch % 7], v[(batch * 5) % 16] = odd[(batch + 3) % 7];
+          }
+          check(u, v);
+        }
+      }
+    }
+  REQUIRE(mismatches == 0); // first: the lanes' UNSCOPED_INFO go with the next assertion
+  REQUIRE(checked > 0);
+}
