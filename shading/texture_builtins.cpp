@@ -526,6 +526,11 @@ private:
       return false;
     const LevelRef& lv = levelRef(level);
     const int64_t w = lv.w, h = lv.h;
+    // Sizes float holds exactly (tapAxis16) and linear indices int32 holds: always within the
+    // default limits (16384 x 16384 = 2^28 texels), not if a device requires larger ones.
+    if (w > (int64_t(1) << 24) || h > (int64_t(1) << 24) ||
+        w * h > std::numeric_limits<int32_t>::max())
+      return false;
     const bool powU = (w & (w - 1)) == 0, powV = (h & (h - 1)) == 0;
     const AddressMode mu = d_->addressModeU, mv = d_->addressModeV;
     if (!(mu == AddressMode::ClampToEdge || (mu == AddressMode::Repeat && powU))) return false;
@@ -555,7 +560,7 @@ private:
       y0 = _mm512_mask_sub_epi32(m0, _mm512_cmp_epi32_mask(m0, hLast, _MM_CMPINT_NLE), period, m0);
       y1 = _mm512_mask_sub_epi32(m1, _mm512_cmp_epi32_mask(m1, hLast, _MM_CMPINT_NLE), period, m1);
     }
-    // Linear indices fit int32: a level has at most 16384 x 16384 = 2^28 texels.
+    // Linear indices in int32 (the size test above).
     const __m512i wv = _mm512_set1_epi32(int32_t(w));
     alignas(64) int32_t rows[2][16];
     _mm512_store_si512(rows[0], _mm512_add_epi32(_mm512_mullo_epi32(y0, wv), x0));
