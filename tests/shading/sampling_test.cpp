@@ -709,18 +709,21 @@ TEST_CASE("bilinear rgba8 lanes equal the scalar filter at texel centres, one ul
               }
               check(u, v);
             }
-        // Arbitrary footprints over [-2, 3) (every address mode's range), quarter-texel offsets
-        // (magnification), and lanes the split hands back to the double form: huge, non-finite,
-        // and just left of the first centre (u size - 0.5 in (-1, 0)).
-        for (int batch = 0; batch < 24; ++batch) {
+        // Arbitrary footprints in the texture ([0, 1): the register form on every mode) and past
+        // it ([0, 3): wrapped by repeat and mirror, clamped lanes back to the lane loops),
+        // quarter-texel offsets (magnification), and footprints over [-2, 3) with lanes the split
+        // hands back to the double form: huge, non-finite, below the first centre (u size < 0.5,
+        // negative u included).
+        for (int batch = 0; batch < 32; ++batch) {
+          const float span[] = {1.0f, 3.0f, 0.0f, 5.0f}, from[] = {0.0f, 0.0f, 0.0f, -2.0f};
           float u[16], v[16];
           for (int l = 0; l < 16; ++l) {
-            u[l] = float(next() >> 8) / 16777216.0f * 5.0f - 2.0f;
-            v[l] = float(next() >> 8) / 16777216.0f * 5.0f - 2.0f;
-            if (batch % 3 == 1)
+            u[l] = float(next() >> 8) / 16777216.0f * span[batch % 4] + from[batch % 4];
+            v[l] = float(next() >> 8) / 16777216.0f * span[batch % 4] + from[batch % 4];
+            if (batch % 4 == 2)
               u[l] = (float(l) + 3.25f) / float(sz.w), v[l] = (float(batch) + 0.75f) / float(sz.h);
           }
-          if (batch % 3 == 2) {
+          if (batch % 4 == 3) {
             const float odd[] = {1e7f, -3e4f, NAN, INFINITY, -INFINITY, 0.1f / float(sz.w), 0.0f};
             u[batch % 16] = odd[batch % 7], v[(batch * 5) % 16] = odd[(batch + 3) % 7];
           }
