@@ -178,8 +178,8 @@ tapAxis16(const float* u, float size, __m512i& i0, __m512& a) {
       _mm512_cmp_ps_mask(sum, zero, _CMP_LT_OQ) & _mm512_cmp_ps_mask(r, zero, _CMP_EQ_OQ);
   if ((plain & (inUnit | under)) != 0xFFFF) return false;
   a = _mm512_mask_add_ps(sum, under, _mm512_set1_ps(1.0f), e);
-  i0 = _mm512_mask_sub_epi32(_mm512_cvttps_epi32(f), under, _mm512_cvttps_epi32(f),
-                             _mm512_set1_epi32(1));
+  const __m512i fi = _mm512_cvttps_epi32(f);
+  i0 = _mm512_mask_sub_epi32(fi, under, fi, _mm512_set1_epi32(1));
   return true;
 }
 // vpermt2b (AVX-512 VBMI): byte j of the result is byte idx[j] & 127 of the 128-byte table
@@ -389,6 +389,12 @@ public:
     LaneBlock t[4];
     if (!decodePairs<K>(level, idx[0], idx[2], x0, x1, t))
       for (int k = 0; k < 4; ++k) decodeLanes<K>(level, idx[k], t[k]);
+    lerpTaps<K>(t, ax, ay, o);
+  }
+
+  // The bilinear blend of four taps (x0y0, x1y0, x0y1, x1y1) by each lane's weights.
+  template <int K>
+  static void lerpTaps(const LaneBlock* t, const float* ax, const float* ay, LaneBlock& o) {
     for (int c = 0; c < 4; ++c)
       for (int l = 0; l < K; ++l) {
         const float top = t[0][c][l] + (t[1][c][l] - t[0][c][l]) * ax[l];
@@ -414,13 +420,7 @@ public:
       bool adjacent = true;
       for (int l = 0; l < K; ++l) adjacent &= x1[l] == x0[l] + 1;
       if (!adjacent) return false;
-      const std::byte* base = levelRef(level).base;
-      const int64_t* rows[2] = {row0, row1};
-      for (int r = 0; r < 2; ++r) {
-        Ints16 first, second;
-        pairsToWords16(base, rows[r], first, second);
-        rgba8ToFloats16(first, t[2 * r]), rgba8ToFloats16(second, t[2 * r + 1]);
-      }
+      pairTaps16(levelRef(level).base, row0, row1, t);
       return true;
     }
 #endif
@@ -566,20 +566,23 @@ private:
     _mm512_store_si512(rows[0], _mm512_add_epi32(_mm512_mullo_epi32(y0, wv), x0));
     _mm512_store_si512(rows[1], _mm512_add_epi32(_mm512_mullo_epi32(y1, wv), x0));
     LaneBlock t[4];
-    for (int r = 0; r < 2; ++r) {
-      Ints16 first, second;
-      pairsToWords16(lv.base, rows[r], first, second);
-      rgba8ToFloats16(first, t[2 * r]), rgba8ToFloats16(second, t[2 * r + 1]);
-    }
-    // The lerps of filterLanes, operation for operation (no contraction).
-    for (int c = 0; c < 4; ++c) {
-      const __m512 t0 = _mm512_loadu_ps(t[0][c]), t1 = _mm512_loadu_ps(t[1][c]);
-      const __m512 t2 = _mm512_loadu_ps(t[2][c]), t3 = _mm512_loadu_ps(t[3][c]);
-      const __m512 top = _mm512_add_ps(t0, _mm512_mul_ps(_mm512_sub_ps(t1, t0), ax));
-      const __m512 bottom = _mm512_add_ps(t2, _mm512_mul_ps(_mm512_sub_ps(t3, t2), ax));
-      _mm512_storeu_ps(o[c], _mm512_add_ps(top, _mm512_mul_ps(_mm512_sub_ps(bottom, top), ay)));
-    }
+    pairTaps16(lv.base, rows[0], rows[1], t);
+    alignas(64) float wx[16], wy[16];
+    _mm512_store_ps(wx, ax), _mm512_store_ps(wy, ay);
+    lerpTaps<16>(t, wx, wy, o);
     return true;
+  }
+  // The four taps of 16 rgba8 lanes whose x1 is x0 + 1 on every lane (see decodePairs): each
+  // row's pairs, lane l's at linear index row[l], loaded and decoded into t (x0y0, x1y0, x0y1,
+  // x1y1). Only called where kCpuIsV4 holds.
+  template <class Index>
+  [[gnu::always_inline]] void pairTaps16(const std::byte* base, const Index* row0,
+                                         const Index* row1, LaneBlock* t) const {
+    Ints16 first, second;
+    pairsToWords16(base, row0, first, second);
+    rgba8ToFloats16(first, t[0]), rgba8ToFloats16(second, t[1]);
+    pairsToWords16(base, row1, first, second);
+    rgba8ToFloats16(first, t[2]), rgba8ToFloats16(second, t[3]);
   }
   // 16 rgba8 texels (texel l in word l) decoded into o, in the view's format (rgba8unorm or its
   // sRGB form). Only called where kCpuIsV4 holds.
