@@ -299,6 +299,11 @@ struct QuadBatch {
   // those pixels between that test and the batch's merge (a quad covering one flushes the batch
   // first), and the test computes the merge's depth, so the merge's own test would pass.
   bool depthTested = false;
+  // The batch is four quads side by side in one row (quads[j] at quads[0] + (2 j, 0)) of one
+  // triangle, as the kernel's whole blocks build it; laneStep[i][lane] then holds edge i's
+  // step from quad 0's first pixel to the lane's (A S columns + B S rows), set with it.
+  bool rowLayout = false;
+  alignas(64) int64_t laneStep[3][N];
 };
 
 // Shades the batch's quads and merges their covered samples. OneTri: the batch holds one
@@ -375,21 +380,37 @@ template <int N, bool OneTri>
   VF lam[3];
   // One triangle: each lane's edge value straight from its sample point, A X + B Y + C at
   // X = x S + S/2 (and Y alike), three broadcasts per edge instead of per-quad values picked
-  // onto their lanes. The integer sums are exact, so each is the value the per-quad form below
-  // adds up (edgeAt at the quad's first pixel plus the steps to the lane's).
+  // onto their lanes; for four quads in a row (rowLayout), quad 0's value plus the lane's
+  // precomputed step. The integer sums are exact, so each is the value the per-quad form below
+  // adds up (edgeAt at the quad's first pixel plus the steps to the lane's). The row form
+  // measured the 1080p full-screen pass 4-5% faster (B/A 0.950 and 0.958, sets of 6 alternated
+  // runs) and the PBR frame's tone map 8.2 -> 7.7 ms (medians of 3).
   if constexpr (OneTri) {
     const EdgeSetup& es = b.edges[0];
-    using VIH = typename VectorOf<int32_t, H>::type;
     VFH piece[3][2];
-    for (int h = 0; h < N / H; ++h) {
-      VIH hx, hy;
-      std::memcpy(&hx, reinterpret_cast<const int32_t*>(&lx) + h * H, sizeof hx);
-      std::memcpy(&hy, reinterpret_cast<const int32_t*>(&ly) + h * H, sizeof hy);
-      const VLH X = __builtin_convertvector(hx, VLH) * S + S / 2,
-                Y = __builtin_convertvector(hy, VLH) * S + S / 2;
+    if (b.rowLayout) {
+      const int64_t X0 = quads[0].x * S + S / 2, Y0 = quads[0].y * S + S / 2;
       for (int i = 0; i < 3; ++i) {
-        const VLH e = X * es.A[i] + Y * es.B[i] + es.C[i];
-        piece[i][h] = __builtin_convertvector(__builtin_convertvector(e, VDH) * es.invArea, VFH);
+        const int64_t e0 = edgeAt(es, i, X0, Y0);
+        for (int h = 0; h < N / H; ++h) {
+          VLH step;
+          std::memcpy(&step, b.laneStep[i] + h * H, sizeof step);
+          piece[i][h] =
+              __builtin_convertvector(__builtin_convertvector(step + e0, VDH) * es.invArea, VFH);
+        }
+      }
+    } else {
+      using VIH = typename VectorOf<int32_t, H>::type;
+      for (int h = 0; h < N / H; ++h) {
+        VIH hx, hy;
+        std::memcpy(&hx, reinterpret_cast<const int32_t*>(&lx) + h * H, sizeof hx);
+        std::memcpy(&hy, reinterpret_cast<const int32_t*>(&ly) + h * H, sizeof hy);
+        const VLH X = __builtin_convertvector(hx, VLH) * S + S / 2,
+                  Y = __builtin_convertvector(hy, VLH) * S + S / 2;
+        for (int i = 0; i < 3; ++i) {
+          const VLH e = X * es.A[i] + Y * es.B[i] + es.C[i];
+          piece[i][h] = __builtin_convertvector(__builtin_convertvector(e, VDH) * es.invArea, VFH);
+        }
       }
     }
     for (int i = 0; i < 3; ++i) {
@@ -701,7 +722,7 @@ DrawData::MergePlan planMerge(const PassContext& pc, const RenderPipeline& pipe)
 
 template <int N>
 void resetBatch(QuadBatch<N>& b) {
-  b.n = b.nTris = 0, b.laneCover = 0;
+  b.n = b.nTris = 0, b.laneCover = 0, b.rowLayout = false;
 }
 template <int N>
 [[gnu::always_inline]] inline void flushQuadsImpl(PassContext& pc, QuadBatch<N>& b) {
@@ -883,8 +904,21 @@ template <int N>
       constexpr uint64_t kEveryPixel = 0x0001000100010001; // sample 0 of each of the four pixels
       // A flush resets only the counts, so the triangle is entered once for the four batches.
       batch.depthTested = false, batch.tris[0] = &t, batch.edges[0] = es;
+      // Each lane's edge steps from quad 0's first pixel, the same for the block's four
+      // batches: lane 4 q + 2 r + c is 2 q + c columns and r rows away.
+      if constexpr (N == 16) {
+        using VL8 = VectorOf<int64_t, 8>::type;
+        const VL8 column = {0, 1, 0, 1, 2, 3, 2, 3}, row = {0, 0, 1, 1, 0, 0, 1, 1};
+        for (int i = 0; i < 3; ++i) {
+          const VL8 lo = column * (es.A[i] * S) + row * (es.B[i] * S);
+          const VL8 hi = lo + 4 * es.A[i] * S; // quads 2 and 3: four columns on
+          std::memcpy(batch.laneStep[i], &lo, sizeof lo);
+          std::memcpy(batch.laneStep[i] + 8, &hi, sizeof hi);
+        }
+      }
       for (int r = 0; r < kBlock; r += 2) {
         batch.nTris = 1;
+        batch.rowLayout = true;
         for (int j = 0; j < N / 4; ++j) {
           QuadWork& qw = batch.quads[j];
           const int xy[2] = {bx + 2 * j, by + r};
