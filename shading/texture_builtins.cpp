@@ -565,13 +565,28 @@ private:
     alignas(64) int32_t rows[2][16];
     _mm512_store_si512(rows[0], _mm512_add_epi32(_mm512_mullo_epi32(y0, wv), x0));
     _mm512_store_si512(rows[1], _mm512_add_epi32(_mm512_mullo_epi32(y1, wv), x0));
+    // The texels kPrefetchAhead bytes further along the rows this batch reads (lane 0's two
+    // rows, and lane 2's second: a batch of two pixel rows reads three texel rows), which a
+    // batch of quads further right is likely to read soon. The hardware prefetchers do not
+    // follow the short runs a tile reads per texel row (a 64-pixel tile reads 256 bytes of each).
     LaneBlock t[4];
+    // (Addresses as integers: the prefetch may point past the level, where it has no effect.)
+    for (const int32_t* r : {&rows[0][0], &rows[0][2], &rows[1][2]})
+      _mm_prefetch(reinterpret_cast<const char*>(reinterpret_cast<uintptr_t>(lv.base) +
+                                                 size_t(*r) * 4 + kPrefetchAhead),
+                   _MM_HINT_T0);
     pairTaps16(lv.base, rows[0], rows[1], t);
     alignas(64) float wx[16], wy[16];
     _mm512_store_ps(wx, ax), _mm512_store_ps(wy, ay);
     lerpTaps<16>(t, wx, wy, o);
     return true;
   }
+  // How far ahead bilinearRgba8x16 prefetches: 32 texels of rgba8, half a tile's width at one
+  // texel per pixel. Measured against no prefetch (B/A, medians of alternated runs): 128 bytes
+  // gave the 1080p full-screen pass 0.949 and the PBR frame 0.988; 256 bytes 0.88 and 1.03.
+  // Further ahead the PBR frame loses (192 against 128: 1.06), presumably to lines fetched into
+  // L1 that its curved footprints never read.
+  static constexpr size_t kPrefetchAhead = 128;
   // The four taps of 16 rgba8 lanes whose x1 is x0 + 1 on every lane (see decodePairs): each
   // row's pairs, lane l's at linear index row[l], loaded and decoded into t (x0y0, x1y0, x0y1,
   // x1y1). Only called where kCpuIsV4 holds.
