@@ -252,6 +252,8 @@ public:
         srgbPlanes_(kSrgb8Planes ? kSrgb8Planes : srgb8DecodeBytePlanes()), view_(&t),
         layer_(layer) {}
   uint32_t levelCount() const { return levelCount_; }
+  const std::byte* levelBase(uint32_t level) const { return levelRef(level).base; }
+  uint32_t texelBytes() const { return texelBytes_; }
   int64_t width(uint32_t level) const { return levelRef(level).w; }
   int64_t height(uint32_t level) const { return levelRef(level).h; }
 
@@ -982,6 +984,12 @@ void sampleLevelLanes(const TextureView& t, const Sampler& s, uint32_t layer, in
   }
 }
 
+// How far ahead loadLanes prefetches: 256 bytes (64 texels of depth32float or rgba8, 32 of
+// rgba16float). Measured against no prefetch (medians of 3 runs each, one sitting): the SSAO
+// frame 146.4 -> 136.8 ms (deferred lighting 22.4 -> 16.9, tone map 7.6 -> 6.5, SSAO 26.6 ->
+// 25.5); 512 bytes gave 139.7.
+constexpr size_t kLoadPrefetchAhead = 256;
+
 #if !defined(__clang__)
 [[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"), gnu::flatten]]
 #endif
@@ -1011,6 +1019,15 @@ void loadLanes(const TextureView& t, uint32_t layer, uint32_t level, int n, cons
       const int32_t ix = in[l] ? int32_t(fx) : 0, iy = in[l] ? int32_t(fy) : 0;
       idx[l] = int64_t(iy) * rowTexels + ix;
     }
+    // The texels kLoadPrefetchAhead bytes further along the rows of lanes 0 and 2 (a batch's
+    // two pixel rows, where post-processing and deferred passes read at their own pixel),
+    // which batches further right in the tile are likely to load soon: the hardware
+    // prefetchers miss the short runs a tile reads per row (see Lookup::kPrefetchAhead). Addresses as
+    // integers: a prefetch past the level has no effect.
+    const uintptr_t levelAt = reinterpret_cast<uintptr_t>(lk.levelBase(level));
+    for (int l : {0, 2})
+      __builtin_prefetch(reinterpret_cast<const void*>(levelAt + size_t(idx[l]) * lk.texelBytes() +
+                                                       kLoadPrefetchAhead));
     Lookup::LaneBlock b;
     lk.decodeLanes<K>(level, idx, b);
     for (int c = 0; c < channels; ++c)
