@@ -571,12 +571,12 @@ private:
     // rows, and lane 2's second: a batch of two pixel rows reads three texel rows), which a
     // batch of quads further right is likely to read soon. The hardware prefetchers do not
     // follow the short runs a tile reads per texel row (a 64-pixel tile reads 256 bytes of each).
-    LaneBlock t[4];
-    // (Addresses as integers: the prefetch may point past the level, where it has no effect.)
+    // Addresses as integers: a prefetch may point past the level, where it has no effect.
     for (const int32_t* r : {&rows[0][0], &rows[0][2], &rows[1][2]})
       _mm_prefetch(reinterpret_cast<const char*>(reinterpret_cast<uintptr_t>(lv.base) +
                                                  size_t(*r) * 4 + kPrefetchAhead),
                    _MM_HINT_T0);
+    LaneBlock t[4];
     pairTaps16(lv.base, rows[0], rows[1], t);
     alignas(64) float wx[16], wy[16];
     _mm512_store_ps(wx, ax), _mm512_store_ps(wy, ay);
@@ -1022,8 +1022,8 @@ void loadLanes(const TextureView& t, uint32_t layer, uint32_t level, int n, cons
     // The texels kLoadPrefetchAhead bytes further along the rows of lanes 0 and 2 (a batch's
     // two pixel rows, where post-processing and deferred passes read at their own pixel),
     // which batches further right in the tile are likely to load soon: the hardware
-    // prefetchers miss the short runs a tile reads per row (see Lookup::kPrefetchAhead). Addresses as
-    // integers: a prefetch past the level has no effect.
+    // prefetchers miss the short runs a tile reads per row (see Lookup::kPrefetchAhead).
+    // Addresses as integers: a prefetch past the level has no effect.
     const uintptr_t levelAt = reinterpret_cast<uintptr_t>(lk.levelBase(level));
     for (int l : {0, 2})
       __builtin_prefetch(reinterpret_cast<const void*>(levelAt + size_t(idx[l]) * lk.texelBytes() +
