@@ -585,9 +585,10 @@ private:
   }
   // How far ahead bilinearRgba8x16 prefetches: 32 texels of rgba8, half a tile's width at one
   // texel per pixel. Measured against no prefetch (B/A, medians of alternated runs): 128 bytes
-  // gave the 1080p full-screen pass 0.949 and the PBR frame 0.988; 256 bytes 0.88 and 1.03.
-  // Further ahead the PBR frame loses (192 against 128: 1.06), presumably to lines fetched into
-  // L1 that its curved footprints never read.
+  // gave the 1080p full-screen pass 0.949 and the PBR frame 0.988. 256 bytes gave the PBR frame
+  // 1.03, and the full-screen pass 0.93 against 128 in one sitting but 1.01 in another (noise);
+  // 192 against 128, PBR 1.06. The PBR textures (256 x 256) stay in L2, so there the prefetch
+  // can only cost; a test of the level's size before it measured the full-screen pass 1.07.
   static constexpr size_t kPrefetchAhead = 128;
   // The four taps of 16 rgba8 lanes whose x1 is x0 + 1 on every lane (see decodePairs): each
   // row's pairs, lane l's at linear index row[l], loaded and decoded into t (x0y0, x1y0, x0y1,
