@@ -301,7 +301,8 @@ struct QuadBatch {
   bool depthTested = false;
   // The batch is four quads side by side in one row (quads[j] at quads[0] + (2 j, 0)) of one
   // triangle, as the kernel's whole blocks build it; laneStep[i][lane] then holds edge i's
-  // step from quad 0's first pixel to the lane's (A S columns + B S rows), set with it.
+  // step from quad 0's first pixel to the lane's (A S columns + B S rows), set once per block
+  // (computed per batch instead, the full-screen pass measured 4% slower).
   bool rowLayout = false;
   alignas(64) int64_t laneStep[3][N];
 };
@@ -905,7 +906,8 @@ template <int N>
       // A flush resets only the counts, so the triangle is entered once for the four batches.
       batch.depthTested = false, batch.tris[0] = &t, batch.edges[0] = es;
       // Each lane's edge steps from quad 0's first pixel, the same for the block's four
-      // batches: lane 4 q + 2 r + c is 2 q + c columns and r rows away.
+      // batches: lane 4 q + 2 r + c is 2 q + c columns and r rows away. (Vectors of the
+      // columns and rows: the plain lane loop measured the full-screen pass 2-3% slower.)
       if constexpr (N == 16) {
         using VL8 = VectorOf<int64_t, 8>::type;
         const VL8 column = {0, 1, 0, 1, 2, 3, 2, 3}, row = {0, 0, 1, 1, 0, 0, 1, 1};

@@ -252,8 +252,14 @@ public:
         srgbPlanes_(kSrgb8Planes ? kSrgb8Planes : srgb8DecodeBytePlanes()), view_(&t),
         layer_(layer) {}
   uint32_t levelCount() const { return levelCount_; }
-  const std::byte* levelBase(uint32_t level) const { return levelRef(level).base; }
-  uint32_t texelBytes() const { return texelBytes_; }
+  // Prefetches the texel row data `bytes` past texel `index` of a level (into L1): where a tile's
+  // later batches will read along the row, since the hardware prefetchers miss the short runs a
+  // tile reads per row (a 64-pixel tile reads 256 bytes of a 1:1 rgba8 row). The address is
+  // formed as an integer: it may point past the level, where a prefetch has no effect.
+  void prefetchAhead(uint32_t level, int64_t index, size_t bytes) const {
+    __builtin_prefetch(reinterpret_cast<const void*>(
+        reinterpret_cast<uintptr_t>(levelRef(level).base) + size_t(index) * texelBytes_ + bytes));
+  }
   int64_t width(uint32_t level) const { return levelRef(level).w; }
   int64_t height(uint32_t level) const { return levelRef(level).h; }
 
@@ -567,15 +573,10 @@ private:
     alignas(64) int32_t rows[2][16];
     _mm512_store_si512(rows[0], _mm512_add_epi32(_mm512_mullo_epi32(y0, wv), x0));
     _mm512_store_si512(rows[1], _mm512_add_epi32(_mm512_mullo_epi32(y1, wv), x0));
-    // The texels kPrefetchAhead bytes further along the rows this batch reads (lane 0's two
-    // rows, and lane 2's second: a batch of two pixel rows reads three texel rows), which a
-    // batch of quads further right is likely to read soon. The hardware prefetchers do not
-    // follow the short runs a tile reads per texel row (a 64-pixel tile reads 256 bytes of each).
-    // Addresses as integers: a prefetch may point past the level, where it has no effect.
+    // Ahead along the three texel rows this batch reads (lane 0's two rows, and lane 2's
+    // second: a batch of two pixel rows reads three), where quads further right read next.
     for (const int32_t* r : {&rows[0][0], &rows[0][2], &rows[1][2]})
-      _mm_prefetch(reinterpret_cast<const char*>(reinterpret_cast<uintptr_t>(lv.base) +
-                                                 size_t(*r) * 4 + kPrefetchAhead),
-                   _MM_HINT_T0);
+      prefetchAhead(level, *r, kPrefetchAhead);
     LaneBlock t[4];
     pairTaps16(lv.base, rows[0], rows[1], t);
     alignas(64) float wx[16], wy[16];
@@ -1020,15 +1021,9 @@ void loadLanes(const TextureView& t, uint32_t layer, uint32_t level, int n, cons
       const int32_t ix = in[l] ? int32_t(fx) : 0, iy = in[l] ? int32_t(fy) : 0;
       idx[l] = int64_t(iy) * rowTexels + ix;
     }
-    // The texels kLoadPrefetchAhead bytes further along the rows of lanes 0 and 2 (a batch's
-    // two pixel rows, where post-processing and deferred passes read at their own pixel),
-    // which batches further right in the tile are likely to load soon: the hardware
-    // prefetchers miss the short runs a tile reads per row (see Lookup::kPrefetchAhead).
-    // Addresses as integers: a prefetch past the level has no effect.
-    const uintptr_t levelAt = reinterpret_cast<uintptr_t>(lk.levelBase(level));
-    for (int l : {0, 2})
-      __builtin_prefetch(reinterpret_cast<const void*>(levelAt + size_t(idx[l]) * lk.texelBytes() +
-                                                       kLoadPrefetchAhead));
+    // Ahead along the rows of lanes 0 and 2 (a batch's two pixel rows, where post-processing
+    // and deferred passes read at their own pixel).
+    for (int l : {0, 2}) lk.prefetchAhead(level, idx[l], kLoadPrefetchAhead);
     Lookup::LaneBlock b;
     lk.decodeLanes<K>(level, idx, b);
     for (int c = 0; c < channels; ++c)
