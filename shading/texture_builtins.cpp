@@ -377,7 +377,10 @@ public:
     }
 #if defined(__GNUC__) && !defined(__clang__)
     if constexpr (K == 16)
-      if (kCpuIsV4 && n == K && bilinearRgba8x16(level, u, v, o)) return;
+      if (kCpuIsV4 && n == K &&
+          (format_ == TextureFormat::RGBA16Float ? bilinear16<true>(level, u, v, o)
+                                                 : bilinear16<false>(level, u, v, o)))
+        return;
 #endif
     texelSpaceLanes<K>(n, u, w, 0.5, x), texelSpaceLanes<K>(n, v, h, 0.5, y);
     float ax[K], ay[K];
@@ -521,16 +524,19 @@ public:
 
 private:
 #if defined(__GNUC__) && !defined(__clang__)
-  // The bilinear filter of 16 rgba8 lanes on one level with the footprints in registers, where
-  // every lane's footprint is plain: tapAxis16 holds on both axes, and after the address modes
-  // (clamp-to-edge or repeat on a power-of-two size; y may also mirror) each lane's x1 is its
-  // x0 + 1, as decodePairs needs. The same taps, decodes and lerps as filterLanes' loops, so the
-  // same values; false (nothing written) where those loops must run. Only called where kCpuIsV4
-  // holds. The loops keep every step in lane arrays in memory, and the footprint in double: the
-  // 1080p full-screen pass measured 2.5-11% slower through them (alternated runs' medians).
+  // The bilinear filter of 16 rgba8 or rgba16float lanes on one level with the footprints in
+  // registers, where every lane's footprint is plain: tapAxis16 holds on both axes, and after the
+  // address modes (clamp-to-edge or repeat on a power-of-two size; y may also mirror) each lane's
+  // x1 is its x0 + 1, so each row's two taps are adjacent texels. The same taps, decodes and
+  // lerps as filterLanes' loops, so the same values; false (nothing written) where those loops
+  // must run. Only called where kCpuIsV4 holds. The loops keep every step in lane arrays in
+  // memory, and the footprint in double: the 1080p full-screen pass measured 2.5-11% slower
+  // through them (alternated runs' medians). Half: the view is rgba16float (one instance per
+  // format family: with one function for both, the PBR frame measured 3% slower).
+  template <bool Half>
   [[gnu::target("avx512f,avx512bw,avx512dq,fma")]] bool
-  bilinearRgba8x16(uint32_t level, const float* u, const float* v, LaneBlock& o) const {
-    if (format_ != TextureFormat::RGBA8Unorm && format_ != TextureFormat::RGBA8UnormSrgb)
+  bilinear16(uint32_t level, const float* u, const float* v, LaneBlock& o) const {
+    if (!Half && format_ != TextureFormat::RGBA8Unorm && format_ != TextureFormat::RGBA8UnormSrgb)
       return false;
     const LevelRef& lv = levelRef(level);
     const int64_t w = lv.w, h = lv.h;
@@ -578,14 +584,18 @@ private:
     for (const int32_t* r : {&rows[0][0], &rows[0][2], &rows[1][2]})
       prefetchAhead(level, *r, kPrefetchAhead);
     LaneBlock t[4];
-    pairTaps16(lv.base, rows[0], rows[1], t);
+    if constexpr (Half)
+      halfPairTaps16(lv.base, rows[0], rows[1], t);
+    else
+      pairTaps16(lv.base, rows[0], rows[1], t);
     alignas(64) float wx[16], wy[16];
     _mm512_store_ps(wx, ax), _mm512_store_ps(wy, ay);
     lerpTaps<16>(t, wx, wy, o);
     return true;
   }
-  // How far ahead bilinearRgba8x16 prefetches: 32 texels of rgba8, half a tile's width at one
-  // texel per pixel. Measured against no prefetch (B/A, medians of alternated runs): 128 bytes
+  // How far ahead bilinear16 prefetches: 32 texels of rgba8, half a tile's width at one
+  // texel per pixel (16 of rgba16float: 256 bytes there, the same 32 texels, measured the 1080p
+  // bloom and FXAA passes 1.00-1.04 against 128). Measured against no prefetch (B/A, medians of alternated runs): 128 bytes
   // gave the 1080p full-screen pass 0.949 and the PBR frame 0.988. 256 bytes gave the PBR frame
   // 1.03, and the full-screen pass 0.93 against 128 in one sitting but 1.01 in another (noise);
   // 192 against 128, PBR 1.06. The PBR textures (256 x 256) stay in L2, so there the prefetch
@@ -602,6 +612,57 @@ private:
     rgba8ToFloats16(first, t[0]), rgba8ToFloats16(second, t[1]);
     pairsToWords16(base, row1, first, second);
     rgba8ToFloats16(first, t[2]), rgba8ToFloats16(second, t[3]);
+  }
+  // pairTaps16 for rgba16float: each lane's two texels of a row are one 16-byte load, four
+  // lanes to a vector; the pairs' first and second texels are split out by qword permutes, and
+  // each pair of channels by one word permute (vpermt2w) before the hardware conversion
+  // (vcvtph2ps, exact and quieting NaNs as halfToFloat does). Only called where kCpuIsV4 holds.
+  [[gnu::target("avx512f,avx512bw,avx512dq"), gnu::always_inline]] static void
+  halfPairTaps16(const std::byte* base, const int32_t* row0, const int32_t* row1, LaneBlock* t) {
+    // Qword q of the result is qword 2q (first texels) or 2q + 1 (second) of the pair a:b.
+    const __m512i evenQ = _mm512_set_epi64(14, 12, 10, 8, 6, 4, 2, 0);
+    const __m512i oddQ = _mm512_set_epi64(15, 13, 11, 9, 7, 5, 3, 1);
+    const int32_t* rows[2] = {row0, row1};
+    for (int r = 0; r < 2; ++r) {
+      const __m512i a = halfPairs4(base, rows[r]), b = halfPairs4(base, rows[r] + 4);
+      const __m512i c = halfPairs4(base, rows[r] + 8), d = halfPairs4(base, rows[r] + 12);
+      halvesToFloats16(_mm512_permutex2var_epi64(a, evenQ, b),
+                       _mm512_permutex2var_epi64(c, evenQ, d), t[2 * r]);
+      halvesToFloats16(_mm512_permutex2var_epi64(a, oddQ, b), _mm512_permutex2var_epi64(c, oddQ, d),
+                       t[2 * r + 1]);
+    }
+  }
+  // Four lanes' pairs of rgba16float texels (lane l's first at linear index r[l]), 16 bytes each.
+  [[gnu::target("avx512f,avx512dq"), gnu::always_inline]] static __m512i
+  halfPairs4(const std::byte* base, const int32_t* r) {
+    const auto* p0 = reinterpret_cast<const __m128i*>(base + size_t(r[0]) * 8);
+    const auto* p1 = reinterpret_cast<const __m128i*>(base + size_t(r[1]) * 8);
+    const auto* p2 = reinterpret_cast<const __m128i*>(base + size_t(r[2]) * 8);
+    const auto* p3 = reinterpret_cast<const __m128i*>(base + size_t(r[3]) * 8);
+    __m512i q = _mm512_castsi128_si512(_mm_loadu_si128(p0));
+    q = _mm512_inserti64x2(q, _mm_loadu_si128(p1), 1);
+    q = _mm512_inserti64x2(q, _mm_loadu_si128(p2), 2);
+    return _mm512_inserti64x2(q, _mm_loadu_si128(p3), 3);
+  }
+  // 16 rgba16float texels (texels 0-7 in lo, 8-15 in hi, one per qword) as floats in o: word j
+  // of a permute is channel c (j < 16) or c + 1 (j >= 16) of texel j % 16, two channels per
+  // permute.
+  [[gnu::target("avx512f,avx512bw"), gnu::always_inline]] static void
+  halvesToFloats16(__m512i lo, __m512i hi, LaneBlock& o) {
+    alignas(64) static constexpr auto kChannelPairs = [] {
+      std::array<std::array<uint16_t, 32>, 2> ix{};
+      for (int p = 0; p < 2; ++p)
+        for (int j = 0; j < 32; ++j) ix[p][j] = uint16_t(4 * (j % 16) + 2 * p + j / 16);
+      return ix;
+    }();
+    const __m512i w0 =
+        _mm512_permutex2var_epi16(lo, _mm512_load_si512(kChannelPairs[0].data()), hi);
+    const __m512i w1 =
+        _mm512_permutex2var_epi16(lo, _mm512_load_si512(kChannelPairs[1].data()), hi);
+    _mm512_storeu_ps(o[0], _mm512_cvtph_ps(_mm512_castsi512_si256(w0)));
+    _mm512_storeu_ps(o[1], _mm512_cvtph_ps(_mm512_extracti64x4_epi64(w0, 1)));
+    _mm512_storeu_ps(o[2], _mm512_cvtph_ps(_mm512_castsi512_si256(w1)));
+    _mm512_storeu_ps(o[3], _mm512_cvtph_ps(_mm512_extracti64x4_epi64(w1, 1)));
   }
   // 16 rgba8 texels (texel l in word l) decoded into o, in the view's format (rgba8unorm or its
   // sRGB form). Only called where kCpuIsV4 holds.
@@ -853,6 +914,16 @@ void filterByLevels(const Lookup& lk, int base, int m, const float* u, const flo
     first = i;
   }
 }
+// Lanes [base, base + m) of a view whose level choice cannot depend on the LOD (one level, one
+// filter for magnification and minification): the choice of LOD 0, made once for all of them.
+void filterOneChoice(const Lookup& lk, int base, int m, const float* u, const float* v,
+                     LaneOut out) {
+  const float lod[Lookup::kMaxLanes] = {};
+  uint32_t key[Lookup::kMaxLanes];
+  float f[Lookup::kMaxLanes];
+  lk.chooseLevelsLanes<1>(lod, key, f); // one choice for every lane
+  filterByLevels(lk, base, m, u, v, key, f, true, out);
+}
 } // namespace
 
 namespace {
@@ -912,11 +983,7 @@ void sampleGradLanes(const TextureView& t, const Sampler& s, uint32_t layer, int
     for (int base = 0; base < n; base += Lookup::kMaxLanes) {
       const int m = std::min(n - base, Lookup::kMaxLanes);
       if (lodFree) {
-        const float lod[Lookup::kMaxLanes] = {};
-        uint32_t key[Lookup::kMaxLanes];
-        float f[Lookup::kMaxLanes];
-        lk.chooseLevelsLanes<1>(lod, key, f); // one choice for every lane
-        filterByLevels(lk, base, m, u, v, key, f, true, out);
+        filterOneChoice(lk, base, m, u, v, out);
         continue;
       }
       // The level choice depends only on the derivatives, the bias, the sampler and the level
@@ -973,8 +1040,15 @@ void sampleLevelLanes(const TextureView& t, const Sampler& s, uint32_t layer, in
   const auto& d = s.descriptor();
   if (sampleOneTexel(lk, d, n, out)) return;
   constexpr int K = Lookup::kMaxLanes;
+  // As in sampleGradLanes: with one level and one filter for magnification and minification
+  // (post-processing passes), every lane makes the same choice whatever its LOD.
+  const bool lodFree = lk.levelCount() == 1 && d.magFilter == d.minFilter;
   for (int base = 0; base < n; base += K) {
     const int m = std::min(n - base, K);
+    if (lodFree) {
+      filterOneChoice(lk, base, m, u, v, out);
+      continue;
+    }
     float pad[K], lodc[K];
     const float* raw = padLanes<K>(lod + base, m, pad);
     for (int l = 0; l < K; ++l)

@@ -648,13 +648,15 @@ TEST_CASE("consecutive lane samples with equal derivatives still choose levels b
   }
 }
 
-TEST_CASE("bilinear rgba8 lanes equal the scalar filter at texel centres, one ulp off them, at "
-          "edges and across address modes",
+TEST_CASE("bilinear rgba8 and rgba16float lanes equal the scalar filter at texel centres, one ulp "
+          "off them, at edges and across address modes",
           "[shading][sampling]") {
-  // The 16-lane bilinear filter of rgba8 texels splits each coordinate in float arithmetic on
-  // x86-64-v4 CPUs (tapAxis16); the scalar filter (sampleGradScalar) works in double, where
-  // u * size is exact. Texel centres one rounding off (as a full-screen pass's uvs are) are the
-  // split's hard case: there floor(u size - 0.5) is the centre's index or one less.
+  // The 16-lane bilinear filter of rgba8 and rgba16float texels splits each coordinate in float
+  // arithmetic on x86-64-v4 CPUs (tapAxis16); the scalar filter (sampleGradScalar) works in
+  // double, where u * size is exact. Texel centres one rounding off (as a full-screen pass's uvs
+  // are) are the split's hard case: there floor(u size - 0.5) is the centre's index or one less.
+  // The rgba16float texels are random finite halves (a NaN's payload through the lerps is not
+  // what this compares).
   auto device = createDevice();
   struct Size {
     uint32_t w, h;
@@ -667,26 +669,41 @@ TEST_CASE("bilinear rgba8 lanes equal the scalar filter at texel centres, one ul
                                   {AddressMode::ClampToEdge, AddressMode::Repeat}};
   uint32_t seed = 12345, checked = 0, mismatches = 0;
   const auto next = [&seed] { return seed = seed * 1664525u + 1013904223u; };
-  for (TextureFormat f : {TextureFormat::RGBA8UnormSrgb, TextureFormat::RGBA8Unorm})
+  for (TextureFormat f :
+       {TextureFormat::RGBA8UnormSrgb, TextureFormat::RGBA8Unorm, TextureFormat::RGBA16Float})
     for (const Size& sz : sizes) {
       auto t = texture2d(*device, sz.w, sz.h, f);
       for (uint32_t y = 0; y < sz.h; ++y)
         for (uint32_t x = 0; x < sz.w; ++x)
-          for (int c = 0; c < 4; ++c) t->texel(0, 0, x, y)[c] = std::byte(next() >> 24);
+          for (int c = 0; c < 4; ++c) {
+            if (f != TextureFormat::RGBA16Float) {
+              t->texel(0, 0, x, y)[c] = std::byte(next() >> 24);
+              continue;
+            }
+            uint16_t h = uint16_t(next() >> 16);
+            if ((h & 0x7c00u) == 0x7c00u) h = uint16_t(h & ~0x4000u); // exponent 31: make finite
+            std::memcpy(t->texel(0, 0, x, y) + 2 * c, &h, 2);
+          }
       auto view = t->createView();
       for (const auto& mode : modes) {
         SamplerDescriptor sd;
         sd.addressModeU = mode[0], sd.addressModeV = mode[1];
         sd.magFilter = sd.minFilter = FilterMode::Linear;
         auto s = device->createSampler(sd);
+        // textureSampleLevel too, at LODs of either sign, huge and NaN (one level and one
+        // filter: the choice is the same for all of them).
+        const float lods[16] = {0.0f,  -1.0f,    2.5f, 1e9f,  -1e9f, NAN,   0.25f, 7.0f,
+                                -0.0f, INFINITY, 1.0f, -3.5f, 0.5f,  0.75f, 3.0f,  -INFINITY};
         const auto check = [&](const float* u, const float* v) {
-          float zero[16] = {}, out[4][16];
+          float zero[16] = {}, out[4][16], level[4][16];
           sampleGradLanes(*view, *s, 0, 16, u, v, zero, zero, zero, zero, 0.0f,
                           {out[0], out[1], out[2], out[3]});
+          sampleLevelLanes(*view, *s, 0, 16, u, v, lods, {level[0], level[1], level[2], level[3]});
           for (int l = 0; l < 16; ++l) {
             ++checked;
             const vec4f e = sampleGradScalar(*view, *s, {u[l], v[l], 0}, {0, 0, 0, 0}, 0.0f);
-            if (!sameBits(e, out, l)) {
+            if (!sameBits(e, out, l) ||
+                !sameBits(sampleLevel(*view, *s, {u[l], v[l], 0}, lods[l]), level, l)) {
               ++mismatches;
               UNSCOPED_INFO("format " << int(f) << " " << sz.w << "x" << sz.h << " lane " << l
                                       << " modes " << int(mode[0]) << int(mode[1]) << " at " << u[l]
