@@ -93,31 +93,39 @@ using Ints16 = VectorOf<int32_t, 16>::type;
   const Floats16 r = b7 ? u1 : u0;
   std::memcpy(out, &r, 64);
 }
-// The low halves of 16 words (8 in a, 8 in b) as floats, by vcvtph2ps: exact, NaNs quieted as
-// halfToFloat quiets them.
-[[gnu::target("avx512f"), gnu::always_inline]] inline void
-halfChannelToFloats16(__m512i a, __m512i b, float* out) {
-  _mm512_storeu_ps(
-      out, _mm512_cvtph_ps(_mm256_inserti128_si256(_mm256_castsi128_si256(_mm512_cvtepi64_epi16(a)),
-                                                   _mm512_cvtepi64_epi16(b), 1)));
+// 16 rgba16float texels, texels 0-7 in lo and 8-15 in hi (one per qword), as floats
+// o[channel][lane] by vcvtph2ps (exact, NaNs quieted as halfToFloat quiets them): word j of
+// each permute (vpermt2w) is channel c (j < 16) or c + 1 (j >= 16) of texel j % 16, two channels
+// per permute. Only called where kCpuIsV4 holds.
+[[gnu::target("avx512f,avx512bw"), gnu::always_inline]] inline void
+halvesToFloats16(__m512i lo, __m512i hi, float (*o)[16]) {
+  alignas(64) static constexpr auto kChannelPairs = [] {
+    std::array<std::array<uint16_t, 32>, 2> ix{};
+    for (int p = 0; p < 2; ++p)
+      for (int j = 0; j < 32; ++j) ix[p][j] = uint16_t(4 * (j % 16) + 2 * p + j / 16);
+    return ix;
+  }();
+  const __m512i w0 = _mm512_permutex2var_epi16(lo, _mm512_load_si512(kChannelPairs[0].data()), hi);
+  const __m512i w1 = _mm512_permutex2var_epi16(lo, _mm512_load_si512(kChannelPairs[1].data()), hi);
+  _mm512_storeu_ps(o[0], _mm512_cvtph_ps(_mm512_castsi512_si256(w0)));
+  _mm512_storeu_ps(o[1], _mm512_cvtph_ps(_mm512_extracti64x4_epi64(w0, 1)));
+  _mm512_storeu_ps(o[2], _mm512_cvtph_ps(_mm512_castsi512_si256(w1)));
+  _mm512_storeu_ps(o[3], _mm512_cvtph_ps(_mm512_extracti64x4_epi64(w1, 1)));
 }
-// 16 rgba16float texels (linear indices idx) decoded into o[channel][lane]. The words go from
-// their loads into two vectors of 8, and each channel is narrowed out of those (vpmovqw). GCC's
-// form of the per-channel split built each channel's 16 halves one element at a time (about 50
-// instructions per channel and tap; deferred lighting measured 22.2 ms that way, 20.7 ms this
-// way). Only called where kCpuIsV4 holds, inlined into the x86-64-v4 clones.
-[[gnu::target("avx512f")]] inline void rgba16fToFloats16(const std::byte* base, const int64_t* idx,
-                                                         float (*o)[16]) {
+// 16 rgba16float texels (linear indices idx) decoded into o[channel][lane]: the words go from
+// their loads into two vectors of 8, then halvesToFloats16. GCC's form of the per-channel split
+// built each channel's 16 halves one element at a time (about 50 instructions per channel and
+// tap; deferred lighting measured 22.2 ms that way, 20.7 ms with the vectors). Only called where
+// kCpuIsV4 holds, inlined into the x86-64-v4 clones.
+[[gnu::target("avx512f,avx512bw")]] inline void
+rgba16fToFloats16(const std::byte* base, const int64_t* idx, float (*o)[16]) {
   const __m512i lo = _mm512_set_epi64(
       word64(base, idx[7]), word64(base, idx[6]), word64(base, idx[5]), word64(base, idx[4]),
       word64(base, idx[3]), word64(base, idx[2]), word64(base, idx[1]), word64(base, idx[0]));
   const __m512i hi = _mm512_set_epi64(
       word64(base, idx[15]), word64(base, idx[14]), word64(base, idx[13]), word64(base, idx[12]),
       word64(base, idx[11]), word64(base, idx[10]), word64(base, idx[9]), word64(base, idx[8]));
-  halfChannelToFloats16(lo, hi, o[0]);
-  halfChannelToFloats16(_mm512_srli_epi64(lo, 16), _mm512_srli_epi64(hi, 16), o[1]);
-  halfChannelToFloats16(_mm512_srli_epi64(lo, 32), _mm512_srli_epi64(hi, 32), o[2]);
-  halfChannelToFloats16(_mm512_srli_epi64(lo, 48), _mm512_srli_epi64(hi, 48), o[3]);
+  halvesToFloats16(lo, hi, o);
 }
 // 16 pairs of adjacent 4-byte texels, pair l at linear index idx[l] (its first texel) and
 // idx[l] + 1: the first texels' words into first, the second ones' into second (lane l each).
@@ -252,6 +260,9 @@ public:
         srgbPlanes_(kSrgb8Planes ? kSrgb8Planes : srgb8DecodeBytePlanes()), view_(&t),
         layer_(layer) {}
   uint32_t levelCount() const { return levelCount_; }
+  // Whether every LOD makes the same level choice: one level, and one filter for magnification
+  // and minification (full-screen and post-processing passes), so the LOD need not be computed.
+  bool choiceIgnoresLod() const { return levelCount_ == 1 && d_->magFilter == d_->minFilter; }
   // Prefetches the texel row data `bytes` past texel `index` of a level (into L1): where a tile's
   // later batches will read along the row, since the hardware prefetchers miss the short runs a
   // tile reads per row (a 64-pixel tile reads 256 bytes of a 1:1 rgba8 row). The address is
@@ -593,10 +604,10 @@ private:
     lerpTaps<16>(t, wx, wy, o);
     return true;
   }
-  // How far ahead bilinear16 prefetches: 32 texels of rgba8, half a tile's width at one
-  // texel per pixel (16 of rgba16float: 256 bytes there, the same 32 texels, measured the 1080p
-  // bloom and FXAA passes 1.00-1.04 against 128). Measured against no prefetch (B/A, medians of alternated runs): 128 bytes
-  // gave the 1080p full-screen pass 0.949 and the PBR frame 0.988. 256 bytes gave the PBR frame
+  // How far ahead bilinear16 prefetches: 32 texels of rgba8, half a tile's width at one texel
+  // per pixel (16 of rgba16float: 256 bytes there, the same 32 texels, measured the 1080p bloom
+  // and FXAA passes 1.00-1.04 against 128). Measured against no prefetch (B/A, medians of
+  // alternated runs): 128 bytes gave the 1080p full-screen pass 0.949 and the PBR frame 0.988. 256 bytes gave the PBR frame
   // 1.03, and the full-screen pass 0.93 against 128 in one sitting but 1.01 in another (noise);
   // 192 against 128, PBR 1.06. The PBR textures (256 x 256) stay in L2, so there the prefetch
   // can only cost; a test of the level's size before it measured the full-screen pass 1.07.
@@ -614,9 +625,9 @@ private:
     rgba8ToFloats16(first, t[2]), rgba8ToFloats16(second, t[3]);
   }
   // pairTaps16 for rgba16float: each lane's two texels of a row are one 16-byte load, four
-  // lanes to a vector; the pairs' first and second texels are split out by qword permutes, and
-  // each pair of channels by one word permute (vpermt2w) before the hardware conversion
-  // (vcvtph2ps, exact and quieting NaNs as halfToFloat does). Only called where kCpuIsV4 holds.
+  // lanes to a vector; the pairs' first and second texels are split out by qword permutes and
+  // then decoded by halvesToFloats16, as rgba16fToFloats16 decodes. Only called where kCpuIsV4
+  // holds.
   [[gnu::target("avx512f,avx512bw,avx512dq"), gnu::always_inline]] static void
   halfPairTaps16(const std::byte* base, const int32_t* row0, const int32_t* row1, LaneBlock* t) {
     // Qword q of the result is qword 2q (first texels) or 2q + 1 (second) of the pair a:b.
@@ -643,26 +654,6 @@ private:
     q = _mm512_inserti64x2(q, _mm_loadu_si128(p1), 1);
     q = _mm512_inserti64x2(q, _mm_loadu_si128(p2), 2);
     return _mm512_inserti64x2(q, _mm_loadu_si128(p3), 3);
-  }
-  // 16 rgba16float texels (texels 0-7 in lo, 8-15 in hi, one per qword) as floats in o: word j
-  // of a permute is channel c (j < 16) or c + 1 (j >= 16) of texel j % 16, two channels per
-  // permute.
-  [[gnu::target("avx512f,avx512bw"), gnu::always_inline]] static void
-  halvesToFloats16(__m512i lo, __m512i hi, LaneBlock& o) {
-    alignas(64) static constexpr auto kChannelPairs = [] {
-      std::array<std::array<uint16_t, 32>, 2> ix{};
-      for (int p = 0; p < 2; ++p)
-        for (int j = 0; j < 32; ++j) ix[p][j] = uint16_t(4 * (j % 16) + 2 * p + j / 16);
-      return ix;
-    }();
-    const __m512i w0 =
-        _mm512_permutex2var_epi16(lo, _mm512_load_si512(kChannelPairs[0].data()), hi);
-    const __m512i w1 =
-        _mm512_permutex2var_epi16(lo, _mm512_load_si512(kChannelPairs[1].data()), hi);
-    _mm512_storeu_ps(o[0], _mm512_cvtph_ps(_mm512_castsi512_si256(w0)));
-    _mm512_storeu_ps(o[1], _mm512_cvtph_ps(_mm512_extracti64x4_epi64(w0, 1)));
-    _mm512_storeu_ps(o[2], _mm512_cvtph_ps(_mm512_castsi512_si256(w1)));
-    _mm512_storeu_ps(o[3], _mm512_cvtph_ps(_mm512_extracti64x4_epi64(w1, 1)));
   }
   // 16 rgba8 texels (texel l in word l) decoded into o, in the view's format (rgba8unorm or its
   // sRGB form). Only called where kCpuIsV4 holds.
@@ -914,8 +905,8 @@ void filterByLevels(const Lookup& lk, int base, int m, const float* u, const flo
     first = i;
   }
 }
-// Lanes [base, base + m) of a view whose level choice cannot depend on the LOD (one level, one
-// filter for magnification and minification): the choice of LOD 0, made once for all of them.
+// Lanes [base, base + m) of a view whose level choice cannot depend on the LOD
+// (Lookup::choiceIgnoresLod): the choice of LOD 0, made once for all of them.
 void filterOneChoice(const Lookup& lk, int base, int m, const float* u, const float* v,
                      LaneOut out) {
   const float lod[Lookup::kMaxLanes] = {};
@@ -976,10 +967,10 @@ void sampleGradLanes(const TextureView& t, const Sampler& s, uint32_t layer, int
   if (sampleOneTexel(lk, d, n, out)) return;
   if (d.maxAnisotropy <= 1) {
     // Lanes are filtered in runs that share a level choice, since each lane's result depends only
-    // on its coordinates and that choice. The choice cannot depend on the LOD with one level and
-    // one filter for magnification and minification (full-screen passes); otherwise the LODs of
-    // 16 lanes and their level choices are computed across lanes.
-    const bool lodFree = lk.levelCount() == 1 && d.magFilter == d.minFilter;
+    // on its coordinates and that choice. Where the choice cannot depend on the LOD
+    // (choiceIgnoresLod) it is made once; otherwise the LODs of 16 lanes and their level choices
+    // are computed across lanes.
+    const bool lodFree = lk.choiceIgnoresLod();
     for (int base = 0; base < n; base += Lookup::kMaxLanes) {
       const int m = std::min(n - base, Lookup::kMaxLanes);
       if (lodFree) {
@@ -1040,9 +1031,7 @@ void sampleLevelLanes(const TextureView& t, const Sampler& s, uint32_t layer, in
   const auto& d = s.descriptor();
   if (sampleOneTexel(lk, d, n, out)) return;
   constexpr int K = Lookup::kMaxLanes;
-  // As in sampleGradLanes: with one level and one filter for magnification and minification
-  // (post-processing passes), every lane makes the same choice whatever its LOD.
-  const bool lodFree = lk.levelCount() == 1 && d.magFilter == d.minFilter;
+  const bool lodFree = lk.choiceIgnoresLod();
   for (int base = 0; base < n; base += K) {
     const int m = std::min(n - base, K);
     if (lodFree) {
