@@ -22,16 +22,16 @@ if(TESSERA_FUZZ)
 endif()
 
 include(GNUInstallDirs)
-find_package(PkgConfig REQUIRED)
 find_package(glm CONFIG REQUIRED)
 find_package(TBB CONFIG REQUIRED)
 find_package(OpenEXR CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(fmt CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
-# Debian 12's OpenImageIOConfig.cmake names OpenCV's include folder, so the config package fails
-# to generate without OpenCV's headers; the pkg-config file is correct.
-pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# Image files: PNG and JPEG through CMake's own find modules (core/image_codecs.hpp says why not
+# OpenImageIO, which only the tests use, as an independent reader and writer).
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
 
 # Identical arithmetic on every path: FMA contraction would make the SIMD and scalar paths differ.
 # FP exceptions are never observed, so -fno-trapping-math lets GCC evaluate both sides of a select

@@ -1,5 +1,6 @@
 // CPU images: linear float RGBA pixels (plus optional extra named channels for EXR AOVs), read
-// back from textures and written to PNG (8-bit sRGB) or EXR (half float) through OpenImageIO.
+// back from textures and written to PNG (8-bit sRGB) or EXR (half float); core/image_codecs.hpp
+// holds the codecs.
 #pragma once
 #include "core/resources.hpp"
 

@@ -1,12 +1,13 @@
 #include "core/image.hpp"
 
 #include "core/format.hpp"
+#include "core/image_codecs.hpp"
 
-#include <OpenImageIO/imageio.h>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <fmt/format.h>
 #include <stdexcept>
 #include <unistd.h>
@@ -43,6 +44,9 @@ struct PendingTemp {
   ~PendingTemp() { gPending.store(false); }
 };
 
+// zlib level of PNG output: zlib's default.
+constexpr int kPngCompression = 6;
+
 std::string extensionOf(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
@@ -57,54 +61,31 @@ void writeImage(const std::string& path, const Image& image, const std::vector<I
   if (ext != ".png" && ext != ".exr")
     throw std::runtime_error(
         fmt::format("{}: unsupported output type '{}' (use .png or .exr)", path, ext));
-  // The temporary keeps the extension so OpenImageIO picks the right writer.
   std::string tmp = (fs::path(path).parent_path() /
                      fmt::format(".{}.tmp-{}{}", fs::path(path).stem().string(), getpid(), ext))
                         .string();
   PendingTemp pending(tmp);
-  auto out = OIIO::ImageOutput::create(tmp);
-  if (!out) throw std::runtime_error(fmt::format("{}: cannot create an image writer", path));
-  bool ok = false;
-  if (ext == ".png") {
-    std::vector<uint8_t> px(size_t(image.width) * image.height * 4);
-    for (size_t i = 0; i < px.size(); ++i) {
-      float v = image.rgba[i];
-      px[i] = uint8_t(floatToUnorm(i % 4 == 3 ? v : linearToSrgb(v), 8));
-    }
-    OIIO::ImageSpec spec(int(image.width), int(image.height), 4, OIIO::TypeDesc::UINT8);
-    spec.attribute("oiio:ColorSpace", "sRGB");
-    ok = out->open(tmp, spec) && out->write_image(OIIO::TypeDesc::UINT8, px.data());
-  } else {
-    size_t extra = 0;
-    for (auto& l : layers) extra += l.channels.size();
-    int nch = int(4 + extra);
-    OIIO::ImageSpec spec(int(image.width), int(image.height), nch,
-                         exrPixels == ExrPixels::Float ? OIIO::TypeDesc::FLOAT
-                                                       : OIIO::TypeDesc::HALF);
-    spec.channelnames = {"R", "G", "B", "A"};
-    for (auto& l : layers)
-      for (auto& c : l.channels) spec.channelnames.push_back(c);
-    spec.attribute("compression", "zip");
-    std::vector<float> px(size_t(image.width) * image.height * nch);
-    size_t n = size_t(image.width) * image.height;
-    for (size_t i = 0; i < n; ++i) {
-      for (int c = 0; c < 4; ++c) px[i * nch + c] = image.rgba[i * 4 + c];
-      size_t base = 4;
-      for (auto& l : layers) {
-        for (size_t c = 0; c < l.channels.size(); ++c)
-          px[i * nch + base + c] = l.values[i * l.channels.size() + c];
-        base += l.channels.size();
+  try {
+    if (ext == ".png") {
+      std::vector<uint8_t> px(size_t(image.width) * image.height * 4);
+      for (size_t i = 0; i < px.size(); ++i) {
+        float v = image.rgba[i];
+        px[i] = uint8_t(floatToUnorm(i % 4 == 3 ? v : linearToSrgb(v), 8));
       }
+      writePng8(tmp, image.width, image.height, px.data(), kPngCompression);
+    } else {
+      std::vector<ExrChannel> channels;
+      for (int c = 0; c < 4; ++c)
+        channels.push_back({std::string(1, "RGBA"[c]), image.rgba.data() + c, 4});
+      for (const ImageLayer& l : layers)
+        for (size_t c = 0; c < l.channels.size(); ++c)
+          channels.push_back({l.channels[c], l.values.data() + c, l.channels.size()});
+      writeExr(tmp, image.width, image.height, channels, exrPixels == ExrPixels::Half);
     }
-    ok = out->open(tmp, spec) && out->write_image(OIIO::TypeDesc::FLOAT, px.data());
-  }
-  std::string err = out->geterror();
-  ok = out->close() && ok;
-  if (!ok) {
+  } catch (const std::exception& e) {
     std::error_code ec;
     fs::remove(tmp, ec);
-    throw std::runtime_error(
-        fmt::format("{}: cannot write image: {}", path, err.empty() ? "unknown error" : err));
+    throw std::runtime_error(fmt::format("{}: cannot write image: {}", path, e.what()));
   }
   std::error_code ec;
   fs::rename(tmp, path, ec);
@@ -120,27 +101,43 @@ void installInterruptCleanup() {
 }
 
 Image readImage(const std::string& path) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in)
-    throw std::runtime_error(fmt::format("{}: cannot open image: {}", path, OIIO::geterror()));
-  const OIIO::ImageSpec& spec = in->spec();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(fmt::format("{}: cannot open image", path));
+  std::vector<std::byte> head(8);
+  in.read(reinterpret_cast<char*>(head.data()), std::streamsize(head.size()));
+  head.resize(size_t(in.gcount()));
+  const auto starts = [&](std::initializer_list<uint8_t> magic) {
+    size_t i = 0;
+    for (uint8_t m : magic)
+      if (i >= head.size() || head[i++] != std::byte(m)) return false;
+    return true;
+  };
   Image img;
-  img.width = uint32_t(spec.width);
-  img.height = uint32_t(spec.height);
-  int nch = spec.nchannels;
-  std::vector<float> px(size_t(img.width) * img.height * nch);
-  if (!in->read_image(0, 0, 0, nch, OIIO::TypeDesc::FLOAT, px.data()))
-    throw std::runtime_error(fmt::format("{}: cannot decode image: {}", path, in->geterror()));
-  bool srgb = spec.format.basetype == OIIO::TypeDesc::UINT8 ||
-              spec.format.basetype == OIIO::TypeDesc::UINT16;
-  img.rgba.assign(size_t(img.width) * img.height * 4, 0.0f);
-  for (size_t i = 0; i < size_t(img.width) * img.height; ++i) {
-    for (int c = 0; c < 4; ++c) {
-      float v = c < nch ? px[i * nch + c] : (c == 3 ? 1.0f : (nch == 1 ? px[i * nch] : 0.0f));
-      img.rgba[i * 4 + c] = (srgb && c < 3) ? srgbToLinear(v) : v;
+  try {
+    if (starts({0x76, 0x2f, 0x31, 0x01})) { // OpenEXR's magic number
+      RgbaPixels<float> px = readExr(path, {});
+      img.width = px.width, img.height = px.height, img.rgba = std::move(px.rgba);
+      return img;
     }
+    if (!starts({0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'}))
+      throw std::runtime_error("not a PNG or EXR file (the formats Tessera reads)");
+    in.seekg(0, std::ios::end);
+    std::vector<std::byte> file(size_t(in.tellg()));
+    in.seekg(0);
+    in.read(reinterpret_cast<char*>(file.data()), std::streamsize(file.size()));
+    if (!in) throw std::runtime_error("read failed");
+    // Stored values are sRGB-encoded (PNG's default, and what writeImage writes).
+    RgbaPixels<uint16_t> px = decodePng16(file, {});
+    img.width = px.width, img.height = px.height;
+    img.rgba.resize(px.rgba.size());
+    for (size_t i = 0; i < px.rgba.size(); ++i) {
+      const float v = float(px.rgba[i]) / 65535.0f;
+      img.rgba[i] = i % 4 == 3 ? v : srgbToLinear(v);
+    }
+    return img;
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format("{}: cannot read image: {}", path, e.what()));
   }
-  return img;
 }
 
 } // namespace tessera

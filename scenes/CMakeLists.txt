@@ -2,4 +2,4 @@ add_library(tessera_scenes primitives.cpp camera.cpp demo_scenes.cpp scene_rende
   gltf_loader.cpp scene_file.cpp)
 add_library(tessera::scenes ALIAS tessera_scenes)
 target_link_libraries(tessera_scenes PUBLIC tessera_passes glm::glm)
-target_link_libraries(tessera_scenes PRIVATE nlohmann_json::nlohmann_json PkgConfig::OIIO)
+target_link_libraries(tessera_scenes PRIVATE nlohmann_json::nlohmann_json)

@@ -1,11 +1,10 @@
 // glTF 2.0 loader: .gltf (external or data-URI buffers/images) and .glb. Validates every index,
 // range and count against the spec's rules before it reads or allocates.
+#include "core/image_codecs.hpp"
 #include "scenes/json_util.hpp"
 #include "scenes/primitives.hpp"
 #include "scenes/scene_loader.hpp"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -282,41 +281,25 @@ struct Loader {
       bytes = std::string(bufferView(uinteger(c, *bv, at(p, "bufferView")), at(p, "bufferView")));
     else
       c.fail(p, "image has neither uri nor bufferView");
-    OIIO::Filesystem::IOMemReader mem(bytes.data(), bytes.size());
-    OIIO::ImageSpec config;
-    // OIIO picks the decoder from the name's extension; sniff PNG/JPEG magic to name it.
-    const char* ext = bytes.size() >= 8 && std::memcmp(bytes.data(), "\x89PNG", 4) == 0 ? "x.png"
-                      : bytes.size() >= 3 && uint8_t(bytes[0]) == 0xFF && uint8_t(bytes[1]) == 0xD8
-                          ? "x.jpg"
-                          : nullptr;
-    if (!ext) c.fail(p, "image is neither PNG nor JPEG (the formats glTF core allows)");
-    // Decode from memory: create the reader for the sniffed format and hand it the proxy.
-    auto in = OIIO::ImageInput::create(ext, false, &config, &mem);
-    OIIO::ImageSpec spec;
-    if (!in || !in->set_ioproxy(&mem) || !in->open(ext, spec, config))
-      c.fail(p, "image failed to decode: " + (in ? in->geterror() : OIIO::geterror()));
-    if (spec.width <= 0 || spec.height <= 0 || uint32_t(spec.width) > limits.maxImageDimension ||
-        uint32_t(spec.height) > limits.maxImageDimension ||
-        uint64_t(spec.width) * spec.height > limits.maxImagePixels)
-      c.fail(p, "image is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
-                    ", over the limit of " + std::to_string(limits.maxImageDimension) +
-                    " per side / " + std::to_string(limits.maxImagePixels) + " pixels");
+    // glTF names the type by mimeType or the URI's extension, but files in the wild mislabel it:
+    // the magic numbers decide.
+    const auto* u8 = reinterpret_cast<const uint8_t*>(bytes.data());
+    const bool png = bytes.size() >= 8 && std::memcmp(u8, "\x89PNG", 4) == 0;
+    const bool jpeg = bytes.size() >= 3 && u8[0] == 0xFF && u8[1] == 0xD8;
+    if (!png && !jpeg) c.fail(p, "image is neither PNG nor JPEG (the formats glTF core allows)");
+    const std::span<const std::byte> file(reinterpret_cast<const std::byte*>(bytes.data()),
+                                          bytes.size());
+    const DecodeLimits dl{limits.maxImageDimension, limits.maxImagePixels};
+    RgbaPixels<uint8_t> px;
+    try {
+      px = png ? decodePng8(file, dl) : decodeJpeg8(file, dl);
+    } catch (const std::runtime_error& e) {
+      c.fail(p, std::string("image failed to decode: ") + e.what());
+    }
     TextureData t;
     t.name = "image " + std::to_string(index);
-    t.width = uint32_t(spec.width), t.height = uint32_t(spec.height);
-    int nch = spec.nchannels;
-    std::vector<uint8_t> px(size_t(t.width) * t.height * nch);
-    if (!in->read_image(0, 0, 0, nch, OIIO::TypeDesc::UINT8, px.data()))
-      c.fail(p, "image failed to decode: " + in->geterror());
-    t.rgba8.resize(size_t(t.width) * t.height * 4);
-    for (size_t i = 0; i < size_t(t.width) * t.height; ++i) {
-      uint8_t* d = &t.rgba8[i * 4];
-      const uint8_t* s = &px[i * nch];
-      d[0] = s[0];
-      d[1] = nch >= 3 ? s[1] : s[0];
-      d[2] = nch >= 3 ? s[2] : s[0];
-      d[3] = nch == 4 ? s[3] : (nch == 2 ? s[1] : 255);
-    }
+    t.width = px.width, t.height = px.height;
+    t.rgba8 = std::move(px.rgba);
     return t;
   }
 

@@ -1,4 +1,9 @@
 find_package(Catch2 2.13 CONFIG REQUIRED)
+# OpenImageIO: the tests' independent image reader and writer (the library has its own codecs).
+# Debian 12's OpenImageIOConfig.cmake names OpenCV's include folder, so the config package fails
+# to generate without OpenCV's headers; the pkg-config file is correct.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 include(Catch)
 
 add_library(tessera_test_support STATIC support/catch_main.cpp support/render_helpers.cpp)
@@ -13,7 +18,8 @@ function(tessera_test name)
 endfunction()
 
 tessera_test(test_core core/format_test.cpp core/half_test.cpp core/validation_test.cpp core/copy_test.cpp
-  core/error_scope_test.cpp core/trace_test.cpp)
+  core/error_scope_test.cpp core/trace_test.cpp core/image_codec_test.cpp)
+target_link_libraries(test_core PRIVATE OpenEXR::OpenEXR)
 tessera_test(test_raster raster/coordinates_test.cpp raster/fill_rule_test.cpp raster/interpolation_test.cpp
   raster/output_merge_test.cpp raster/topology_test.cpp raster/msaa_test.cpp raster/determinism_test.cpp
   raster/vertex_fetch_test.cpp raster/pixel_history_test.cpp
@@ -33,7 +39,9 @@ set_tests_properties(shading.sampling_without_vbmi PROPERTIES ENVIRONMENT "TESSE
 tessera_test(test_passes passes/frame_graph_test.cpp passes/effects_graph_test.cpp passes/post_passes_test.cpp
              passes/soak_test.cpp)
 tessera_test(test_scenes scenes/gltf_test.cpp scenes/scene_file_test.cpp scenes/gltf_writer.cpp scenes/fuzz_regression_test.cpp)
+target_link_libraries(test_scenes PRIVATE PkgConfig::OIIO)
 tessera_test(test_apps apps/cli_test.cpp)
+target_link_libraries(test_apps PRIVATE PkgConfig::OIIO)
 target_compile_definitions(test_apps PRIVATE TESSERA_CLI="$<TARGET_FILE:tessera_cli>")
 add_dependencies(test_apps tessera_cli)
 tessera_test(test_conformance conformance/golden_test.cpp)
