@@ -27,9 +27,9 @@ void writeExr(const std::string& path, uint32_t width, uint32_t height,
       header.channels().insert(c.name, Imf::Channel(stored));
       if (!halfFloat) {
         const size_t xs = c.stride * sizeof(float);
-        fb.insert(c.name, Imf::Slice(Imf::FLOAT,
-                                     reinterpret_cast<char*>(const_cast<float*>(c.data)), xs,
-                                     xs * width));
+        fb.insert(c.name,
+                  Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(const_cast<float*>(c.data)), xs,
+                             xs * width));
         continue;
       }
       std::vector<uint16_t>& h = halves.emplace_back(size_t(width) * height);
@@ -51,9 +51,9 @@ RgbaPixels<float> readExr(const std::string& path, const DecodeLimits& limits) {
     const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
     if (w <= 0 || h <= 0 || w > limits.maxDimension || h > limits.maxDimension ||
         uint64_t(w) * uint64_t(h) > limits.maxPixels)
-      throw std::runtime_error(fmt::format(
-          "image is {}x{}, over the limit of {} per side / {} pixels", w, h, limits.maxDimension,
-          limits.maxPixels));
+      throw std::runtime_error(
+          fmt::format("image is {}x{}, over the limit of {} per side / {} pixels", w, h,
+                      limits.maxDimension, limits.maxPixels));
     RgbaPixels<float> out;
     out.width = uint32_t(w), out.height = uint32_t(h);
     out.rgba.resize(size_t(w) * size_t(h) * 4);
@@ -73,7 +73,8 @@ RgbaPixels<float> readExr(const std::string& path, const DecodeLimits& limits) {
     file.setFrameBuffer(fb);
     file.readPixels(dw.min.y, dw.max.y);
     if (grey)
-      for (size_t i = 0; i < out.rgba.size(); i += 4) out.rgba[i + 1] = out.rgba[i + 2] = out.rgba[i];
+      for (size_t i = 0; i < out.rgba.size(); i += 4)
+        out.rgba[i + 1] = out.rgba[i + 2] = out.rgba[i];
     return out;
   } catch (const std::runtime_error&) {
     throw;

@@ -24,8 +24,8 @@ struct RgbaPixels {
 
 // Checked on the header, before any pixel memory is allocated: hostile sizes are an error.
 struct DecodeLimits {
-  uint32_t maxDimension = 16384;                  // WebGPU's maxTextureDimension2D
-  uint64_t maxPixels = uint64_t(16384) * 16384;   // 4 GiB of RGBA32F at most in readImage
+  uint32_t maxDimension = 16384;                // WebGPU's maxTextureDimension2D
+  uint64_t maxPixels = uint64_t(16384) * 16384; // 4 GiB of RGBA32F at most in readImage
 };
 
 // PNG at 8 bits per channel (16-bit files rounded to 8 bits, as v / 257) or at 16 (8-bit files

@@ -64,8 +64,9 @@ RgbaPixels<uint8_t> decodeJpeg8(std::span<const std::byte> file, const DecodeLim
   const uint32_t w = j.d.image_width, h = j.d.image_height;
   if (w == 0 || h == 0 || w > limits.maxDimension || h > limits.maxDimension ||
       uint64_t(w) * h > limits.maxPixels)
-    throw std::runtime_error(fmt::format("image is {}x{}, over the limit of {} per side / {} pixels",
-                                         w, h, limits.maxDimension, limits.maxPixels));
+    throw std::runtime_error(
+        fmt::format("image is {}x{}, over the limit of {} per side / {} pixels", w, h,
+                    limits.maxDimension, limits.maxPixels));
   std::vector<uint8_t> rgb(size_t(w) * h * 3);
   if (!readRows(j.d, j.e, rgb.data()))
     throw std::runtime_error(j.e.message[0] ? j.e.message : "unsupported JPEG colour space");

@@ -58,7 +58,9 @@ double srgbEncode(double v) {
   v = std::clamp(v, 0.0, 1.0);
   return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055;
 }
-double srgbDecode(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
+double srgbDecode(double c) {
+  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
 
 } // namespace
 
@@ -129,20 +131,22 @@ TEST_CASE("writeImage / readImage PNG: linear values through 8-bit sRGB codes", 
   }
 }
 
-TEST_CASE("EXR float output round-trips every bit; half output rounds to nearest even",
-          "[image]") {
+TEST_CASE("EXR float output round-trips every bit; half output rounds to nearest even", "[image]") {
   TempDir dir;
   const float inf = std::numeric_limits<float>::infinity();
   const float denorm = std::numeric_limits<float>::denorm_min();
   // Each value, and what IEEE 754 binary16 round-to-nearest-even makes of it.
   const std::vector<std::pair<float, float>> cases = {
-      {1.0f + 0x1p-11f, 1.0f},             // a tie: to the even mantissa (1.0)
-      {1.0f + 0x3p-11f, 1.0f + 0x1p-9f},   // a tie: to the even mantissa (2)
-      {65519.0f, 65504.0f},                // below the midpoint to infinity
-      {65520.0f, inf},                     // the midpoint: ties to even, which is infinity
-      {0x1p-25f, 0.0f},                    // half the smallest subnormal: a tie, to zero
-      {0x3p-26f, 0x1p-24f},                // 0.75 of it: up to the smallest subnormal
-      {-0.0f, -0.0f},  {-inf, -inf},  {0.333333343f, 0.333251953f}, {1e-30f, 0.0f}};
+      {1.0f + 0x1p-11f, 1.0f},           // a tie: to the even mantissa (1.0)
+      {1.0f + 0x3p-11f, 1.0f + 0x1p-9f}, // a tie: to the even mantissa (2)
+      {65519.0f, 65504.0f},              // below the midpoint to infinity
+      {65520.0f, inf},                   // the midpoint: ties to even, which is infinity
+      {0x1p-25f, 0.0f},                  // half the smallest subnormal: a tie, to zero
+      {0x3p-26f, 0x1p-24f},              // 0.75 of it: up to the smallest subnormal
+      {-0.0f, -0.0f},
+      {-inf, -inf},
+      {0.333333343f, 0.333251953f},
+      {1e-30f, 0.0f}};
   Image img;
   img.width = uint32_t(cases.size()), img.height = 1;
   for (auto& [v, h] : cases)
@@ -220,9 +224,9 @@ TEST_CASE("JPEG decodes baseline, progressive and greyscale files to their sourc
     bool grey;
     int tolerance;
   };
-  for (const Case& k : {Case{bytesOf(kJpegBaseline), false, 1},
-                        Case{bytesOf(kJpegProgressive), false, 4},
-                        Case{bytesOf(kJpegGrey), true, 1}}) {
+  for (const Case& k :
+       {Case{bytesOf(kJpegBaseline), false, 1}, Case{bytesOf(kJpegProgressive), false, 4},
+        Case{bytesOf(kJpegGrey), true, 1}}) {
     const RgbaPixels<uint8_t> px = decodeJpeg8(k.file, {});
     REQUIRE(px.width == 16);
     REQUIRE(px.height == 16);

@@ -76,6 +76,26 @@ TEST_CASE("external buffers, external and embedded PNG images, and .glb all load
   REQUIRE(glb.instances.size() == 2);
 }
 
+TEST_CASE("JPEG images load, external and in a buffer", "[scenes][gltf]") {
+  for (bool inBuffer : {false, true}) {
+    Scene s = loadGltf(
+        write(inBuffer ? "jpeg-buffer" : "jpeg-file", {.texture = true,
+                                                       .textureInBuffer = inBuffer,
+                                                       .jpeg = true,
+                                                       .buffer = GltfQuad::Buffer::External}));
+    REQUIRE(s.textures.size() == 1);
+    REQUIRE(s.textures[0].width == 8);
+    REQUIRE(s.textures[0].height == 8);
+    // JPEG is lossy: one flat block at quality 100 comes back within the YCbCr round trip's
+    // rounding (1 per channel).
+    for (size_t i = 0; i < 64; ++i) {
+      for (int c = 0; c < 3; ++c)
+        REQUIRE(std::abs(int(s.textures[0].rgba8[i * 4 + c]) - int(GltfQuad::kJpegColour[c])) <= 1);
+      REQUIRE(s.textures[0].rgba8[i * 4 + 3] == 255);
+    }
+  }
+}
+
 TEST_CASE("KHR_lights_punctual lights take their node's position and -Z direction",
           "[scenes][gltf][lights]") {
   Scene s = loadGltf(write("lights", {}, [](nlohmann::json& d) {

@@ -41,15 +41,21 @@ void append(std::string& bin, const std::vector<T>& v) {
   bin.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   while (bin.size() % 4) bin.push_back(0);
 }
-std::string pngBytes() {
-  // 2x2 RGBA: red, green / blue, white.
-  uint8_t px[16] = {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255};
-  std::string path =
-      (fs::temp_directory_path() / ("tessera-png-" + std::to_string(::getpid()) + ".png")).string();
+// The texture, written by OpenImageIO (an encoder independent of the loader's decoders).
+std::string imageBytes(bool jpeg) {
+  // PNG: 2x2 RGBA, red, green / blue, white. JPEG: 8x8 RGB of kJpegColour, one block, so that
+  // only its DC terms carry it.
+  const uint8_t png[16] = {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255};
+  uint8_t rgb[8 * 8 * 3];
+  for (int i = 0; i < 64 * 3; ++i) rgb[i] = GltfQuad::kJpegColour[i % 3];
+  std::string path = (fs::temp_directory_path() /
+                      ("tessera-image-" + std::to_string(::getpid()) + (jpeg ? ".jpg" : ".png")))
+                         .string();
   auto out = OIIO::ImageOutput::create(path);
-  OIIO::ImageSpec spec(2, 2, 4, OIIO::TypeDesc::UINT8);
+  OIIO::ImageSpec spec(jpeg ? 8 : 2, jpeg ? 8 : 2, jpeg ? 3 : 4, OIIO::TypeDesc::UINT8);
+  if (jpeg) spec.attribute("Compression", "jpeg:100");
   out->open(path, spec);
-  out->write_image(OIIO::TypeDesc::UINT8, px);
+  out->write_image(OIIO::TypeDesc::UINT8, jpeg ? static_cast<const void*>(rgb) : png);
   out->close();
   std::ifstream in(path, std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -102,16 +108,18 @@ GltfFile makeQuad(const GltfQuad& q, const std::string& dir) {
            {"metallicFactor", 0.0},
            {"roughnessFactor", 0.5}}}}}}};
   if (q.texture) {
-    std::string png = pngBytes();
+    std::string png = imageBytes(q.jpeg);
     if (q.textureInBuffer) {
       size_t off = f.bin.size();
       f.bin += png;
       while (f.bin.size() % 4) f.bin.push_back(0);
       views.push_back({{"buffer", 0}, {"byteOffset", off}, {"byteLength", png.size()}});
-      f.doc["images"] = {{{"bufferView", views.size() - 1}, {"mimeType", "image/png"}}};
+      f.doc["images"] = {
+          {{"bufferView", views.size() - 1}, {"mimeType", q.jpeg ? "image/jpeg" : "image/png"}}};
     } else {
-      std::ofstream(fs::path(dir) / "albedo.png", std::ios::binary) << png;
-      f.doc["images"] = {{{"uri", "albedo.png"}}};
+      const char* name = q.jpeg ? "albedo.jpg" : "albedo.png";
+      std::ofstream(fs::path(dir) / name, std::ios::binary) << png;
+      f.doc["images"] = {{{"uri", name}}};
     }
     f.doc["samplers"] = {
         {{"magFilter", 9728}, {"minFilter", 9728}, {"wrapS", 33071}, {"wrapT", 33071}}};

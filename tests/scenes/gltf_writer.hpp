@@ -1,5 +1,5 @@
 // Writes small glTF files for the loader tests: a quad (4 vertices, 6 indices), optional tangents,
-// an optional PNG base-colour texture, as .gltf with a data-URI or external buffer, or as .glb.
+// an optional PNG or JPEG base-colour texture, as .gltf with a data-URI or external buffer, or as .glb.
 #pragma once
 #include <nlohmann/json.hpp>
 #include <string>
@@ -11,6 +11,8 @@ struct GltfQuad {
   bool tangents = false;
   bool texture = false;         // a 2x2 PNG referenced by the material's baseColorTexture
   bool textureInBuffer = false; // PNG in a bufferView (else a file next to the .gltf)
+  bool jpeg = false;            // the texture as an 8x8 JPEG of kJpegColour instead
+  static constexpr uint8_t kJpegColour[3] = {200, 30, 40};
   enum class Buffer { DataUri, External, Glb } buffer = Buffer::DataUri;
 };
 
