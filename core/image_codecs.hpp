@@ -22,7 +22,8 @@ struct RgbaPixels {
   std::vector<T> rgba; // row-major, top row first
 };
 
-// Checked on the header, before any pixel memory is allocated: hostile sizes are an error.
+// Checked on the header, before any pixel memory is allocated: hostile sizes are an error. (PNG
+// files also meet libpng's own limit of 10^6 texels per side.)
 struct DecodeLimits {
   uint32_t maxDimension = 16384;                // WebGPU's maxTextureDimension2D
   uint64_t maxPixels = uint64_t(16384) * 16384; // 4 GiB of RGBA32F at most in readImage

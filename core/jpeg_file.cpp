@@ -28,7 +28,7 @@ void onMessage(j_common_ptr, int) {} // warnings (corrupt but decodable data) st
 bool readHeader(jpeg_decompress_struct& d, JpegError& e, const std::byte* data, size_t size) {
   if (setjmp(e.jump)) return false;
   jpeg_create_decompress(&d);
-  jpeg_mem_src(&d, reinterpret_cast<const unsigned char*>(data), (unsigned long)size);
+  jpeg_mem_src(&d, reinterpret_cast<const unsigned char*>(data), static_cast<unsigned long>(size));
   jpeg_read_header(&d, TRUE);
   d.out_color_space = JCS_RGB; // greyscale and YCbCr convert; CMYK / YCCK fail in start
   return true;

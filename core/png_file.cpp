@@ -3,6 +3,7 @@
 // longjmp past one is undefined), and the callers turn their false into an exception.
 #include "core/image_codecs.hpp"
 
+#include <cerrno>
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
@@ -77,8 +78,6 @@ RgbaPixels<T> decodePng(std::span<const std::byte> file, const DecodeLimits& lim
   if (!rs.png || !(rs.info = png_create_info_struct(rs.png)))
     throw std::runtime_error("out of memory");
   png_set_read_fn(rs.png, &io, readFromMemory);
-  // libpng's own limit on a side (PNG allows 2^31 - 1) stays above ours; ours is checked below.
-  png_set_user_limits(rs.png, 0x7fffffff, 0x7fffffff);
   png_uint_32 w = 0, h = 0;
   constexpr int kBits = 8 * sizeof(T);
   if (!readHeader(rs.png, rs.info, kBits, w, h))
