@@ -8,7 +8,6 @@
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
-#include <fmt/format.h>
 #include <stdexcept>
 
 namespace tessera {
@@ -49,11 +48,7 @@ RgbaPixels<float> readExr(const std::string& path, const DecodeLimits& limits) {
     Imf::InputFile file(path.c_str());
     const Imath::Box2i dw = file.header().dataWindow();
     const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
-    if (w <= 0 || h <= 0 || w > limits.maxDimension || h > limits.maxDimension ||
-        uint64_t(w) * uint64_t(h) > limits.maxPixels)
-      throw std::runtime_error(
-          fmt::format("image is {}x{}, over the limit of {} per side / {} pixels", w, h,
-                      limits.maxDimension, limits.maxPixels));
+    limits.check(w, h);
     RgbaPixels<float> out;
     out.width = uint32_t(w), out.height = uint32_t(h);
     out.rgba.resize(size_t(w) * size_t(h) * 4);

@@ -27,6 +27,8 @@ struct RgbaPixels {
 struct DecodeLimits {
   uint32_t maxDimension = 16384;                // WebGPU's maxTextureDimension2D
   uint64_t maxPixels = uint64_t(16384) * 16384; // 4 GiB of RGBA32F at most in readImage
+  // Throws unless a width x height image is within the limits (and not empty).
+  void check(int64_t width, int64_t height) const;
 };
 
 // PNG at 8 bits per channel (16-bit files rounded to 8 bits, as v / 257) or at 16 (8-bit files

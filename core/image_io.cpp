@@ -54,6 +54,14 @@ std::string extensionOf(const std::string& path) {
 }
 } // namespace
 
+void DecodeLimits::check(int64_t width, int64_t height) const {
+  if (width <= 0 || height <= 0 || width > maxDimension || height > maxDimension ||
+      uint64_t(width) * uint64_t(height) > maxPixels)
+    throw std::runtime_error(
+        fmt::format("image is {}x{}, over the limit of {} per side / {} pixels", width, height,
+                    maxDimension, maxPixels));
+}
+
 void writeImage(const std::string& path, const Image& image, const std::vector<ImageLayer>& layers,
                 ExrPixels exrPixels) {
   namespace fs = std::filesystem;

@@ -4,8 +4,6 @@
 #include "core/image_codecs.hpp"
 
 #include <csetjmp>
-#include <cstdio>
-#include <fmt/format.h>
 #include <jpeglib.h>
 #include <stdexcept>
 
@@ -30,18 +28,19 @@ bool readHeader(jpeg_decompress_struct& d, JpegError& e, const std::byte* data, 
   jpeg_create_decompress(&d);
   jpeg_mem_src(&d, reinterpret_cast<const unsigned char*>(data), static_cast<unsigned long>(size));
   jpeg_read_header(&d, TRUE);
-  d.out_color_space = JCS_RGB; // greyscale and YCbCr convert; CMYK / YCCK fail in start
+  // libjpeg-turbo's RGBA output (alpha 255): greyscale and YCbCr convert, CMYK / YCCK fail in start.
+  d.out_color_space = JCS_EXT_RGBA;
   return true;
 }
 
-bool readRows(jpeg_decompress_struct& d, JpegError& e, uint8_t* rgb) {
+bool readRows(jpeg_decompress_struct& d, JpegError& e, uint8_t* rgba) {
   if (setjmp(e.jump)) return false;
   jpeg_start_decompress(&d);
-  if (d.output_components != 3 || d.output_width != d.image_width ||
+  if (d.output_components != 4 || d.output_width != d.image_width ||
       d.output_height != d.image_height)
     return false;
   while (d.output_scanline < d.output_height) {
-    JSAMPROW row = rgb + size_t(d.output_scanline) * d.output_width * 3;
+    JSAMPROW row = rgba + size_t(d.output_scanline) * d.output_width * 4;
     jpeg_read_scanlines(&d, &row, 1);
   }
   jpeg_finish_decompress(&d);
@@ -62,19 +61,12 @@ RgbaPixels<uint8_t> decodeJpeg8(std::span<const std::byte> file, const DecodeLim
   j.e.mgr.error_exit = onError, j.e.mgr.emit_message = onMessage;
   if (!readHeader(j.d, j.e, file.data(), file.size())) throw std::runtime_error(j.e.message);
   const uint32_t w = j.d.image_width, h = j.d.image_height;
-  if (w == 0 || h == 0 || w > limits.maxDimension || h > limits.maxDimension ||
-      uint64_t(w) * h > limits.maxPixels)
-    throw std::runtime_error(
-        fmt::format("image is {}x{}, over the limit of {} per side / {} pixels", w, h,
-                    limits.maxDimension, limits.maxPixels));
-  std::vector<uint8_t> rgb(size_t(w) * h * 3);
-  if (!readRows(j.d, j.e, rgb.data()))
-    throw std::runtime_error(j.e.message[0] ? j.e.message : "unsupported JPEG colour space");
+  limits.check(w, h);
   RgbaPixels<uint8_t> out;
   out.width = w, out.height = h;
   out.rgba.resize(size_t(w) * h * 4);
-  for (size_t i = 0; i < size_t(w) * h; ++i)
-    for (int c = 0; c < 4; ++c) out.rgba[i * 4 + c] = c < 3 ? rgb[i * 3 + c] : 255;
+  if (!readRows(j.d, j.e, out.rgba.data()))
+    throw std::runtime_error(j.e.message[0] ? j.e.message : "unsupported JPEG colour space");
   return out;
 }
 

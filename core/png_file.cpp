@@ -82,11 +82,7 @@ RgbaPixels<T> decodePng(std::span<const std::byte> file, const DecodeLimits& lim
   constexpr int kBits = 8 * sizeof(T);
   if (!readHeader(rs.png, rs.info, kBits, w, h))
     throw std::runtime_error(io.message[0] ? io.message : "unsupported PNG layout");
-  if (w == 0 || h == 0 || w > limits.maxDimension || h > limits.maxDimension ||
-      uint64_t(w) * h > limits.maxPixels)
-    throw std::runtime_error(
-        fmt::format("image is {}x{}, over the limit of {} per side / {} pixels", w, h,
-                    limits.maxDimension, limits.maxPixels));
+  limits.check(w, h);
   RgbaPixels<T> out;
   out.width = w, out.height = h;
   out.rgba.resize(size_t(w) * h * 4);
