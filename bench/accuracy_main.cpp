@@ -126,6 +126,17 @@ int main(int argc, char** argv) {
                            [](RenderOptions& o) { o.subpixelBits = 8, o.supersample = 4; }));
     knobs.push_back(k);
   }
+  {
+    Knob k{"texel-weights", "demo", "ground truth: exact weights with 4x4 supersampling", {}};
+    k.settings.push_back(
+        S(k.name, k.scene, "8-bit", [](RenderOptions& o) { o.exactTexelWeights = false; }));
+    k.settings.push_back(
+        S(k.name, k.scene, "exact", [](RenderOptions& o) { o.exactTexelWeights = true; }));
+    k.settings.push_back(S(k.name, k.scene, "exact-ss4x4", [](RenderOptions& o) {
+      o.exactTexelWeights = true, o.supersample = 4;
+    }));
+    knobs.push_back(k);
+  }
   for (const char* scene : {"demo", "ssao"}) { // forward and deferred PBR
     Knob k{"shading-arithmetic",
            scene,
@@ -216,6 +227,8 @@ int main(int argc, char** argv) {
        << "| texture filtering | `--filter nearest|bilinear|trilinear|aniso2..aniso16` | "
           "`SamplerDescriptor` per material |\n"
        << "| subpixel precision | `--subpixel-bits 4|8` | `RasterOptions::subpixelBits` |\n"
+       << "| bilinear weights | `--exact-texel-weights` (default: 8 sub-texel bits) | "
+          "`RasterOptions::exactTexelWeights` |\n"
        << "| shading arithmetic | `--arithmetic exact|fast|reference` | "
           "`FrameSettings::arithmetic` (`shaders::ShadingArithmetic`) |\n\n"
        << "Shading arithmetic applies to the PBR entry points (fs_main, fs_gbuffer, fs_deferred): "
@@ -239,6 +252,15 @@ int main(int argc, char** argv) {
           "(alpha near 1e-3), "
           "where inverseSqrt's 1.8e-3 relative error moves N.H by more than the GGX lobe is "
           "wide.\n\n"
+       << "Bilinear weights: by default each texel-space coordinate is rounded to 8 sub-texel "
+          "bits before it is split into taps and weights, as GPU samplers do (D3D11 requires 8 "
+          "bits; Vulkan implementations report them as subTexelPrecisionBits); "
+          "`--exact-texel-weights` keeps the float weight of the exact coordinate. The rounding "
+          "moves a bilinear result by at most 1/512 of its texels' difference, which the demo's "
+          "PSNR does not resolve. Its time is in passes that sample one texel per pixel, where "
+          "every weight rounds to 0 and one tap is read instead of four (the full-screen "
+          "workload of docs/performance.md); the demo has no such pass over an rgba8 texture, "
+          "so its two times differ only by noise.\n\n"
        << "## Numerical limits, as implemented\n\n"
        << "- BRDF: alpha = roughness^2 is clamped to >= 1e-3 (`shading/brdf.hpp`), so the GGX peak "
           "stays below 3.2e5; the "

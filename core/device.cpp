@@ -133,6 +133,7 @@ std::shared_ptr<Texture> Device::createTexture(const TextureDescriptor& desc) {
 std::shared_ptr<Sampler> Device::createSampler(const SamplerDescriptor& desc) {
   auto s = std::make_shared<Sampler>();
   s->desc_ = desc;
+  s->exactTexelWeights_ = backend_->exactTexelWeights();
   auto bad = [&](const std::string& rule) {
     validationError("createSampler", desc.label, rule);
     s->valid_ = false;

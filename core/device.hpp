@@ -21,6 +21,9 @@ class RenderBackend {
 public:
   virtual ~RenderBackend() = default;
   virtual void executeRenderPass(Device& device, const RenderPassCommand& pass) = 0;
+  // Whether samplers filter with unquantized weights instead of 8 sub-texel bits (the samplers
+  // the device creates take it; raster/options.hpp explains the choice).
+  virtual bool exactTexelWeights() const { return false; }
 };
 
 struct DataLayout {

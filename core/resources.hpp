@@ -174,11 +174,15 @@ public:
   }
   bool isComparison() const { return desc_.compare != CompareFunction::Undefined; }
   bool valid() const { return valid_; }
+  // Whether the bilinear weights are left unquantized (the device's backend decides; see
+  // RenderBackend::exactTexelWeights).
+  bool exactTexelWeights() const { return exactTexelWeights_; }
 
 private:
   friend class Device;
   SamplerDescriptor desc_;
   bool valid_ = true;
+  bool exactTexelWeights_ = false;
 };
 
 } // namespace tessera

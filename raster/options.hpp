@@ -11,6 +11,12 @@ struct RasterOptions {
   // Subpixel precision of vertex positions: 8 bits as D3D11/Vulkan implementations and llvmpipe
   // use; 4 is offered as an accuracy knob (issue: accuracy versus time).
   uint32_t subpixelBits = 8;
+  // Bilinear weights: false rounds each texel-space coordinate to 8 sub-texel bits before it is
+  // split into taps and weights, as GPU samplers do (D3D11 requires 8 bits of sub-texel
+  // precision; Vulkan implementations report subTexelPrecisionBits, 8 on the common ones), so a
+  // coordinate within 1/512 of a texel centre reads that texel alone. true keeps the float
+  // weight of the exact coordinate, offered as an accuracy knob (issue: accuracy versus time).
+  bool exactTexelWeights = false;
   // Shade with the SIMD path (16 lanes); false runs the scalar reference path (4 lanes, one quad).
   bool simd = true;
   // Fragment debugging (--debug-pixel): the quad containing this pixel runs the scalar reference

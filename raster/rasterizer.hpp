@@ -16,6 +16,7 @@ public:
   explicit TileRasterizer(const RasterOptions& options);
   ~TileRasterizer() override;
   void executeRenderPass(Device& device, const RenderPassCommand& pass) override;
+  bool exactTexelWeights() const override { return options_.exactTexelWeights; }
   RasterOptions& options() { return options_; }
   // Time and counts per stage, accumulated over every pass since the last reset.
   RasterStats& stats() { return stats_; }

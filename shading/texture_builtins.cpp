@@ -58,6 +58,17 @@ inline double texelSpace(float u, int64_t size) {
   return x < -4.0e15 ? -4.0e15 : (x > 4.0e15 ? 4.0e15 : x);
 }
 
+// A bilinear footprint's texel-space coordinate x = u size - 0.5 as the filter splits it into
+// its first tap floor(x) and weight x - floor(x): rounded to the nearest multiple of 1/256 (8
+// sub-texel bits, ties up; see RasterOptions::exactTexelWeights), or left as is where exact.
+// The rounding is exact in double for |x| < 2^44 (x 256 + 0.5 then fits 53 bits); beyond that,
+// where texelSpace's clamp may also act, it rounds but stays finite. Written as a select so the
+// lane loops vectorize.
+inline double subtexel(double x, bool exact) {
+  const double q = std::floor(x * 256.0 + 0.5) * (1.0 / 256.0);
+  return exact ? x : q;
+}
+
 // The 8-byte texel word at a linear index (rgba16float decodes read one per lane).
 inline uint64_t word64(const std::byte* base, int64_t index) {
   uint64_t w;
@@ -190,6 +201,34 @@ tapAxis16(const float* u, float size, __m512i& i0, __m512& a) {
   i0 = _mm512_mask_sub_epi32(fi, under, fi, _mm512_set1_epi32(1));
   return true;
 }
+// tapAxis16 at 8 sub-texel bits (subtexel): each lane's k = floor(256 x + 0.5) for
+// x = u size - 0.5, worked out as u (256 size) - 127.5 in double, where every step is exact (the
+// product has at most 24 + 24 significant bits, and it is below 2^30 here), so k is the value
+// subtexel gives filterLanes times 256. First tap k >> 8 (floor(k / 256)) and weight (k & 255) /
+// 256, both exact. zero: the lanes whose weight is 0. False where some |u size| >= 2^22 (k might
+// then leave int32) or some u is not finite (texelSpace makes it 0): the caller then runs the
+// loops. Only called where kCpuIsV4 holds.
+[[gnu::target("avx512f,avx512dq"), gnu::always_inline]] inline bool
+tapAxisQuantized16(const float* u, float size, __m512i& i0, __m512& a, __mmask16& zero) {
+  const __m512 c = _mm512_loadu_ps(u);
+  const __m512 p = _mm512_mul_ps(c, _mm512_set1_ps(size)); // the range test only
+  const __m512 absP = _mm512_abs_ps(p);
+  if (_mm512_cmp_ps_mask(absP, _mm512_set1_ps(4194304.0f), _CMP_LT_OQ) != 0xFFFF) return false;
+  const __m512d scale = _mm512_set1_pd(double(size) * 256.0), off = _mm512_set1_pd(127.5);
+  __m256i k8[2];
+  for (int h = 0; h < 2; ++h) {
+    const __m512d uh =
+        _mm512_cvtps_pd(h ? _mm512_extractf32x8_ps(c, 1) : _mm512_castps512_ps256(c));
+    const __m512d y = _mm512_sub_pd(_mm512_mul_pd(uh, scale), off);
+    k8[h] = _mm512_cvtpd_epi32(_mm512_roundscale_pd(y, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC));
+  }
+  const __m512i k = _mm512_inserti64x4(_mm512_castsi256_si512(k8[0]), k8[1], 1);
+  const __m512i frac = _mm512_and_si512(k, _mm512_set1_epi32(255));
+  i0 = _mm512_srai_epi32(k, 8);
+  a = _mm512_mul_ps(_mm512_cvtepi32_ps(frac), _mm512_set1_ps(1.0f / 256.0f));
+  zero = _mm512_cmp_epi32_mask(frac, _mm512_setzero_si512(), _MM_CMPINT_EQ);
+  return true;
+}
 // vpermt2b (AVX-512 VBMI): byte j of the result is byte idx[j] & 127 of the 128-byte table
 // lo:hi. Written as inline assembly so that the functions using it can stay x86-64-v4 code and
 // inline into the kernels' v4 clones (a function with the VBMI target cannot inline there, and
@@ -253,8 +292,10 @@ constexpr uint32_t kMaxViewLevels = 15;
 // v / 255, sRGB through its table, half by bits).
 class Lookup {
 public:
-  Lookup(const TextureView& t, const SamplerDescriptor* d, uint32_t layer)
-      : d_(d), levelCount_(std::min(t.mipLevelCount(), kMaxViewLevels)),
+  // s: the sampler (null for textureLoad, which filters nothing).
+  Lookup(const TextureView& t, const Sampler* s, uint32_t layer)
+      : d_(s ? &s->descriptor() : nullptr), exactWeights_(s && s->exactTexelWeights()),
+        levelCount_(std::min(t.mipLevelCount(), kMaxViewLevels)),
         texelBytes_(t.texture().texelBytes()), format_(t.format()),
         srgb8_(kSrgb8Decode ? kSrgb8Decode : srgb8DecodeTable()),
         srgbPlanes_(kSrgb8Planes ? kSrgb8Planes : srgb8DecodeBytePlanes()), view_(&t),
@@ -288,7 +329,8 @@ public:
       int64_t j = int64_t(std::floor(texelSpace(c.v, h)));
       return texel(level, wrap(i, w, d_->addressModeU), wrap(j, h, d_->addressModeV));
     }
-    double x = texelSpace(c.u, w) - 0.5, y = texelSpace(c.v, h) - 0.5;
+    double x = subtexel(texelSpace(c.u, w) - 0.5, exactWeights_),
+           y = subtexel(texelSpace(c.v, h) - 0.5, exactWeights_);
     double fx = std::floor(x), fy = std::floor(y);
     float ax = float(x - fx), ay = float(y - fy);
     int64_t i0 = int64_t(fx), j0 = int64_t(fy);
@@ -394,6 +436,8 @@ public:
         return;
 #endif
     texelSpaceLanes<K>(n, u, w, 0.5, x), texelSpaceLanes<K>(n, v, h, 0.5, y);
+    for (int l = 0; l < K; ++l)
+      x[l] = subtexel(x[l], exactWeights_), y[l] = subtexel(y[l], exactWeights_);
     float ax[K], ay[K];
     int64_t x0[K], x1[K], y0[K], y1[K];
     for (int l = 0; l < K; ++l) {
@@ -562,7 +606,11 @@ private:
     if (!(mv == AddressMode::ClampToEdge || powV)) return false;
     __m512i x0, y0;
     __m512 ax, ay;
-    if (!tapAxis16(u, float(w), x0, ax) || !tapAxis16(v, float(h), y0, ay)) return false;
+    __mmask16 zeroX = 0, zeroY = 0; // lanes whose weight is 0 (quantized weights only)
+    if (exactWeights_ ? !tapAxis16(u, float(w), x0, ax) || !tapAxis16(v, float(h), y0, ay)
+                      : !tapAxisQuantized16(u, float(w), x0, ax, zeroX) ||
+                            !tapAxisQuantized16(v, float(h), y0, ay, zeroY))
+      return false;
     const __m512i one = _mm512_set1_epi32(1), zero = _mm512_setzero_si512();
     const __m512i wLast = _mm512_set1_epi32(int32_t(w - 1)),
                   hLast = _mm512_set1_epi32(int32_t(h - 1));
@@ -594,6 +642,18 @@ private:
     // second: a batch of two pixel rows reads three), where quads further right read next.
     for (const int32_t* r : {&rows[0][0], &rows[0][2], &rows[1][2]})
       prefetchAhead(level, *r, kPrefetchAhead);
+    if constexpr (!Half)
+      if ((zeroX & zeroY) == 0xFFFF) {
+        // Every weight 0, as at one texel per pixel: the lerps below would return tap x0y0
+        // exactly (t + (t' - t) 0 is t for the finite, non-negative values rgba8 decodes to),
+        // so it alone is read. (A half float texel may be infinite or -0, where they do not.)
+        uint32_t loaded[16];
+        for (int l = 0; l < 16; ++l) std::memcpy(&loaded[l], lv.base + size_t(rows[0][l]) * 4, 4);
+        Ints16 words;
+        std::memcpy(&words, loaded, 64);
+        rgba8ToFloats16(words, o);
+        return true;
+      }
     LaneBlock t[4];
     if constexpr (Half)
       halfPairTaps16(lv.base, rows[0], rows[1], t);
@@ -714,6 +774,7 @@ private:
     return levels_[level];
   }
   const SamplerDescriptor* d_;
+  bool exactWeights_; // the sampler's exactTexelWeights: bilinear weights not rounded (subtexel)
   uint32_t levelCount_, texelBytes_;
   TextureFormat format_;
   const float* srgb8_;
@@ -854,12 +915,12 @@ float computeLod(const TextureView& t, const Footprint& fp) {
 
 vec4f sampleLevel(const TextureView& t, const Sampler& s, SampleCoord c, float lod) {
   lod = std::clamp(finiteOr0(lod), s.descriptor().lodMinClamp, s.descriptor().lodMaxClamp);
-  return Lookup(t, &s.descriptor(), c.layer).sampleAtLod(c, lod);
+  return Lookup(t, &s, c.layer).sampleAtLod(c, lod);
 }
 
 vec4f sampleGradScalar(const TextureView& t, const Sampler& s, SampleCoord c, const Footprint& fp,
                        float bias) {
-  Lookup lk(t, &s.descriptor(), c.layer);
+  Lookup lk(t, &s, c.layer);
   return sampleWithPlan(lk, c, planLod(lk, s.descriptor(), fp, bias));
 }
 
@@ -962,7 +1023,7 @@ thread_local LevelChoiceCache levelChoiceCache;
 #endif
 void sampleGradLanes(const TextureView& t, const Sampler& s, uint32_t layer, int n, const float* u, const float* v,
                      const float* dudx, const float* dvdx, const float* dudy, const float* dvdy, float bias, LaneOut out) {
-  const Lookup lk(t, &s.descriptor(), layer);
+  const Lookup lk(t, &s, layer);
   const SamplerDescriptor& d = s.descriptor();
   if (sampleOneTexel(lk, d, n, out)) return;
   if (d.maxAnisotropy <= 1) {
@@ -1027,7 +1088,7 @@ void sampleGradLanes(const TextureView& t, const Sampler& s, uint32_t layer, int
 #endif
 void sampleLevelLanes(const TextureView& t, const Sampler& s, uint32_t layer, int n, const float* u, const float* v,
                       const float* lod, LaneOut out) {
-  const Lookup lk(t, &s.descriptor(), layer);
+  const Lookup lk(t, &s, layer);
   const auto& d = s.descriptor();
   if (sampleOneTexel(lk, d, n, out)) return;
   constexpr int K = Lookup::kMaxLanes;
@@ -1104,7 +1165,7 @@ float sampleCompareLevel(const TextureView& t, const Sampler& s, SampleCoord c, 
   const uint32_t levels = t.mipLevelCount();
   const uint32_t level =
       std::min(levels - 1, lod <= 0.5f ? 0u : uint32_t(std::ceil(lod + 0.5f)) - 1u);
-  const Lookup lk(t, &d, c.layer);
+  const Lookup lk(t, &s, c.layer);
   auto cmp = [&](int64_t x, int64_t y) {
     float v = lk.texel(level, x, y).x;
     float r = std::clamp(ref, 0.0f, 1.0f); // depth formats hold [0, 1]; the reference is clamped
@@ -1133,7 +1194,9 @@ float sampleCompareLevel(const TextureView& t, const Sampler& s, SampleCoord c, 
             j = int64_t(std::floor(texelSpace(c.v, h)));
     return cmp(wrapIndex(i, w, d.addressModeU), wrapIndex(j, h, d.addressModeV));
   }
-  double x = texelSpace(c.u, w) - 0.5, y = texelSpace(c.v, h) - 0.5;
+  const bool exact = s.exactTexelWeights();
+  double x = subtexel(texelSpace(c.u, w) - 0.5, exact),
+         y = subtexel(texelSpace(c.v, h) - 0.5, exact);
   double fx = std::floor(x), fy = std::floor(y);
   float ax = float(x - fx), ay = float(y - fy);
   int64_t i0 = int64_t(fx), j0 = int64_t(fy);

@@ -57,6 +57,9 @@ std::function<int()> addRenderCommand(CLI::App& app) {
                 "(approximations), reference (double)");
   r->add_option("--subpixel-bits", o->subpixelBits,
                 "Accuracy: vertex snapping precision, 4 or 8 bits (default 8)");
+  r->add_flag("--exact-texel-weights", o->exactTexelWeights,
+              "Accuracy: bilinear weights of the exact coordinate (default: 8 sub-texel bits, as "
+              "GPUs filter)");
   r->add_option("--pixel", o->pixel,
                 "Pixel history: every event of the frame at X,Y[,SAMPLE], as a table on stdout");
   r->add_option("--pixel-json", o->pixelJson,

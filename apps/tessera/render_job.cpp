@@ -146,6 +146,7 @@ int runRender(const RenderOptions& o, RenderSummary* summary) {
       throw UsageError("--subpixel-bits must be 4 or 8");
     ro.subpixelBits = o.subpixelBits;
   }
+  ro.exactTexelWeights = o.exactTexelWeights;
   if (!o.debugPixel.empty()) {
     int dummy = 0;
     parsePixel(o.debugPixel, ro.debugPixelX, ro.debugPixelY, dummy);

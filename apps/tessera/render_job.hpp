@@ -31,6 +31,7 @@ struct RenderOptions {
   std::string
       filter; // nearest | bilinear | trilinear | aniso2..aniso16: overrides every material sampler
   uint32_t ssaoSamples = 0, ssrSteps = 0, subpixelBits = 0; // 0: the scene's / default
+  bool exactTexelWeights = false; // bilinear weights unrounded (RasterOptions::exactTexelWeights)
   float ssaoRadius = 0, ssrThickness = 0;
 };
 

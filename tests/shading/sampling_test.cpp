@@ -65,20 +65,36 @@ TEST_CASE("address modes at u = -0.25, 0.5 and 1.25", "[shading][sampling]") {
   }
 }
 
-TEST_CASE("bilinear weights are linear between texel centres and exact at them",
+TEST_CASE("bilinear weights have 8 sub-texel bits, or are exact where the device asks",
           "[shading][sampling]") {
-  Fixture fx;
-  auto tex = fx.ramp(8);
-  auto s = fx.sampler(AddressMode::ClampToEdge, FilterMode::Linear);
-  // Texel i's centre is at u = (i + 0.5) / 8; between centres the value is linear in u.
-  for (int i = 0; i < 7; ++i)
-    for (float t : {0.0f, 0.25f, 0.5f, 0.999f}) {
-      float u = (i + 0.5f + t) / 8.0f;
-      REQUIRE(sampleLevel(*tex, *s, {u, 0.5f, 0}, 0).x == Approx(i + t).margin(1e-5));
-    }
-  // At the texture boundary clamp-to-edge holds the edge texel.
-  REQUIRE(sampleLevel(*tex, *s, {0.0f, 0.5f, 0}, 0).x == 0.0f);
-  REQUIRE(sampleLevel(*tex, *s, {1.0f, 0.5f, 0}, 0).x == 7.0f);
+  // Texel i's centre is at u = (i + 0.5) / 8 and the ramp is linear, so a sample t of the way
+  // from centre i to centre i + 1 reads i plus its weight of texel i + 1.
+  struct Case {
+    float t;
+    float quantized; // t rounded to the nearest multiple of 1/256 (by hand)
+  } cases[] = {{0.0f, 0.0f},   {0.25f, 0.25f}, {0.5f, 0.5f},          {0.3f, 77.0f / 256.0f},
+               {0.001f, 0.0f}, {0.999f, 1.0f}, {0.0025f, 1.0f / 256}, {0.998f, 255.0f / 256.0f}};
+  for (bool exact : {false, true}) {
+    RasterOptions ro;
+    ro.exactTexelWeights = exact;
+    Fixture fx;
+    fx.device = createDevice(ro);
+    auto tex = fx.ramp(8);
+    auto s = fx.sampler(AddressMode::ClampToEdge, FilterMode::Linear);
+    for (int i = 0; i < 7; ++i)
+      for (const Case& c : cases) {
+        INFO("exact " << exact << " texel " << i << " t " << c.t);
+        const float u = (float(i) + 0.5f + c.t) / 8.0f;
+        const float got = sampleLevel(*tex, *s, {u, 0.5f, 0}, 0).x;
+        if (exact)
+          REQUIRE(got == Approx(float(i) + c.t).margin(1e-5));
+        else
+          REQUIRE(got == float(i) + c.quantized); // multiples of 1/256: exact in float
+      }
+    // At the texture boundary clamp-to-edge holds the edge texel.
+    REQUIRE(sampleLevel(*tex, *s, {0.0f, 0.5f, 0}, 0).x == 0.0f);
+    REQUIRE(sampleLevel(*tex, *s, {1.0f, 0.5f, 0}, 0).x == 7.0f);
+  }
 }
 
 TEST_CASE("implicit LOD is log2 of the larger scaled derivative; mip filters select and blend",
@@ -656,98 +672,106 @@ TEST_CASE("bilinear rgba8 and rgba16float lanes equal the scalar filter at texel
   // double, where u * size is exact. Texel centres one rounding off (as a full-screen pass's uvs
   // are) are the split's hard case: there floor(u size - 0.5) is the centre's index or one less.
   // The rgba16float texels are random finite halves (a NaN's payload through the lerps is not
-  // what this compares).
-  auto device = createDevice();
-  struct Size {
-    uint32_t w, h;
-  };
-  const Size sizes[] = {{1920, 1080}, {64, 32}, {48, 20}};
-  const AddressMode modes[][2] = {{AddressMode::ClampToEdge, AddressMode::ClampToEdge},
-                                  {AddressMode::Repeat, AddressMode::Repeat},
-                                  {AddressMode::MirrorRepeat, AddressMode::MirrorRepeat},
-                                  {AddressMode::Repeat, AddressMode::MirrorRepeat},
-                                  {AddressMode::ClampToEdge, AddressMode::Repeat}};
-  uint32_t seed = 12345, checked = 0, mismatches = 0;
-  const auto next = [&seed] { return seed = seed * 1664525u + 1013904223u; };
-  for (TextureFormat f :
-       {TextureFormat::RGBA8UnormSrgb, TextureFormat::RGBA8Unorm, TextureFormat::RGBA16Float})
-    for (const Size& sz : sizes) {
-      auto t = texture2d(*device, sz.w, sz.h, f);
-      for (uint32_t y = 0; y < sz.h; ++y)
-        for (uint32_t x = 0; x < sz.w; ++x)
-          for (int c = 0; c < 4; ++c) {
-            if (f != TextureFormat::RGBA16Float) {
-              t->texel(0, 0, x, y)[c] = std::byte(next() >> 24);
-              continue;
-            }
-            uint16_t h = uint16_t(next() >> 16);
-            if ((h & 0x7c00u) == 0x7c00u) h = uint16_t(h & ~0x4000u); // exponent 31: make finite
-            std::memcpy(t->texel(0, 0, x, y) + 2 * c, &h, 2);
-          }
-      auto view = t->createView();
-      for (const auto& mode : modes) {
-        SamplerDescriptor sd;
-        sd.addressModeU = mode[0], sd.addressModeV = mode[1];
-        sd.magFilter = sd.minFilter = FilterMode::Linear;
-        auto s = device->createSampler(sd);
-        // textureSampleLevel too, at LODs of either sign, huge and NaN (one level and one
-        // filter: the choice is the same for all of them).
-        const float lods[16] = {0.0f,  -1.0f,    2.5f, 1e9f,  -1e9f, NAN,   0.25f, 7.0f,
-                                -0.0f, INFINITY, 1.0f, -3.5f, 0.5f,  0.75f, 3.0f,  -INFINITY};
-        const auto check = [&](const float* u, const float* v) {
-          float zero[16] = {}, out[4][16], level[4][16];
-          sampleGradLanes(*view, *s, 0, 16, u, v, zero, zero, zero, zero, 0.0f,
-                          {out[0], out[1], out[2], out[3]});
-          sampleLevelLanes(*view, *s, 0, 16, u, v, lods, {level[0], level[1], level[2], level[3]});
-          for (int l = 0; l < 16; ++l) {
-            ++checked;
-            const vec4f e = sampleGradScalar(*view, *s, {u[l], v[l], 0}, {0, 0, 0, 0}, 0.0f);
-            if (!sameBits(e, out, l) ||
-                !sameBits(sampleLevel(*view, *s, {u[l], v[l], 0}, lods[l]), level, l)) {
-              ++mismatches;
-              UNSCOPED_INFO("format " << int(f) << " " << sz.w << "x" << sz.h << " lane " << l
-                                      << " modes " << int(mode[0]) << int(mode[1]) << " at " << u[l]
-                                      << ", " << v[l]);
-            }
-          }
-        };
-        // Rows of 16 texel centres (x + 0.5) / w: at the left and right edges, inside, and at the
-        // top and bottom rows; then the same one ulp below and above, lane by lane.
-        const uint32_t xs[] = {0, 7, sz.w / 2 - 3, sz.w - 16}, ys[] = {0, 1, sz.h / 2, sz.h - 1};
-        for (uint32_t x0 : xs)
-          for (uint32_t y0 : ys)
-            for (int offset : {0, 1, 2}) {
-              float u[16], v[16];
-              for (int l = 0; l < 16; ++l) {
-                u[l] = (float(x0 + uint32_t(l)) + 0.5f) / float(sz.w);
-                v[l] = (float(y0) + 0.5f) / float(sz.h);
-                if (offset == 1) u[l] = std::nextafter(u[l], l % 2 ? 2.0f : -2.0f);
-                if (offset == 2) v[l] = std::nextafter(v[l], l % 3 ? -2.0f : 2.0f);
+  // what this compares). Both weight modes: 8 sub-texel bits (tapAxisQuantized16, in double)
+  // and exact weights (tapAxis16, in float).
+  uint32_t checked = 0, mismatches = 0;
+  for (bool exact : {false, true}) {
+    RasterOptions ro;
+    ro.exactTexelWeights = exact;
+    auto device = createDevice(ro);
+    struct Size {
+      uint32_t w, h;
+    };
+    const Size sizes[] = {{1920, 1080}, {64, 32}, {48, 20}};
+    const AddressMode modes[][2] = {{AddressMode::ClampToEdge, AddressMode::ClampToEdge},
+                                    {AddressMode::Repeat, AddressMode::Repeat},
+                                    {AddressMode::MirrorRepeat, AddressMode::MirrorRepeat},
+                                    {AddressMode::Repeat, AddressMode::MirrorRepeat},
+                                    {AddressMode::ClampToEdge, AddressMode::Repeat}};
+    uint32_t seed = 12345;
+    const auto next = [&seed] { return seed = seed * 1664525u + 1013904223u; };
+    for (TextureFormat f :
+         {TextureFormat::RGBA8UnormSrgb, TextureFormat::RGBA8Unorm, TextureFormat::RGBA16Float})
+      for (const Size& sz : sizes) {
+        auto t = texture2d(*device, sz.w, sz.h, f);
+        for (uint32_t y = 0; y < sz.h; ++y)
+          for (uint32_t x = 0; x < sz.w; ++x)
+            for (int c = 0; c < 4; ++c) {
+              if (f != TextureFormat::RGBA16Float) {
+                t->texel(0, 0, x, y)[c] = std::byte(next() >> 24);
+                continue;
               }
-              check(u, v);
+              uint16_t h = uint16_t(next() >> 16);
+              if ((h & 0x7c00u) == 0x7c00u) h = uint16_t(h & ~0x4000u); // exponent 31: make finite
+              std::memcpy(t->texel(0, 0, x, y) + 2 * c, &h, 2);
             }
-        // Arbitrary footprints in the texture ([0, 1): the register form on every mode) and past
-        // it ([0, 3): wrapped by repeat and mirror, clamped lanes back to the lane loops),
-        // quarter-texel offsets (magnification), and footprints over [-2, 3) with lanes the split
-        // hands back to the double form: huge, non-finite, below the first centre (u size < 0.5,
-        // negative u included).
-        for (int batch = 0; batch < 32; ++batch) {
-          const float span[] = {1.0f, 3.0f, 0.0f, 5.0f}, from[] = {0.0f, 0.0f, 0.0f, -2.0f};
-          float u[16], v[16];
-          for (int l = 0; l < 16; ++l) {
-            u[l] = float(next() >> 8) / 16777216.0f * span[batch % 4] + from[batch % 4];
-            v[l] = float(next() >> 8) / 16777216.0f * span[batch % 4] + from[batch % 4];
-            if (batch % 4 == 2)
-              u[l] = (float(l) + 3.25f) / float(sz.w), v[l] = (float(batch) + 0.75f) / float(sz.h);
+        auto view = t->createView();
+        for (const auto& mode : modes) {
+          SamplerDescriptor sd;
+          sd.addressModeU = mode[0], sd.addressModeV = mode[1];
+          sd.magFilter = sd.minFilter = FilterMode::Linear;
+          auto s = device->createSampler(sd);
+          // textureSampleLevel too, at LODs of either sign, huge and NaN (one level and one
+          // filter: the choice is the same for all of them).
+          const float lods[16] = {0.0f,  -1.0f,    2.5f, 1e9f,  -1e9f, NAN,   0.25f, 7.0f,
+                                  -0.0f, INFINITY, 1.0f, -3.5f, 0.5f,  0.75f, 3.0f,  -INFINITY};
+          const auto check = [&](const float* u, const float* v) {
+            float zero[16] = {}, out[4][16], level[4][16];
+            sampleGradLanes(*view, *s, 0, 16, u, v, zero, zero, zero, zero, 0.0f,
+                            {out[0], out[1], out[2], out[3]});
+            sampleLevelLanes(*view, *s, 0, 16, u, v, lods,
+                             {level[0], level[1], level[2], level[3]});
+            for (int l = 0; l < 16; ++l) {
+              ++checked;
+              const vec4f e = sampleGradScalar(*view, *s, {u[l], v[l], 0}, {0, 0, 0, 0}, 0.0f);
+              if (!sameBits(e, out, l) ||
+                  !sameBits(sampleLevel(*view, *s, {u[l], v[l], 0}, lods[l]), level, l)) {
+                ++mismatches;
+                UNSCOPED_INFO("format " << int(f) << " " << sz.w << "x" << sz.h << " lane " << l
+                                        << " modes " << int(mode[0]) << int(mode[1]) << " exact "
+                                        << exact << " at " << u[l] << ", " << v[l]);
+              }
+            }
+          };
+          // Rows of 16 texel centres (x + 0.5) / w: at the left and right edges, inside, and at the
+          // top and bottom rows; then the same one ulp below and above, lane by lane.
+          const uint32_t xs[] = {0, 7, sz.w / 2 - 3, sz.w - 16}, ys[] = {0, 1, sz.h / 2, sz.h - 1};
+          for (uint32_t x0 : xs)
+            for (uint32_t y0 : ys)
+              for (int offset : {0, 1, 2}) {
+                float u[16], v[16];
+                for (int l = 0; l < 16; ++l) {
+                  u[l] = (float(x0 + uint32_t(l)) + 0.5f) / float(sz.w);
+                  v[l] = (float(y0) + 0.5f) / float(sz.h);
+                  if (offset == 1) u[l] = std::nextafter(u[l], l % 2 ? 2.0f : -2.0f);
+                  if (offset == 2) v[l] = std::nextafter(v[l], l % 3 ? -2.0f : 2.0f);
+                }
+                check(u, v);
+              }
+          // Arbitrary footprints in the texture ([0, 1): the register form on every mode) and past
+          // it ([0, 3): wrapped by repeat and mirror, clamped lanes back to the lane loops),
+          // quarter-texel offsets (magnification), and footprints over [-2, 3) with lanes the split
+          // hands back to the double form: huge, non-finite, below the first centre (u size < 0.5,
+          // negative u included).
+          for (int batch = 0; batch < 32; ++batch) {
+            const float span[] = {1.0f, 3.0f, 0.0f, 5.0f}, from[] = {0.0f, 0.0f, 0.0f, -2.0f};
+            float u[16], v[16];
+            for (int l = 0; l < 16; ++l) {
+              u[l] = float(next() >> 8) / 16777216.0f * span[batch % 4] + from[batch % 4];
+              v[l] = float(next() >> 8) / 16777216.0f * span[batch % 4] + from[batch % 4];
+              if (batch % 4 == 2)
+                u[l] = (float(l) + 3.25f) / float(sz.w),
+                v[l] = (float(batch) + 0.75f) / float(sz.h);
+            }
+            if (batch % 4 == 3) {
+              const float odd[] = {1e7f, -3e4f, NAN, INFINITY, -INFINITY, 0.1f / float(sz.w), 0.0f};
+              u[batch % 16] = odd[batch % 7], v[(batch * 5) % 16] = odd[(batch + 3) % 7];
+            }
+            check(u, v);
           }
-          if (batch % 4 == 3) {
-            const float odd[] = {1e7f, -3e4f, NAN, INFINITY, -INFINITY, 0.1f / float(sz.w), 0.0f};
-            u[batch % 16] = odd[batch % 7], v[(batch * 5) % 16] = odd[(batch + 3) % 7];
-          }
-          check(u, v);
         }
       }
-    }
+  }
   REQUIRE(mismatches == 0); // first: the lanes' UNSCOPED_INFO go with the next assertion
   REQUIRE(checked > 0);
 }
