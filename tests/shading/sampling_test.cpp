@@ -15,7 +15,8 @@ using namespace tessera::wgsl;
 
 namespace {
 struct Fixture {
-  std::unique_ptr<Device> device = createDevice();
+  explicit Fixture(const RasterOptions& options = {}) : device(createDevice(options)) {}
+  std::unique_ptr<Device> device;
   // An r32float ramp: texel (x, y) of level l holds x + 1000 l (exact in float).
   std::shared_ptr<TextureView> ramp(uint32_t width, uint32_t height = 1,
                                     TextureFormat f = TextureFormat::R32Float, uint32_t mips = 1) {
@@ -77,8 +78,7 @@ TEST_CASE("bilinear weights have 8 sub-texel bits, or are exact where the device
   for (bool exact : {false, true}) {
     RasterOptions ro;
     ro.exactTexelWeights = exact;
-    Fixture fx;
-    fx.device = createDevice(ro);
+    Fixture fx(ro);
     auto tex = fx.ramp(8);
     auto s = fx.sampler(AddressMode::ClampToEdge, FilterMode::Linear);
     for (int i = 0; i < 7; ++i)
