@@ -69,6 +69,18 @@ inline double subtexel(double x, bool exact) {
   return exact ? x : q;
 }
 
+// One axis of a scalar bilinear footprint: the first tap floor(x) (before the address mode) and
+// its neighbour's weight, for x = u size - 0.5 after subtexel. The lane loops of filterLanes
+// compute the same values across lanes.
+struct BilinearAxis {
+  int64_t i0;
+  float a;
+};
+inline BilinearAxis bilinearAxis(float u, int64_t size, bool exact) {
+  const double x = subtexel(texelSpace(u, size) - 0.5, exact), f = std::floor(x);
+  return {int64_t(f), float(x - f)};
+}
+
 // The 8-byte texel word at a linear index (rgba16float decodes read one per lane).
 inline uint64_t word64(const std::byte* base, int64_t index) {
   uint64_t w;
@@ -329,11 +341,8 @@ public:
       int64_t j = int64_t(std::floor(texelSpace(c.v, h)));
       return texel(level, wrap(i, w, d_->addressModeU), wrap(j, h, d_->addressModeV));
     }
-    double x = subtexel(texelSpace(c.u, w) - 0.5, exactWeights_),
-           y = subtexel(texelSpace(c.v, h) - 0.5, exactWeights_);
-    double fx = std::floor(x), fy = std::floor(y);
-    float ax = float(x - fx), ay = float(y - fy);
-    int64_t i0 = int64_t(fx), j0 = int64_t(fy);
+    const auto [i0, ax] = bilinearAxis(c.u, w, exactWeights_);
+    const auto [j0, ay] = bilinearAxis(c.v, h, exactWeights_);
     int64_t x0 = wrap(i0, w, d_->addressModeU), x1 = wrap(i0 + 1, w, d_->addressModeU);
     int64_t y0 = wrap(j0, h, d_->addressModeV), y1 = wrap(j0 + 1, h, d_->addressModeV);
     vec4f t00 = texel(level, x0, y0), t10 = texel(level, x1, y0);
@@ -1194,12 +1203,8 @@ float sampleCompareLevel(const TextureView& t, const Sampler& s, SampleCoord c, 
             j = int64_t(std::floor(texelSpace(c.v, h)));
     return cmp(wrapIndex(i, w, d.addressModeU), wrapIndex(j, h, d.addressModeV));
   }
-  const bool exact = s.exactTexelWeights();
-  double x = subtexel(texelSpace(c.u, w) - 0.5, exact),
-         y = subtexel(texelSpace(c.v, h) - 0.5, exact);
-  double fx = std::floor(x), fy = std::floor(y);
-  float ax = float(x - fx), ay = float(y - fy);
-  int64_t i0 = int64_t(fx), j0 = int64_t(fy);
+  const auto [i0, ax] = bilinearAxis(c.u, w, s.exactTexelWeights());
+  const auto [j0, ay] = bilinearAxis(c.v, h, s.exactTexelWeights());
   int64_t x0 = wrapIndex(i0, w, d.addressModeU), x1 = wrapIndex(i0 + 1, w, d.addressModeU);
   int64_t y0 = wrapIndex(j0, h, d.addressModeV), y1 = wrapIndex(j0 + 1, h, d.addressModeV);
   float top = cmp(x0, y0) * (1 - ax) + cmp(x1, y0) * ax;
