@@ -114,6 +114,8 @@ struct Workload {
   std::function<std::vector<std::pair<std::string, double>>()> passTimes = [] {
     return std::vector<std::pair<std::string, double>>{};
   };
+  // The fragment work of each pass of the last frame, in passTimes' order (scene workloads).
+  std::function<std::vector<FragmentWork>()> passWork = [] { return std::vector<FragmentWork>{}; };
 };
 
 struct SceneRun {
@@ -123,6 +125,7 @@ struct SceneRun {
   std::shared_ptr<Texture> last;
   uint64_t transientBytes = 0;
   std::vector<std::pair<std::string, double>> passTimes;
+  std::vector<FragmentWork> passWork;
 };
 
 // Renders a scene workload: setup uploads, frame renders the graph once.
@@ -142,9 +145,10 @@ void sceneWorkload(Workload& w, std::shared_ptr<SceneRun> run, Scene scene, uint
     run->last.reset();
     FrameOutput out = run->renderer->render(run->gpu, run->settings);
     run->last = out.color, run->transientBytes = out.peakTransientBytes,
-    run->passTimes = out.passTimesMs;
+    run->passTimes = out.passTimesMs, run->passWork = out.passWork;
   };
   w.passTimes = [run] { return run->passTimes; };
+  w.passWork = [run] { return run->passWork; };
   w.output = [run] { return run->last; };
   w.footprint = [run] {
     return Footprint{run->transientBytes + textureBytes(*run->last), sceneBytes(run->gpu)};
@@ -210,6 +214,7 @@ struct Measured {
   std::string agreement; // Tessera's output vs each Dawn backend's, under the conformance bound
   bool agrees = true;
   std::string swiftshaderFailure, llvmpipeFailure; // Dawn's message where a backend did not render
+  std::vector<std::pair<std::string, FragmentWork>> work; // per pass of one frame
 };
 
 // Tessera's output against the readback the replay wrote for a backend.
@@ -533,6 +538,23 @@ int main(int argc, char** argv) {
                    st.vertexMs / f, st.setupMs / f, st.binMs / f, st.rasterMs / f);
     }
     Measured m{w.name, w.description, stats(t), {}, {}, ""};
+    // Every frame does the same work: the last frame's passes, or the one pass's share of the
+    // stats (the full-screen workload is one pass outside the frame graph).
+    const auto passTimes = w.passTimes();
+    const auto passWork = w.passWork();
+    for (size_t i = 0; i < passWork.size() && i < passTimes.size(); ++i)
+      m.work.push_back({passTimes[i].first, passWork[i]});
+    if (m.work.empty() && frames > 0) {
+      FragmentWork fw = rasterizerOf(*device)->stats().fragments;
+      fw.batches /= frames, fw.quads /= frames, fw.coveredLanes /= frames,
+          fw.samplesWritten /= frames;
+      m.work.push_back({"full-screen pass", fw});
+    }
+    if (!only.empty())
+      for (const auto& [pass, fw] : m.work)
+        std::fprintf(stderr, "  work %-20s %llu batches, %llu quads, %.1f%% helper lanes\n",
+                     pass.c_str(), (unsigned long long)fw.batches, (unsigned long long)fw.quads,
+                     100.0 * fw.helperShare());
     fs::path trace = fs::path(out) / "traces" / w.name;
     fs::create_directories(trace.parent_path());
     if (!replay.empty() && !skipDawn) {
@@ -787,6 +809,15 @@ int main(int argc, char** argv) {
          << marginal(byPixels) << " ms per megapixel; " << marginal(byTriangles)
          << " ms per million triangles.\n";
     }
+    md << "\n## Fragment work\n\nWhat one frame of each workload shades (`tessera render "
+          "--stats` prints the same): batches of 16 lanes, their 2x2 quads, the lanes that cover "
+          "a pixel (the rest are helper lanes, shaded so that the covered ones have derivatives, "
+          "as on a GPU) and the samples written.\n\n| workload | pass | batches | quads | "
+          "covered lanes | helper lanes | samples written |\n|---|---|---|---|---|---|---|\n";
+    for (const Measured& m : results)
+      for (const auto& [pass, fw] : m.work)
+        md << fmt::format("| {} | {} | {} | {} | {} | {:.1f}% | {} |\n", m.name, pass, fw.batches,
+                          fw.quads, fw.coveredLanes, 100.0 * fw.helperShare(), fw.samplesWritten);
     md << "\n## Memory\n\nEach workload in a fresh process: growth of the resident set from before "
           "the device exists to "
           "its peak over setup and two frames, against what the frame must hold (the graph's peak "

@@ -1,5 +1,7 @@
 #include "passes/frame_graph.hpp"
 
+#include "raster/rasterizer.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cstring>
@@ -132,7 +134,8 @@ void FrameGraph::execute(Device& device, TexturePool* external) {
   TexturePool& tp = external ? *external : local;
   for (auto& e : tp.entries) e.inUse = false;
   auto& pool = tp.entries;
-  passTimes_.clear();
+  passTimes_.clear(), passWork_.clear();
+  TileRasterizer* rasterizer = rasterizerOf(device);
   PassResources res;
   res.device_ = &device;
   res.graph_ = this;
@@ -167,11 +170,13 @@ void FrameGraph::execute(Device& device, TexturePool* external) {
       e->output = r.output; // the caller keeps outputs: reusable once it lets go
       r.texture = e->texture;
     }
+    const FragmentWork workBefore = rasterizer ? rasterizer->stats().fragments : FragmentWork{};
     auto t0 = std::chrono::steady_clock::now();
     p.execute(res);
     passTimes_.push_back(
         {p.name,
          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count()});
+    passWork_.push_back(rasterizer ? rasterizer->stats().fragments - workBefore : FragmentWork{});
     for (auto& r : resources_) {
       if (r.lastUse != int(i) || r.imported || r.output) continue;
       for (auto& pe : pool)

@@ -5,6 +5,7 @@
 // memory (ping-pong post chains alias naturally).
 #pragma once
 #include "core/device.hpp"
+#include "raster/stats.hpp"
 
 #include <functional>
 #include <memory>
@@ -97,6 +98,9 @@ public:
   uint64_t peakTransientBytes() const { return peakBytes_; }
   // Wall time of each pass run by the last execute(), in execution order.
   const std::vector<std::pair<std::string, double>>& passTimesMs() const { return passTimes_; }
+  // The fragment work of each pass run by the last execute(), in the same order (zero where the
+  // device's backend is not the tile rasterizer).
+  const std::vector<FragmentWork>& passWork() const { return passWork_; }
   const std::vector<CompiledPass>& compiledPasses() const { return compiled_; }
 
 private:
@@ -125,6 +129,7 @@ private:
   bool compiled_flag_ = false;
   uint64_t peakBytes_ = 0;
   std::vector<std::pair<std::string, double>> passTimes_;
+  std::vector<FragmentWork> passWork_;
   std::function<void(size_t, size_t, const std::string&)> progress_;
 };
 

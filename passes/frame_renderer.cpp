@@ -148,6 +148,7 @@ FrameOutput FrameRenderer::render(const GpuScene& scene, const FrameSettings& s,
   for (auto& p : g.compiledPasses())
     if (!p.culled) out.passesRun.push_back(p.name);
   out.passTimesMs = g.passTimesMs();
+  out.passWork = g.passWork();
   out.peakTransientBytes = g.peakTransientBytes();
   auto get = [&](ResourceId id) { return id == FrameOutput::kNone ? nullptr : g.texture(id); };
   out.color = get(out.colorId);

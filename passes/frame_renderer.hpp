@@ -18,6 +18,7 @@ struct FrameOutput {
   std::string explain; // the compiled graph (tessera render --explain)
   std::vector<std::string> passesRun;
   std::vector<std::pair<std::string, double>> passTimesMs;
+  std::vector<FragmentWork> passWork; // each pass's fragment work, in passTimesMs' order
   uint64_t peakTransientBytes = 0;
   // Graph resource ids of the above (internal to build/render).
   static constexpr ResourceId kNone = ~ResourceId(0);

@@ -38,6 +38,7 @@ struct TileRasterizer::Scratch {
   std::vector<DrawData> draws;
   std::vector<DrawGeometry> geo;
   std::vector<std::vector<const Triangle*>> bins; // per tile, in primitive order
+  std::vector<FragmentWork> tileWork;             // per tile, summed into the stats after
 };
 
 TileRasterizer::TileRasterizer(const RasterOptions& o) : options_(o) {
@@ -305,6 +306,8 @@ struct QuadBatch {
   // (computed per batch instead, the full-screen pass measured 4% slower).
   bool rowLayout = false;
   alignas(64) int64_t laneStep[3][N];
+  // The tile's fragment work so far (mutable: shadeQuads takes the batch as const).
+  mutable FragmentWork work;
 };
 
 // Shades the batch's quads and merges their covered samples. OneTri: the batch holds one
@@ -321,6 +324,8 @@ template <int N, bool OneTri>
   const auto& desc = pipe.descriptor();
   const EntryPoint* fs = pipe.fragmentEntry();
   const int64_t S = int64_t(1) << pc.subpixelBits;
+  ++b.work.batches, b.work.quads += uint64_t(nQuads);
+  b.work.coveredLanes += uint64_t(std::popcount(laneCover));
 
   // Quad q's triangle, an index into b.tris and b.edges.
   const auto triOf = [&](int q) __attribute__((always_inline)) {
@@ -554,6 +559,7 @@ template <int N, bool OneTri>
           storeTexel(pc.depth.format, nz, dsTexel);
         }
       }
+    b.work.samplesWritten += uint64_t(std::popcount(write));
     if (!write) return;
     // Four quads side by side, written whole (full-screen passes, large triangles): each of the
     // two pixel rows is 8 adjacent texels, gathered from the packed block by one permute.
@@ -651,6 +657,7 @@ template <int N, bool OneTri>
           float nz[4] = {z, 0, 0, 0};
           storeTexel(pc.depth.format, nz, dsTexel);
         }
+        ++b.work.samplesWritten;
         bool anyWrite = false;
         for (size_t i = 0; i < nTargets && i < pc.colorCount; ++i) {
           const ColorTargetState& ts = desc.fragment->targets[i];
@@ -1206,8 +1213,10 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
   const int tilesX = int((pass.width + kTileSize - 1) / kTileSize);
   const int tilesY = int((pass.height + kTileSize - 1) / kTileSize);
   auto& bins = scratch_->bins;
+  auto& tileWork = scratch_->tileWork;
   const size_t tileCount = size_t(tilesX) * tilesY;
   if (bins.size() < tileCount) bins.resize(tileCount); // grow only, as the per-draw lists
+  if (tileWork.size() < tileCount) tileWork.resize(tileCount);
   for (size_t ti = 0; ti < tileCount; ++ti) bins[ti].clear();
   for (size_t i = 0; i < drawCount; ++i)
     for (const Triangle& t : geo[i].tris) {
@@ -1244,10 +1253,12 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
       QuadBatch<16> batch;
       for (const Triangle* t : bins[ti]) rasterTriangleInTileSimd(pc, batch, *t, x0, y0, x1, y1);
       flushQuads<16>(pc, batch);
+      tileWork[ti] = batch.work;
     } else {
       QuadBatch<4> batch;
       for (const Triangle* t : bins[ti]) rasterTriangleInTileImpl<4>(pc, batch, *t, x0, y0, x1, y1);
       flushQuads<4>(pc, batch);
+      tileWork[ti] = batch.work;
     }
   };
   // Pixel history needs events in primitive order across the frame: run tiles serially then.
@@ -1257,6 +1268,7 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
   else
     for (size_t ti = 0; ti < tileCount; ++ti) doTile(ti);
   stats_.rasterMs += msSince(tr);
+  for (size_t ti = 0; ti < tileCount; ++ti) stats_.fragments += tileWork[ti];
 
   // Resolve and store ops.
   auto tz = std::chrono::steady_clock::now();

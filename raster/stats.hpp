@@ -4,10 +4,32 @@
 
 namespace tessera {
 
+// What the fragment stage did: batches shaded (16 lanes on the SIMD path, one quad on the
+// reference path), their quads, the lanes of those quads that cover a sample (the rest are
+// helper lanes, shaded only for derivatives), and the samples that passed every test and reached
+// the colour write.
+struct FragmentWork {
+  uint64_t batches = 0, quads = 0, coveredLanes = 0, samplesWritten = 0;
+  FragmentWork& operator+=(const FragmentWork& o) {
+    batches += o.batches, quads += o.quads, coveredLanes += o.coveredLanes,
+        samplesWritten += o.samplesWritten;
+    return *this;
+  }
+  FragmentWork operator-(const FragmentWork& o) const {
+    return {batches - o.batches, quads - o.quads, coveredLanes - o.coveredLanes,
+            samplesWritten - o.samplesWritten};
+  }
+  // The share of shaded lanes that cover no sample, in [0, 1].
+  double helperShare() const {
+    return quads ? double(4 * quads - coveredLanes) / double(4 * quads) : 0.0;
+  }
+};
+
 struct RasterStats {
   double vertexMs = 0, setupMs = 0, binMs = 0, rasterMs = 0, resolveMs = 0;
   uint64_t vertices = 0, triangles = 0, trianglesCulled = 0, trianglesClipped = 0;
-  uint64_t quadsShaded = 0, fragmentsWritten = 0, passes = 0, draws = 0;
+  uint64_t passes = 0, draws = 0;
+  FragmentWork fragments;
   void reset() { *this = RasterStats{}; }
 };
 

@@ -246,8 +246,15 @@ int runRender(const RenderOptions& o, RenderSummary* summary) {
     RasterStats& st = rasterizerOf(*device)->stats();
     std::printf("frame %ux%u: %.2f ms total (upload included), threads %u, simd %s\n", s.width,
                 s.height, ms, rasterizerOf(*device)->options().threads, simdIsaName());
-    for (auto& [name, pms] : out.passTimesMs)
-      std::printf("  pass %-20s %8.2f ms\n", name.c_str(), pms);
+    for (size_t i = 0; i < out.passTimesMs.size(); ++i) {
+      const auto& [name, pms] = out.passTimesMs[i];
+      const FragmentWork fw = i < out.passWork.size() ? out.passWork[i] : FragmentWork{};
+      std::printf("  pass %-20s %8.2f ms", name.c_str(), pms);
+      if (fw.batches)
+        std::printf("  %llu batches, %.1f%% helper lanes", (unsigned long long)fw.batches,
+                    100.0 * fw.helperShare());
+      std::printf("\n");
+    }
     std::printf("  stages: vertex %.2f ms, clip/setup %.2f ms, binning %.2f ms, raster+shade+merge "
                 "%.2f ms, "
                 "resolve/store %.2f ms\n",
@@ -257,6 +264,12 @@ int runRender(const RenderOptions& o, RenderSummary* summary) {
                 (unsigned long long)st.vertices, (unsigned long long)st.triangles,
                 (unsigned long long)st.trianglesCulled, (unsigned long long)st.trianglesClipped,
                 (unsigned long long)st.draws, (unsigned long long)st.passes);
+    const FragmentWork& fw = st.fragments;
+    std::printf("  fragments: %llu batches, %llu quads, %llu lanes covered (%.1f%% helper lanes), "
+                "%llu samples written\n",
+                (unsigned long long)fw.batches, (unsigned long long)fw.quads,
+                (unsigned long long)fw.coveredLanes, 100.0 * fw.helperShare(),
+                (unsigned long long)fw.samplesWritten);
     std::printf("  peak transient texture memory: %.2f MiB\n",
                 double(out.peakTransientBytes) / (1 << 20));
   }

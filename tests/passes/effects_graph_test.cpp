@@ -81,3 +81,29 @@ TEST_CASE("a G-buffer AOV brings the G-buffer without SSAO", "[passes][effects]"
   REQUIRE(b.passes.count("gbuffer"));
   REQUIRE_FALSE(b.passes.count("ssao"));
 }
+
+TEST_CASE("each pass run reports its own fragment work", "[passes][effects][stats]") {
+  auto device = createDevice();
+  SceneRenderer renderer(*device);
+  Scene s = ssaoShowcaseScene();
+  FrameSettings fs;
+  fs.width = 32, fs.height = 18;
+  fs.effects = parseEffects("tonemap");
+  GpuScene gpu = renderer.upload(s, fs);
+  const FrameOutput out = renderer.render(gpu, fs);
+  REQUIRE(out.passWork.size() == out.passTimesMs.size());
+  FragmentWork sum;
+  for (size_t i = 0; i < out.passWork.size(); ++i) {
+    sum += out.passWork[i];
+    if (out.passTimesMs[i].first != "tonemap") continue;
+    // The tone map is one full-screen triangle: every pixel once, 16 x 9 quads, no helpers.
+    CHECK(out.passWork[i].coveredLanes == 32u * 18u);
+    CHECK(out.passWork[i].quads == 16u * 9u);
+    CHECK(out.passWork[i].samplesWritten == 32u * 18u);
+  }
+  // The passes' shares add up to the frame's.
+  const FragmentWork total = rasterizerOf(*device)->stats().fragments;
+  CHECK(sum.batches == total.batches);
+  CHECK(sum.coveredLanes == total.coveredLanes);
+  CHECK(out.passWork.front().coveredLanes > 0);
+}
