@@ -663,7 +663,12 @@ int main(int argc, char** argv) {
 
   // Scaling curves (Tessera): resolution, triangle count, threads.
   std::vector<std::pair<double, double>> byPixels, byTriangles;
-  std::vector<std::pair<uint32_t, double>> byThreads;
+  // Per frame workload: its median frame on 1 thread and on 2.
+  struct ThreadScaling {
+    std::string name;
+    double oneMs, twoMs;
+  };
+  std::vector<ThreadScaling> byThreads;
   auto timeScene = [&](Scene s, uint32_t w, uint32_t h, uint32_t threads) {
     SceneTimer t(s, w, h, threads);
     std::vector<double> v;
@@ -679,14 +684,27 @@ int main(int argc, char** argv) {
       double tris = 49.0 * seg * (seg / 2) * 2 + 2;
       byTriangles.push_back({tris / 1e6, timeScene(s, 960, 540, 0)});
     }
-    {
+    for (const std::string& name : kWorkloads) {
       // 1 and 2 threads alternate frame by frame (7 each, medians), so a noisy neighbour slows
       // both alike; timed one after the other, one busy moment decided the ratio.
-      SceneTimer runs[2] = {{pbrWorkload(), W, H, 1}, {pbrWorkload(), W, H, 2}};
+      std::unique_ptr<Device> devices[2];
+      Workload runs[2];
+      for (int k = 0; k < 2; ++k) {
+        RasterOptions ro;
+        ro.threads = uint32_t(k + 1);
+        devices[k] = createDevice(ro);
+        runs[k] = makeWorkload(name, W, H);
+        runs[k].setup(*devices[k]);
+        runs[k].frame(*devices[k]); // warm-up
+      }
       std::vector<double> times[2];
       for (int i = 0; i < 7; ++i)
-        for (int k = 0; k < 2; ++k) times[k].push_back(runs[k].frameMs());
-      for (uint32_t th = 1; th <= 2; ++th) byThreads.push_back({th, stats(times[th - 1]).median});
+        for (int k = 0; k < 2; ++k) {
+          auto a = Clock::now();
+          runs[k].frame(*devices[k]);
+          times[k].push_back(ms(a, Clock::now()));
+        }
+      byThreads.push_back({name, stats(times[0]).median, stats(times[1]).median});
     }
     writeLineSvg(fs::path(out) / "scaling-pixels.svg", "PBR spheres: time vs pixels (Tessera)",
                  byPixels, "megapixels");
@@ -741,9 +759,9 @@ int main(int argc, char** argv) {
   Stats f = stats(first), ti = stats(tiny);
   targets += fmt::format("| tiny render under 1 ms in-process | {} ms | {} |\n", fmtMs(ti),
                          verdict(ti.median < 1.0));
-  if (byThreads.size() == 2) {
-    double sp = byThreads[0].second / byThreads[1].second;
-    targets += fmt::format("| 2 threads >= 1.8x faster than 1 (PBR) | {:.2f}x | {} |\n", sp,
+  for (const ThreadScaling& t : byThreads) {
+    const double sp = t.oneMs / t.twoMs;
+    targets += fmt::format("| {}: 2 threads >= 1.8x faster than 1 | {:.2f}x | {} |\n", t.name, sp,
                            verdict(sp >= 1.8));
   }
   for (auto& m : memory) {
@@ -797,12 +815,13 @@ int main(int argc, char** argv) {
       for (auto& p : byPixels) md << fmt::format("| {:.2f} | {:.1f} |\n", p.first, p.second);
       md << "\n| million triangles | ms |\n|---|---|\n";
       for (auto& p : byTriangles) md << fmt::format("| {:.3f} | {:.1f} |\n", p.first, p.second);
-      md << "\n| threads | ms (PBR, 1080p; 1 and 2 threads alternate frame by frame, median of 7) "
-            "|\n|---|---|\n";
-      for (auto& p : byThreads) md << fmt::format("| {} | {:.1f} |\n", p.first, p.second);
-      if (byThreads.size() == 2)
-        md << fmt::format("\n2 threads vs 1: {:.2f}x faster.\n",
-                          byThreads[0].second / byThreads[1].second);
+      md << "\n| workload (1080p) | 1 thread ms | 2 threads ms | 2 threads vs 1 |\n"
+            "|---|---|---|---|\n";
+      for (const ThreadScaling& t : byThreads)
+        md << fmt::format("| {} | {:.1f} | {:.1f} | {:.2f}x |\n", t.name, t.oneMs, t.twoMs,
+                          t.oneMs / t.twoMs);
+      md << "\n1 and 2 threads alternate frame by frame, 7 frames each (medians), so a busy moment "
+            "slows both.\n";
       md << "\n![pixels](performance/scaling-pixels.svg) "
             "![triangles](performance/scaling-triangles.svg)\n";
       md << "\nMarginal cost between successive points (linear growth keeps it flat): "
