@@ -93,6 +93,9 @@ public:
   // The texture behind an output after execute() (outputs stay alive; transients do not).
   std::shared_ptr<Texture> texture(ResourceId id) const { return resources_.at(id).texture; }
   bool passKept(const std::string& name) const;
+  // The passes added so far, in order (kept or not).
+  size_t passCount() const { return passes_.size(); }
+  const std::string& passName(size_t i) const { return passes_.at(i).name; }
   bool hasPass(const std::string& name) const;
   bool resourceUsed(const std::string& name) const;
   uint64_t peakTransientBytes() const { return peakBytes_; }

@@ -133,7 +133,9 @@ void FrameRenderer::build(FrameGraph& g, const GpuScene& scene, const FrameSetti
   } else {
     m.screenSpace.addDeferred(g, scene, s, aovs, lit, out);
   }
+  const size_t firstPost = g.passCount();
   m.post.addChain(g, s, litIsOutput ? ResourceId(~0u) : lit, output);
+  for (size_t i = firstPost; i < g.passCount(); ++i) out.postPasses.push_back(g.passName(i));
   g.compile();
   out.explain = g.explain();
 }

@@ -18,7 +18,8 @@ struct FrameOutput {
   std::string explain; // the compiled graph (tessera render --explain)
   std::vector<std::string> passesRun;
   std::vector<std::pair<std::string, double>> passTimesMs;
-  std::vector<FragmentWork> passWork; // each pass's fragment work, in passTimesMs' order
+  std::vector<FragmentWork> passWork;  // each pass's fragment work, in passTimesMs' order
+  std::vector<std::string> postPasses; // the post-processing passes' names (bloom ... fxaa)
   uint64_t peakTransientBytes = 0;
   // Graph resource ids of the above (internal to build/render).
   static constexpr ResourceId kNone = ~ResourceId(0);

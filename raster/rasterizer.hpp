@@ -22,11 +22,16 @@ public:
   RasterStats& stats() { return stats_; }
   // Installs a pixel-history recorder (null removes it); tiles then run serially.
   void setPixelHistory(PixelHistoryRecorder* h) { history_ = h; }
+  // Splits the tiles' time into rasterization, fragment shading and output merge (RasterStats),
+  // from timestamps around the shader call and the merge of a sample of batches. Off by
+  // default: the timestamps cost about 1% of a full-screen pass.
+  void setStageTiming(bool on) { stageTiming_ = on; }
 
 private:
   RasterOptions options_;
   RasterStats stats_;
   PixelHistoryRecorder* history_ = nullptr;
+  bool stageTiming_ = false;
   struct Workers;
   std::unique_ptr<Workers> workers_;
   // Per-pass working memory (vertices, triangles, bins) kept between passes, so a frame does not

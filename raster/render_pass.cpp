@@ -15,6 +15,9 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <thread>
+#if defined(__x86_64__)
+#include <x86intrin.h>
+#endif
 
 namespace tessera {
 
@@ -27,6 +30,14 @@ struct TileRasterizer::Workers {
 };
 
 // Each draw's geometry: its triangles after clipping and setup, in primitive order.
+namespace {
+// A tile's timestamp sums (stage timing): its whole run, its clear, and the timed batches'
+// shader calls and merges.
+struct StageTicks {
+  uint64_t tile = 0, clear = 0, shade = 0, merge = 0, timedBatches = 0;
+};
+} // namespace
+
 struct DrawGeometry {
   std::vector<AssembledPrimitive> prims; // the vertex stage's output, reused from pass to pass
   std::vector<Triangle> tris;
@@ -39,6 +50,7 @@ struct TileRasterizer::Scratch {
   std::vector<DrawGeometry> geo;
   std::vector<std::vector<const Triangle*>> bins; // per tile, in primitive order
   std::vector<FragmentWork> tileWork;             // per tile, summed into the stats after
+  std::vector<StageTicks> tileTicks;              // per tile, with stage timing on
 };
 
 TileRasterizer::TileRasterizer(const RasterOptions& o) : options_(o) {
@@ -62,6 +74,28 @@ namespace {
 double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
+
+// Stage timing (TileRasterizer::setStageTiming): a cheap timestamp, used only as shares of the
+// tiles' wall time, so its unit does not matter (the TSC on x86-64: a read costs tens of
+// cycles, where a clock call costs about 20 ns).
+inline uint64_t stageTicks() {
+#if defined(__x86_64__)
+  return __rdtsc();
+#else
+  return uint64_t(std::chrono::steady_clock::now().time_since_epoch().count());
+#endif
+}
+// One batch in this many is timed (the first of a tile, then every 8th): three timestamps on
+// every batch would add about a quarter to a full-screen pass's ~380 cycles per batch.
+constexpr uint64_t kStageSampleEvery = 8;
+// Adds the time from `start` to its end of scope to `merge` (the merge has several returns).
+struct MergeClock {
+  StageTicks* ticks;
+  uint64_t start;
+  ~MergeClock() {
+    if (ticks) ticks->merge += stageTicks() - start;
+  }
+};
 
 // WebGPU's standard 4x sample positions (spec "Multisampling"), in pixel units.
 constexpr float kSamplePos4[4][2] = {
@@ -94,6 +128,7 @@ struct PassContext {
   bool simd = true;
   PixelHistoryRecorder* history = nullptr;
   int debugPixel[2] = {-1, -1};
+  bool stageTiming = false;
 };
 
 bool isUnorm(TextureFormat f) {
@@ -306,14 +341,20 @@ struct QuadBatch {
   // (computed per batch instead, the full-screen pass measured 4% slower).
   bool rowLayout = false;
   alignas(64) int64_t laneStep[3][N];
-  // The tile's fragment work so far (mutable: shadeQuads takes the batch as const).
+  // The tile's fragment work so far, and its stage timestamps (mutable: shadeQuads takes the
+  // batch as const).
   mutable FragmentWork work;
+  mutable StageTicks ticks;
 };
 
 // Shades the batch's quads and merges their covered samples. OneTri: the batch holds one
 // triangle (b.nTris == 1), whose values are broadcasts; compiled apart because the full-screen
 // pass measured 14% slower through the general code's per-quad indexing.
-template <int N, bool OneTri>
+// Timed: stage timing is on (TileRasterizer::setStageTiming); a separate instance, as are the
+// kernels that call it, so that the untimed ones carry no timing code (with a run-time test in
+// the one kernel, the full-screen pass measured 1.01-1.06 against the code before; with two
+// instances, 1.000 and 1.012).
+template <int N, bool OneTri, bool Timed = false>
 [[gnu::always_inline]] inline void shadeQuads(PassContext& pc, const QuadBatch<N>& b) {
   const QuadWork* quads = b.quads;
   const int nQuads = b.n;
@@ -324,6 +365,7 @@ template <int N, bool OneTri>
   const auto& desc = pipe.descriptor();
   const EntryPoint* fs = pipe.fragmentEntry();
   const int64_t S = int64_t(1) << pc.subpixelBits;
+  const bool timed = Timed && b.work.batches % kStageSampleEvery == 0;
   ++b.work.batches, b.work.quads += uint64_t(nQuads);
   b.work.coveredLanes += uint64_t(std::popcount(laneCover));
 
@@ -500,6 +542,7 @@ template <int N, bool OneTri>
         store(out, (pw[0] * a0 + pw[1] * a1 + pw[2] * a2) * rsum);
     }
   }
+  const uint64_t shadeStart = timed ? stageTicks() : 0;
   if (fs) {
     if constexpr (N == 16) {
       fs->fragmentSimd(inv);
@@ -519,6 +562,10 @@ template <int N, bool OneTri>
       fs->fragmentRef(inv);
     }
   }
+
+  const uint64_t mergeStart = timed ? stageTicks() : 0;
+  if (timed) b.ticks.shade += mergeStart - shadeStart, ++b.ticks.timedBatches;
+  const MergeClock mergeClock{timed ? &b.ticks : nullptr, mergeStart};
 
   // Output merge, per covered sample of every non-helper lane. Targets written without blending
   // or masks (and no pixel history, which needs each value) take the shader's output as is:
@@ -732,15 +779,17 @@ template <int N>
 void resetBatch(QuadBatch<N>& b) {
   b.n = b.nTris = 0, b.laneCover = 0, b.rowLayout = false;
 }
-template <int N>
+// Timed: the pass has stage timing on (see shadeQuads); each kernel below has an untimed and a
+// timed instance.
+template <int N, bool Timed>
 [[gnu::always_inline]] inline void flushQuadsImpl(PassContext& pc, QuadBatch<N>& b) {
   if (b.nTris == 1)
-    shadeQuads<N, true>(pc, b);
+    shadeQuads<N, true, Timed>(pc, b);
   else if (b.n)
-    shadeQuads<N, false>(pc, b);
+    shadeQuads<N, false, Timed>(pc, b);
   resetBatch(b);
 }
-template <int N>
+template <int N, bool Timed>
 [[gnu::always_inline]] inline void rasterTriangleInTileImpl(PassContext& pc, QuadBatch<N>& batch,
                                                             const Triangle& t, int tx0, int ty0,
                                                             int tx1, int ty1);
@@ -753,24 +802,37 @@ template <int N>
 [[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
 #endif
 void flushQuadsSimd(PassContext& pc, QuadBatch<16>& b) {
-  flushQuadsImpl<16>(pc, b);
+  flushQuadsImpl<16, false>(pc, b);
+}
+#if !defined(__clang__)
+[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
+#endif
+void flushQuadsSimdTimed(PassContext& pc, QuadBatch<16>& b) {
+  flushQuadsImpl<16, true>(pc, b);
 }
 #if !defined(__clang__)
 [[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
 #endif
 void rasterTriangleInTileSimd(PassContext& pc, QuadBatch<16>& batch, const Triangle& t, int tx0,
                               int ty0, int tx1, int ty1) {
-  rasterTriangleInTileImpl<16>(pc, batch, t, tx0, ty0, tx1, ty1);
+  rasterTriangleInTileImpl<16, false>(pc, batch, t, tx0, ty0, tx1, ty1);
 }
-template <int N>
+#if !defined(__clang__)
+[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
+#endif
+void rasterTriangleInTileSimdTimed(PassContext& pc, QuadBatch<16>& batch, const Triangle& t,
+                                   int tx0, int ty0, int tx1, int ty1) {
+  rasterTriangleInTileImpl<16, true>(pc, batch, t, tx0, ty0, tx1, ty1);
+}
+template <int N, bool Timed>
 void flushQuads(PassContext& pc, QuadBatch<N>& b) {
   if constexpr (N == 16)
-    flushQuadsSimd(pc, b);
+    Timed ? flushQuadsSimdTimed(pc, b) : flushQuadsSimd(pc, b);
   else
-    flushQuadsImpl<N>(pc, b);
+    flushQuadsImpl<N, Timed>(pc, b);
 }
 
-template <int N>
+template <int N, bool Timed>
 [[gnu::always_inline]] inline void rasterTriangleInTileImpl(PassContext& pc, QuadBatch<N>& batch,
                                                             const Triangle& t, int tx0, int ty0,
                                                             int tx1, int ty1) {
@@ -842,7 +904,7 @@ template <int N>
   const uint16_t allSamples = uint16_t((1u << pc.samples) - 1u);
   // A batch holds one draw and one facing (the shader sees one front_facing, one binding table).
   if (batch.n && (batch.tris[0]->draw != t.draw || batch.tris[0]->front != t.front))
-    flushQuads<N>(pc, batch);
+    flushQuads<N, Timed>(pc, batch);
   // The batch's quad count and lane mask live in registers while this triangle adds quads.
   int n = batch.n;
   uint32_t laneCover = batch.laneCover;
@@ -855,10 +917,10 @@ template <int N>
   const auto flush = [&](bool full) __attribute__((always_inline)) {
     batch.n = n, batch.laneCover = laneCover;
     if (full && batch.nTris == 1) {
-      shadeQuads<N, true>(pc, batch);
+      shadeQuads<N, true, Timed>(pc, batch);
       resetBatch(batch);
     } else
-      flushQuads<N>(pc, batch);
+      flushQuads<N, Timed>(pc, batch);
     n = 0, laneCover = 0, mine = -1, ownFirst = 0;
   };
   // 8x8-pixel blocks (llvmpipe's trivial accept / reject): each edge is evaluated at the block's
@@ -1072,6 +1134,7 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
   pc.simd = options_.simd;
   pc.history = history_;
   pc.debugPixel[0] = options_.debugPixelX, pc.debugPixel[1] = options_.debugPixelY;
+  pc.stageTiming = stageTiming_;
   if (pc.debugPixel[0] >= 0) pc.simd = false; // the debugged pixel runs the scalar reference path
   const int64_t S = int64_t(1) << pc.subpixelBits;
   if (pc.samples == 1)
@@ -1217,6 +1280,8 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
   const size_t tileCount = size_t(tilesX) * tilesY;
   if (bins.size() < tileCount) bins.resize(tileCount); // grow only, as the per-draw lists
   if (tileWork.size() < tileCount) tileWork.resize(tileCount);
+  auto& tileTicks = scratch_->tileTicks;
+  if (pc.stageTiming && tileTicks.size() < tileCount) tileTicks.resize(tileCount);
   for (size_t ti = 0; ti < tileCount; ++ti) bins[ti].clear();
   for (size_t i = 0; i < drawCount; ++i)
     for (const Triangle& t : geo[i].tris) {
@@ -1248,17 +1313,37 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
     int x0 = tx * kTileSize, y0 = ty * kTileSize;
     int x1 = std::min<int>(x0 + kTileSize, int(pass.width)) - 1;
     int y1 = std::min<int>(y0 + kTileSize, int(pass.height)) - 1;
+    const uint64_t start = pc.stageTiming ? stageTicks() : 0;
     for (const TileClear& c : tileClears) clearTile(c, x0, y0, x1, y1);
+    const uint64_t cleared = pc.stageTiming ? stageTicks() : 0;
+    StageTicks ticks;
     if (pc.simd) {
       QuadBatch<16> batch;
-      for (const Triangle* t : bins[ti]) rasterTriangleInTileSimd(pc, batch, *t, x0, y0, x1, y1);
-      flushQuads<16>(pc, batch);
-      tileWork[ti] = batch.work;
+      if (pc.stageTiming) {
+        for (const Triangle* t : bins[ti])
+          rasterTriangleInTileSimdTimed(pc, batch, *t, x0, y0, x1, y1);
+        flushQuads<16, true>(pc, batch);
+      } else {
+        for (const Triangle* t : bins[ti]) rasterTriangleInTileSimd(pc, batch, *t, x0, y0, x1, y1);
+        flushQuads<16, false>(pc, batch);
+      }
+      tileWork[ti] = batch.work, ticks = batch.ticks;
     } else {
       QuadBatch<4> batch;
-      for (const Triangle* t : bins[ti]) rasterTriangleInTileImpl<4>(pc, batch, *t, x0, y0, x1, y1);
-      flushQuads<4>(pc, batch);
-      tileWork[ti] = batch.work;
+      if (pc.stageTiming) {
+        for (const Triangle* t : bins[ti])
+          rasterTriangleInTileImpl<4, true>(pc, batch, *t, x0, y0, x1, y1);
+        flushQuads<4, true>(pc, batch);
+      } else {
+        for (const Triangle* t : bins[ti])
+          rasterTriangleInTileImpl<4, false>(pc, batch, *t, x0, y0, x1, y1);
+        flushQuads<4, false>(pc, batch);
+      }
+      tileWork[ti] = batch.work, ticks = batch.ticks;
+    }
+    if (pc.stageTiming) {
+      ticks.tile = stageTicks() - start, ticks.clear = cleared - start;
+      tileTicks[ti] = ticks;
     }
   };
   // Pixel history needs events in primitive order across the frame: run tiles serially then.
@@ -1267,8 +1352,26 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
         [&] { tbb::parallel_for(size_t(0), tileCount, [&](size_t ti) { doTile(ti); }); });
   else
     for (size_t ti = 0; ti < tileCount; ++ti) doTile(ti);
-  stats_.rasterMs += msSince(tr);
+  const double tilesMs = msSince(tr);
+  stats_.rasterMs += tilesMs;
   for (size_t ti = 0; ti < tileCount; ++ti) stats_.fragments += tileWork[ti];
+  if (pc.stageTiming) {
+    // Each tile's timed batches stand for all of its batches; the rest of the tile's time is
+    // rasterization. The tiles' wall time is then split by the threads' shares.
+    double total = 0, shade = 0, merge = 0;
+    for (size_t ti = 0; ti < tileCount; ++ti) {
+      const StageTicks& k = tileTicks[ti];
+      const double scale =
+          k.timedBatches ? double(tileWork[ti].batches) / double(k.timedBatches) : 0.0;
+      total += double(k.tile), shade += double(k.shade) * scale;
+      merge += double(k.merge) * scale + double(k.clear);
+    }
+    if (total > 0) {
+      shade = std::min(shade, total), merge = std::min(merge, total - shade);
+      stats_.shadeMs += tilesMs * shade / total, stats_.mergeMs += tilesMs * merge / total;
+      stats_.coverageMs += tilesMs * (total - shade - merge) / total;
+    }
+  }
 
   // Resolve and store ops.
   auto tz = std::chrono::steady_clock::now();

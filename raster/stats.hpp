@@ -26,7 +26,13 @@ struct FragmentWork {
 };
 
 struct RasterStats {
+  // rasterMs is the tiles' wall time: rasterization, fragment shading and output merge together.
+  // With stage timing on (TileRasterizer::setStageTiming) it is also split into coverageMs
+  // (coverage, early depth test, batching, interpolation), shadeMs (the fragment shader) and
+  // mergeMs (depth/stencil, blend, encode, stores and the tiles' clear load ops), in proportion
+  // to the time the tile threads spent in each; otherwise those stay 0.
   double vertexMs = 0, setupMs = 0, binMs = 0, rasterMs = 0, resolveMs = 0;
+  double coverageMs = 0, shadeMs = 0, mergeMs = 0;
   uint64_t vertices = 0, triangles = 0, trianglesCulled = 0, trianglesClipped = 0;
   uint64_t passes = 0, draws = 0;
   FragmentWork fragments;

@@ -10,6 +10,7 @@
 #include "scenes/scene_loader.hpp"
 #include "scenes/scene_renderer.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -152,6 +153,8 @@ int runRender(const RenderOptions& o, RenderSummary* summary) {
     parsePixel(o.debugPixel, ro.debugPixelX, ro.debugPixelY, dummy);
   }
   auto device = createDevice(ro);
+  // --stats splits the tiles' time into rasterization, shading and merge (about 1% slower).
+  if (o.stats) rasterizerOf(*device)->setStageTiming(true);
   std::unique_ptr<PixelHistoryRecorder> history;
   if (!o.pixel.empty() || !o.pixelJson.empty()) {
     if (o.pixel.empty()) throw UsageError("--pixel-json needs --pixel X,Y");
@@ -255,10 +258,18 @@ int runRender(const RenderOptions& o, RenderSummary* summary) {
                     100.0 * fw.helperShare());
       std::printf("\n");
     }
-    std::printf("  stages: vertex %.2f ms, clip/setup %.2f ms, binning %.2f ms, raster+shade+merge "
-                "%.2f ms, "
-                "resolve/store %.2f ms\n",
-                st.vertexMs, st.setupMs, st.binMs, st.rasterMs, st.resolveMs);
+    // Stage times sum over every pass (post-processing included); post is those passes' share.
+    std::printf("  stages: vertex %.2f ms, clip/setup %.2f ms, binning %.2f ms, rasterization "
+                "%.2f ms, fragment shading %.2f ms, output merge %.2f ms, resolve/store %.2f ms\n",
+                st.vertexMs, st.setupMs, st.binMs, st.coverageMs, st.shadeMs, st.mergeMs,
+                st.resolveMs);
+    double postMs = 0;
+    size_t postRun = 0;
+    for (const auto& [name, pms] : out.passTimesMs)
+      if (std::find(out.postPasses.begin(), out.postPasses.end(), name) != out.postPasses.end())
+        postMs += pms, ++postRun;
+    std::printf("  post-processing: %.2f ms in %zu passes (their stages are in the line above)\n",
+                postMs, postRun);
     std::printf("  work: %llu vertices, %llu triangles (%llu culled, %llu clipped), %llu draws, "
                 "%llu passes\n",
                 (unsigned long long)st.vertices, (unsigned long long)st.triangles,

@@ -92,6 +92,8 @@ TEST_CASE("each pass run reports its own fragment work", "[passes][effects][stat
   GpuScene gpu = renderer.upload(s, fs);
   const FrameOutput out = renderer.render(gpu, fs);
   REQUIRE(out.passWork.size() == out.passTimesMs.size());
+  // The post-processing passes are named apart (--stats sums their time as "post").
+  CHECK(out.postPasses == std::vector<std::string>{"tonemap"});
   FragmentWork sum;
   for (size_t i = 0; i < out.passWork.size(); ++i) {
     sum += out.passWork[i];

@@ -89,3 +89,30 @@ TEST_CASE("fragment work counts: fragments that fail the depth test are not writ
     CHECK(w.coveredLanes == draws * W * H);
   }
 }
+
+TEST_CASE("stage timing splits the tiles' time and changes no pixel", "[raster][stats]") {
+  constexpr uint32_t W = 64, H = 64;
+  std::vector<uint8_t> images[2];
+  for (bool timing : {false, true}) {
+    Harness h(2, true);
+    rasterizerOf(*h.device)->setStageTiming(timing);
+    auto color = h.target(W, H);
+    h.draw(color, h.colorPipeline(TextureFormat::RGBA8Unorm), h.vertices(coveringTriangle(0.5f)),
+           3);
+    images[timing] = h.readBytes(color);
+    const RasterStats& st = rasterizerOf(*h.device)->stats();
+    if (!timing) {
+      CHECK(st.coverageMs == 0.0);
+      CHECK(st.shadeMs == 0.0);
+      CHECK(st.mergeMs == 0.0);
+      continue;
+    }
+    // The three shares add up to the tiles' wall time (up to rounding) and none is negative;
+    // a pass that shades 256 batches spends some time in the shader.
+    CHECK(st.coverageMs >= 0.0);
+    CHECK(st.mergeMs >= 0.0);
+    CHECK(st.shadeMs > 0.0);
+    CHECK(st.coverageMs + st.shadeMs + st.mergeMs == Approx(st.rasterMs).epsilon(1e-9));
+  }
+  CHECK(images[0] == images[1]);
+}
