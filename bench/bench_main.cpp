@@ -821,7 +821,8 @@ int main(int argc, char** argv) {
         md << fmt::format("| {} | {:.1f} | {:.1f} | {:.2f}x |\n", t.name, t.oneMs, t.twoMs,
                           t.oneMs / t.twoMs);
       md << "\n1 and 2 threads alternate frame by frame, 7 frames each (medians), so a busy moment "
-            "slows both.\n";
+            "slows both; work on the machine that takes one of its two cores slows only the "
+            "2-thread frames.\n";
       md << "\n![pixels](performance/scaling-pixels.svg) "
             "![triangles](performance/scaling-triangles.svg)\n";
       md << "\nMarginal cost between successive points (linear growth keeps it flat): "
