@@ -492,6 +492,10 @@ int main(int argc, char** argv) {
   // cache (the report's workloads are 1920x1080 by definition, so it needs --only).
   std::string size;
   app.add_option("--size", size, "With --only: frame size WxH instead of 1920x1080");
+  // Off by default so that A/B runs of --only stay untimed (the timing costs about 1%).
+  bool stages = false;
+  app.add_flag("--stages", stages,
+               "With --only: split the tiles' time into rasterization, shading and merge");
   CLI11_PARSE(app, argc, argv);
   if (!size.empty()) {
     try {
@@ -511,6 +515,7 @@ int main(int argc, char** argv) {
     if (!only.empty() && w.name != only) return;
     // Tessera: setup (with capture), warm-up, timed frames.
     auto device = createDevice();
+    if (stages && !only.empty()) rasterizerOf(*device)->setStageTiming(true);
     TraceRecorder rec;
     device->setRecorder(&rec);
     w.setup(*device);
@@ -536,6 +541,11 @@ int main(int argc, char** argv) {
                    "  stages per frame: vertex %.2f, clip/setup %.2f, binning %.2f, "
                    "raster+shade+merge %.2f ms\n",
                    st.vertexMs / f, st.setupMs / f, st.binMs / f, st.rasterMs / f);
+      if (stages)
+        std::fprintf(stderr,
+                     "  of which: rasterization %.2f, fragment shading %.2f, output merge %.2f "
+                     "ms\n",
+                     st.coverageMs / f, st.shadeMs / f, st.mergeMs / f);
     }
     Measured m{w.name, w.description, stats(t), {}, {}, ""};
     // Every frame does the same work: the last frame's passes, or the one pass's share of the
