@@ -1357,14 +1357,25 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
   for (size_t ti = 0; ti < tileCount; ++ti) stats_.fragments += tileWork[ti];
   if (pc.stageTiming) {
     // Each tile's timed batches stand for all of its batches; the rest of the tile's time is
-    // rasterization. The tiles' wall time is then split by the threads' shares.
+    // rasterization. The tiles' wall time is then split by the threads' shares. Each timed
+    // interval also holds one timestamp read, which is taken out (the least of 16 back-to-back
+    // pairs): about 40 cycles, a tenth of a full-screen batch.
+    uint64_t readCost = ~uint64_t(0);
+    for (int i = 0; i < 16; ++i) {
+      const uint64_t a = stageTicks(), b = stageTicks();
+      readCost = std::min(readCost, b - a);
+    }
+    const auto net = [&](uint64_t ticks, uint64_t intervals) {
+      const double reads = double(readCost) * double(intervals);
+      return std::max(0.0, double(ticks) - reads);
+    };
     double total = 0, shade = 0, merge = 0;
     for (size_t ti = 0; ti < tileCount; ++ti) {
       const StageTicks& k = tileTicks[ti];
       const double scale =
           k.timedBatches ? double(tileWork[ti].batches) / double(k.timedBatches) : 0.0;
-      total += double(k.tile), shade += double(k.shade) * scale;
-      merge += double(k.merge) * scale + double(k.clear);
+      total += double(k.tile), shade += net(k.shade, k.timedBatches) * scale;
+      merge += net(k.merge, k.timedBatches) * scale + double(k.clear);
     }
     if (total > 0) {
       shade = std::min(shade, total), merge = std::min(merge, total - shade);

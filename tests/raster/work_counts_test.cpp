@@ -107,11 +107,12 @@ TEST_CASE("stage timing splits the tiles' time and changes no pixel", "[raster][
       CHECK(st.mergeMs == 0.0);
       continue;
     }
-    // The three shares add up to the tiles' wall time (up to rounding) and none is negative;
-    // a pass that shades 256 batches spends some time in the shader.
+    // The three shares add up to the tiles' wall time (up to rounding) and none is negative
+    // (the timestamp reads taken out of the timed intervals can leave a cheap shader at 0); the
+    // merge holds the tiles' clear load op, so it is never 0.
     CHECK(st.coverageMs >= 0.0);
-    CHECK(st.mergeMs >= 0.0);
-    CHECK(st.shadeMs > 0.0);
+    CHECK(st.shadeMs >= 0.0);
+    CHECK(st.mergeMs > 0.0);
     CHECK(st.coverageMs + st.shadeMs + st.mergeMs == Approx(st.rasterMs).epsilon(1e-9));
   }
   CHECK(images[0] == images[1]);
