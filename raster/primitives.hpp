@@ -47,7 +47,7 @@ struct DrawData {
   uint8_t components
       [kMaxInterStageLocations]{}; // of each location the fragment stage reads (0: not read)
   // How the output merge writes this draw's fragments, decided once per draw
-  // (raster/render_pass.cpp, planMerge) rather than per batch of 16 lanes.
+  // (raster/tile_kernel.cpp, planMerge) rather than per batch of 16 lanes.
   struct MergePlan {
     uint8_t packed = 0;  // bit i: target i takes the shader's output as is (encoded for all lanes)
     bool direct = false; // the merge's fast path: every written target packed, one sample per

@@ -1,0 +1,82 @@
+// What the tiles of one render pass share: the attachments' addressing, the pass's sample
+// positions and options (PassContext), and the stage-timing clock (TileRasterizer::
+// setStageTiming). Internal to the rasterizer: render_pass.cpp fills it, the tile kernel reads it.
+#pragma once
+#include "core/commands.hpp"
+#include "core/limits.hpp"
+#include "core/resources.hpp"
+#include "raster/pixel_history.hpp"
+#include "raster/primitives.hpp"
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+#if defined(__x86_64__)
+#include <x86intrin.h>
+#endif
+
+namespace tessera::raster {
+
+// A tile's timestamp sums (stage timing): its whole run, its clear, and the timed batches'
+// shader calls and merges.
+struct StageTicks {
+  uint64_t tile = 0, clear = 0, shade = 0, merge = 0, timedBatches = 0;
+};
+
+// Stage timing (TileRasterizer::setStageTiming): a cheap timestamp, used only as shares of the
+// tiles' wall time, so its unit does not matter (the TSC on x86-64: a read costs tens of
+// cycles, where a clock call costs about 20 ns).
+inline uint64_t stageTicks() {
+#if defined(__x86_64__)
+  return __rdtsc();
+#else
+  return uint64_t(std::chrono::steady_clock::now().time_since_epoch().count());
+#endif
+}
+// One batch in this many is timed (the first of a tile, then every 8th): three timestamps on
+// every batch would add about a quarter to a full-screen pass's ~380 cycles per batch.
+constexpr uint64_t kStageSampleEvery = 8;
+// Adds the time from `start` to its end of scope to `merge` (the merge has several returns).
+struct MergeClock {
+  StageTicks* ticks;
+  uint64_t start;
+  ~MergeClock() {
+    if (ticks) ticks->merge += stageTicks() - start;
+  }
+};
+
+struct Attachment {
+  Texture* tex = nullptr;
+  uint32_t level = 0, layer = 0;
+  TextureFormat format = TextureFormat::Undefined;
+  bool unorm = false;
+  // Addressing of the one subresource a pass writes, resolved at the pass start.
+  std::byte* base = nullptr;
+  size_t width = 0, samples = 1, texelBytes = 0;
+  std::byte* at(int x, int y, uint32_t s) const {
+    return base + ((size_t(y) * width + size_t(x)) * samples + s) * texelBytes;
+  }
+};
+
+struct PassContext {
+  const RenderPassCommand* pass;
+  std::vector<DrawData>& draws;
+  Attachment colors[kMaxColorAttachments];
+  uint32_t colorCount = 0;
+  Attachment depth;
+  bool depthAspect = false,
+       stencilAspect = false; // the depth attachment has them (set once per pass)
+  uint32_t samples = 1;
+  uint32_t subpixelBits = 8;
+  int64_t sampleX[4], sampleY[4]; // sample offsets within a pixel, fixed point
+  bool simd = true;
+  PixelHistoryRecorder* history = nullptr;
+  int debugPixel[2] = {-1, -1};
+  bool stageTiming = false;
+};
+
+// The widest texel of any attachment format (rgba32float).
+constexpr size_t kMaxTexelBytes = 16;
+
+} // namespace tessera::raster
