@@ -54,8 +54,12 @@ struct Attachment {
   // Addressing of the one subresource a pass writes, resolved at the pass start.
   std::byte* base = nullptr;
   size_t width = 0, samples = 1, texelBytes = 0;
+  // A row's and a pixel's bytes (width x samples x texelBytes, samples x texelBytes): the offset
+  // is then two independent products, where ((y width + x) samples + s) texelBytes chained three
+  // (the merge and the early depth test address a texel per lane).
+  size_t rowBytes = 0, pixelBytes = 0;
   std::byte* at(int x, int y, uint32_t s) const {
-    return base + ((size_t(y) * width + size_t(x)) * samples + s) * texelBytes;
+    return base + size_t(y) * rowBytes + size_t(x) * pixelBytes + size_t(s) * texelBytes;
   }
 };
 

@@ -107,6 +107,7 @@ Attachment attachmentOf(const TextureView& v) {
   a.width = a.tex->mipWidth(a.level);
   a.samples = a.tex->sampleCount();
   a.texelBytes = a.tex->texelBytes();
+  a.pixelBytes = a.samples * a.texelBytes, a.rowBytes = a.width * a.pixelBytes;
   return a;
 }
 
