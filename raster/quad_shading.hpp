@@ -102,6 +102,11 @@ struct QuadBatch {
   // (computed per batch instead, the full-screen pass measured 4% slower).
   bool rowLayout = false;
   alignas(64) int64_t laneStep[3][N];
+  // Every quad's barycentric weights at its four pixels, lam[i][4 q + p], kept from the early
+  // depth test (one sample per pixel), which computes them exactly as shadeQuads would: the same
+  // int64 edge at the pixel centre, times the triangle's double 1 / area, rounded to float.
+  bool lamCached = false;
+  alignas(64) float lam[3][N];
   // The tile's fragment work so far, and its stage timestamps (mutable: shadeQuads takes the
   // batch as const).
   mutable FragmentWork work;
@@ -187,81 +192,101 @@ template <int N, bool OneTri, bool Timed = false>
   using VLH = typename VectorOf<int64_t, H>::type;
   using VFH = typename VectorOf<float, H>::type;
   VF lam[3];
-  // One triangle: each lane's edge value straight from its sample point, A X + B Y + C at
-  // X = x S + S/2 (and Y alike), three broadcasts per edge instead of per-quad values picked
-  // onto their lanes; for four quads in a row (rowLayout), quad 0's value plus the lane's
-  // precomputed step. The integer sums are exact, so each is the value the per-quad form below
-  // adds up (edgeAt at the quad's first pixel plus the steps to the lane's). The row form
-  // measured the 1080p full-screen pass 4-5% faster (B/A 0.950 and 0.958, sets of 6 alternated
-  // runs) and the PBR frame's tone map 8.2 -> 7.7 ms (medians of 3).
-  if constexpr (OneTri) {
-    const EdgeSetup& es = b.edges[0];
-    VFH piece[3][2];
-    if (b.rowLayout) {
-      const int64_t X0 = quads[0].x * S + S / 2, Y0 = quads[0].y * S + S / 2;
-      for (int i = 0; i < 3; ++i) {
-        const int64_t e0 = edgeAt(es, i, X0, Y0);
-        for (int h = 0; h < N / H; ++h) {
-          VLH step;
-          std::memcpy(&step, b.laneStep[i] + h * H, sizeof step);
-          piece[i][h] =
-              __builtin_convertvector(__builtin_convertvector(step + e0, VDH) * es.invArea, VFH);
+  if (b.lamCached) {
+    // One 16-byte load per quad (the early depth test stored each quad's four weights as one):
+    // a 64-byte load of four such stores still in flight would not forward.
+    using VF4 = typename VectorOf<float, 4>::type;
+    for (int i = 0; i < 3; ++i) {
+      VF4 part[4];
+      for (int q = 0; q < 4; ++q)
+        std::memcpy(&part[q], b.lam[i] + 4 * (q < nQuads && q < N / 4 ? q : 0), sizeof part[q]);
+      if constexpr (N == 4) {
+        lam[i] = part[0];
+      } else {
+        using VF8 = typename VectorOf<float, 8>::type;
+        const VF8 lo = __builtin_shufflevector(part[0], part[1], 0, 1, 2, 3, 4, 5, 6, 7),
+                  hi = __builtin_shufflevector(part[2], part[3], 0, 1, 2, 3, 4, 5, 6, 7);
+        lam[i] =
+            __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+      }
+    }
+  } else
+    // One triangle: each lane's edge value straight from its sample point, A X + B Y + C at
+    // X = x S + S/2 (and Y alike), three broadcasts per edge instead of per-quad values picked
+    // onto their lanes; for four quads in a row (rowLayout), quad 0's value plus the lane's
+    // precomputed step. The integer sums are exact, so each is the value the per-quad form below
+    // adds up (edgeAt at the quad's first pixel plus the steps to the lane's). The row form
+    // measured the 1080p full-screen pass 4-5% faster (B/A 0.950 and 0.958, sets of 6 alternated
+    // runs) and the PBR frame's tone map 8.2 -> 7.7 ms (medians of 3).
+    if constexpr (OneTri) {
+      const EdgeSetup& es = b.edges[0];
+      VFH piece[3][2];
+      if (b.rowLayout) {
+        const int64_t X0 = quads[0].x * S + S / 2, Y0 = quads[0].y * S + S / 2;
+        for (int i = 0; i < 3; ++i) {
+          const int64_t e0 = edgeAt(es, i, X0, Y0);
+          for (int h = 0; h < N / H; ++h) {
+            VLH step;
+            std::memcpy(&step, b.laneStep[i] + h * H, sizeof step);
+            piece[i][h] =
+                __builtin_convertvector(__builtin_convertvector(step + e0, VDH) * es.invArea, VFH);
+          }
         }
+      } else {
+        using VIH = typename VectorOf<int32_t, H>::type;
+        for (int h = 0; h < N / H; ++h) {
+          VIH hx, hy;
+          std::memcpy(&hx, reinterpret_cast<const int32_t*>(&lx) + h * H, sizeof hx);
+          std::memcpy(&hy, reinterpret_cast<const int32_t*>(&ly) + h * H, sizeof hy);
+          const VLH X = __builtin_convertvector(hx, VLH) * S + S / 2,
+                    Y = __builtin_convertvector(hy, VLH) * S + S / 2;
+          for (int i = 0; i < 3; ++i) {
+            const VLH e = X * es.A[i] + Y * es.B[i] + es.C[i];
+            piece[i][h] =
+                __builtin_convertvector(__builtin_convertvector(e, VDH) * es.invArea, VFH);
+          }
+        }
+      }
+      for (int i = 0; i < 3; ++i) {
+        if constexpr (N == H)
+          lam[i] = piece[i][0];
+        else
+          lam[i] = __builtin_shufflevector(piece[i][0], piece[i][1], 0, 1, 2, 3, 4, 5, 6, 7, 8, 9,
+                                           10, 11, 12, 13, 14, 15);
       }
     } else {
-      using VIH = typename VectorOf<int32_t, H>::type;
-      for (int h = 0; h < N / H; ++h) {
-        VIH hx, hy;
-        std::memcpy(&hx, reinterpret_cast<const int32_t*>(&lx) + h * H, sizeof hx);
-        std::memcpy(&hy, reinterpret_cast<const int32_t*>(&ly) + h * H, sizeof hy);
-        const VLH X = __builtin_convertvector(hx, VLH) * S + S / 2,
-                  Y = __builtin_convertvector(hy, VLH) * S + S / 2;
-        for (int i = 0; i < 3; ++i) {
-          const VLH e = X * es.A[i] + Y * es.B[i] + es.C[i];
-          piece[i][h] = __builtin_convertvector(__builtin_convertvector(e, VDH) * es.invArea, VFH);
+      VLH quadOfH, pxH, pyH;
+      for (int lane = 0; lane < H; ++lane)
+        quadOfH[lane] = lane / 4, pxH[lane] = lane & 1, pyH[lane] = (lane >> 1) & 1;
+      for (int i = 0; i < 3; ++i) {
+        int64_t e0[4], stepX[4], stepY[4];
+        double invArea[4];
+        for (int q = 0; q < 4; ++q) {
+          const EdgeSetup& es = b.edges[tq[q]];
+          e0[q] = edgeAt(es, i, qx[q] * S + S / 2, qy[q] * S + S / 2);
+          stepX[q] = es.A[i] * S, stepY[q] = es.B[i] * S, invArea[q] = es.invArea;
         }
-      }
-    }
-    for (int i = 0; i < 3; ++i) {
-      if constexpr (N == H)
-        lam[i] = piece[i][0];
-      else
-        lam[i] = __builtin_shufflevector(piece[i][0], piece[i][1], 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10,
-                                         11, 12, 13, 14, 15);
-    }
-  } else {
-    VLH quadOfH, pxH, pyH;
-    for (int lane = 0; lane < H; ++lane)
-      quadOfH[lane] = lane / 4, pxH[lane] = lane & 1, pyH[lane] = (lane >> 1) & 1;
-    for (int i = 0; i < 3; ++i) {
-      int64_t e0[4], stepX[4], stepY[4];
-      double invArea[4];
-      for (int q = 0; q < 4; ++q) {
-        const EdgeSetup& es = b.edges[tq[q]];
-        e0[q] = edgeAt(es, i, qx[q] * S + S / 2, qy[q] * S + S / 2);
-        stepX[q] = es.A[i] * S, stepY[q] = es.B[i] * S, invArea[q] = es.invArea;
-      }
-      VFH piece[2];
-      for (int h = 0; h < N / H; ++h) {
-        const int q0 = h * H / 4; // first quad of this piece
-        VLH e = VLH{} + e0[q0], ax = VLH{} + stepX[q0], by = VLH{} + stepY[q0];
-        VDH ia = VDH{} + invArea[q0];
-        for (int q = 1; q < H / 4; ++q) {
-          const auto mine = quadOfH == q;
-          e = mine ? VLH{} + e0[q0 + q] : e, ax = mine ? VLH{} + stepX[q0 + q] : ax,
-          by = mine ? VLH{} + stepY[q0 + q] : by, ia = mine ? VDH{} + invArea[q0 + q] : ia;
+        VFH piece[2];
+        for (int h = 0; h < N / H; ++h) {
+          const int q0 = h * H / 4; // first quad of this piece
+          VLH e = VLH{} + e0[q0], ax = VLH{} + stepX[q0], by = VLH{} + stepY[q0];
+          VDH ia = VDH{} + invArea[q0];
+          for (int q = 1; q < H / 4; ++q) {
+            const auto mine = quadOfH == q;
+            e = mine ? VLH{} + e0[q0 + q] : e, ax = mine ? VLH{} + stepX[q0 + q] : ax,
+            by = mine ? VLH{} + stepY[q0 + q] : by, ia = mine ? VDH{} + invArea[q0 + q] : ia;
+          }
+          e += pxH * ax + pyH * by;
+          // weightOf for every lane: float(double(edge) * invArea).
+          piece[h] = __builtin_convertvector(__builtin_convertvector(e, VDH) * ia, VFH);
         }
-        e += pxH * ax + pyH * by;
-        // weightOf for every lane: float(double(edge) * invArea).
-        piece[h] = __builtin_convertvector(__builtin_convertvector(e, VDH) * ia, VFH);
+        if constexpr (N == H)
+          lam[i] = piece[0];
+        else
+          lam[i] = __builtin_shufflevector(piece[0], piece[1], 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11,
+                                           12, 13, 14, 15);
       }
-      if constexpr (N == H)
-        lam[i] = piece[0];
-      else
-        lam[i] = __builtin_shufflevector(piece[0], piece[1], 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11,
-                                         12, 13, 14, 15);
     }
-  }
   const auto store = [](F32<N>& dst, const VF& v) { std::memcpy(dst.v, &v, sizeof v); };
   store(inv.position[0], __builtin_convertvector(lx, VF) + 0.5f);
   store(inv.position[1], __builtin_convertvector(ly, VF) + 0.5f);

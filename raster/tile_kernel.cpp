@@ -130,8 +130,10 @@ template <int N, bool Timed>
   // depths are computed as vectors of the quad's four pixels, the same operations in the same
   // order as depthAt and testedDepth (pixel by pixel, their int64 edges, double weights and
   // NaN-aware clamps were the kernel's hottest lines in the PBR frame). Only covered pixels are
-  // read (a quad's right column may lie past an odd-width target).
-  const auto earlyZQuad = [&](int qx, int qy, uint32_t covered) __attribute__((always_inline)) {
+  // read (a quad's right column may lie past an odd-width target). The weights go to slot of
+  // the batch (QuadBatch::lam), where the quad will be if it passes.
+  const auto earlyZQuad = [&](int qx, int qy, uint32_t covered, int slot)
+      __attribute__((always_inline)) {
     using VL = VectorOf<int64_t, 4>::type;
     using VD = VectorOf<double, 4>::type;
     using VF = VectorOf<float, 4>::type;
@@ -141,6 +143,7 @@ template <int N, bool Timed>
     for (int i = 0; i < 3; ++i)
       b[i] = __builtin_convertvector(
           __builtin_convertvector(es.A[i] * X + es.B[i] * Y + es.C[i], VD) * es.invArea, VF);
+    for (int i = 0; i < 3; ++i) std::memcpy(batch.lam[i] + 4 * slot, &b[i], sizeof b[i]);
     VF z = b[0] * t.z[0] + b[1] * t.z[1] + b[2] * t.z[2];
     z = z + t.depthBias;
     const VF lo = VF{} + vpt.minDepth, hi = VF{} + vpt.maxDepth;
@@ -234,7 +237,7 @@ template <int N, bool Timed>
     if (N == 16 && full && n == 0 && !earlyZ && pc.samples == 1 && cover == ~uint64_t(0)) {
       constexpr uint64_t kEveryPixel = 0x0001000100010001; // sample 0 of each of the four pixels
       // A flush resets only the counts, so the triangle is entered once for the four batches.
-      batch.depthTested = false, batch.tris[0] = &t, batch.edges[0] = es;
+      batch.depthTested = batch.lamCached = false, batch.tris[0] = &t, batch.edges[0] = es;
       // Each lane's edge steps from quad 0's first pixel, the same for the block's four
       // batches: lane 4 q + 2 r + c is 2 q + c columns and r rows away. (Vectors of the
       // columns and rows: the plain lane loop measured the full-screen pass 2-3% slower.)
@@ -296,7 +299,7 @@ template <int N, bool Timed>
           }
         if (earlyZ) {
           if (pc.samples == 1)
-            covered = earlyZQuad(qx, qy, covered);
+            covered = earlyZQuad(qx, qy, covered, n);
           else
             for (int p = 0; p < 4; ++p) {
               for (uint32_t s = 0; s < pc.samples; ++s)
@@ -313,6 +316,7 @@ template <int N, bool Timed>
           covWords |= uint64_t(pc.samples == 1 ? (covered >> p) & 1u : cov[p]) << (16 * p);
         if (mine < 0) {
           batch.depthTested = earlyZ; // one draw per batch, and earlyZ is the draw's
+          batch.lamCached = earlyZ && pc.samples == 1;
           mine = batch.nTris++;
           batch.tris[mine] = &t, batch.edges[mine] = es;
         }
