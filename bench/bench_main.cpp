@@ -831,8 +831,9 @@ int main(int argc, char** argv) {
         md << fmt::format("| {} | {:.1f} | {:.1f} | {:.2f}x |\n", t.name, t.oneMs, t.twoMs,
                           t.oneMs / t.twoMs);
       md << "\n1 and 2 threads alternate frame by frame, 7 frames each (medians), so a busy moment "
-            "slows both; work on the machine that takes one of its two cores slows only the "
-            "2-thread frames.\n";
+            "slows both. Other work on the host that slows one of the two cores slows every "
+            "2-thread frame, but the 1-thread frames only while they run on that core: a ratio "
+            "above 2 means they did.\n";
       md << "\n![pixels](performance/scaling-pixels.svg) "
             "![triangles](performance/scaling-triangles.svg)\n";
       md << "\nMarginal cost between successive points (linear growth keeps it flat): "
