@@ -31,6 +31,30 @@ const float* padLanes(const float* src, int n, float* pad) {
   return pad;
 }
 
+// Whether 64 bytes are all zero: an or-reduction of one vector.
+using Bytes64 = VectorOf<uint64_t, 8>::type;
+inline bool allZero(Bytes64 d) {
+  d |= __builtin_shufflevector(d, d, 4, 5, 6, 7, 0, 1, 2, 3);
+  d |= __builtin_shufflevector(d, d, 2, 3, 0, 1, 6, 7, 4, 5);
+  d |= __builtin_shufflevector(d, d, 1, 0, 3, 2, 5, 4, 7, 6);
+  return d[0] == 0;
+}
+// Whether two runs of 16 four-byte lanes hold the same bits (a NaN matches itself, -0 does not
+// match +0, as memcmp compares): one xor and an or-reduction, where a memcmp call was part of
+// every batch's texture lookup.
+inline bool sameBits16(const void* a, const void* b) {
+  Bytes64 x, y;
+  std::memcpy(&x, a, sizeof x), std::memcpy(&y, b, sizeof y);
+  return allZero(x ^ y);
+}
+// Whether 16 level keys are all key[0].
+inline bool oneKey16(const uint32_t* key) {
+  using Keys = VectorOf<uint32_t, 16>::type;
+  Keys k;
+  std::memcpy(&k, key, sizeof k);
+  return allZero(Bytes64(k ^ (Keys{} + key[0])));
+}
+
 // Texel indices are int64: u = 1e6 with repeat on a 4096-texel texture is 4e9, past int32.
 int64_t wrapIndex(int64_t i, int64_t size, AddressMode mode) {
   switch (mode) {
@@ -957,7 +981,15 @@ bool sampleOneTexel(const Lookup& lk, const SamplerDescriptor& d, int n, LaneOut
   const vec4f t = lk.texel(0, 0, 0);
   for (float c : {t.x, t.y, t.z, t.w})
     if (!std::isfinite(c) || std::signbit(c)) return false;
-  for (int i = 0; i < n; ++i) out.store(i, t);
+  // Channel by channel, so a batch's 16 lanes are one vector store each, which the shader's
+  // vector loads then forward from (lane by lane, they were 64 scalar stores).
+  const auto fill = [n](float* dst, float value) {
+    if (n == Lookup::kMaxLanes)
+      for (int l = 0; l < Lookup::kMaxLanes; ++l) dst[l] = value;
+    else
+      std::fill_n(dst, n, value);
+  };
+  fill(out.x, t.x), fill(out.y, t.y), fill(out.z, t.z), fill(out.w, t.w);
   return true;
 }
 
@@ -965,6 +997,15 @@ bool sampleOneTexel(const Lookup& lk, const SamplerDescriptor& d, int n, LaneOut
 // lane with its own weight of the second level; with oneRun every lane shares key[0].
 void filterByLevels(const Lookup& lk, int base, int m, const float* u, const float* v,
                     const uint32_t* key, const float* f, bool oneRun, LaneOut out) {
+  // A whole batch of one key (the usual case: a batch's quads mostly choose the same levels) is
+  // one run, found by one vector compare instead of the lane loop below.
+  if (!oneRun && m == Lookup::kMaxLanes) oneRun = oneKey16(key);
+  if (oneRun) {
+    Lookup::LaneBlock b;
+    sampleLanes(lk, m, u + base, v + base, Lookup::choiceOf(key[0], f[0]), f, b);
+    scatter(b, base, m, out);
+    return;
+  }
   int first = 0;
   for (int i = 1; i <= m; ++i) {
     if (i < m && (oneRun || key[i] == key[first])) continue;
@@ -1002,24 +1043,27 @@ struct LevelChoiceCache {
   uint32_t key[Lookup::kMaxLanes] = {};
   float f[Lookup::kMaxLanes] = {};
 
+  // lanes: the four derivatives' 16 lanes (dudx, dvdx, dudy, dvdy).
   bool holds(const Lookup& lk, const SamplerDescriptor& d, float b,
-             const float (&lanes)[4][Lookup::kMaxLanes]) const {
+             const float* const (&lanes)[4]) const {
     return mag == d.magFilter && min == d.minFilter && mip == d.mipmapFilter &&
            std::memcmp(&lodMin, &d.lodMinClamp, sizeof lodMin) == 0 &&
            std::memcmp(&lodMax, &d.lodMaxClamp, sizeof lodMax) == 0 && width == lk.width(0) &&
            height == lk.height(0) && levels == lk.levelCount() &&
-           std::memcmp(&bias, &b, sizeof b) == 0 && std::memcmp(deriv, lanes, sizeof deriv) == 0;
+           std::memcmp(&bias, &b, sizeof b) == 0 && sameBits16(deriv[0], lanes[0]) &&
+           sameBits16(deriv[1], lanes[1]) && sameBits16(deriv[2], lanes[2]) &&
+           sameBits16(deriv[3], lanes[3]);
   }
   // Chooses the levels of these lanes and remembers what the choice depended on.
   void choose(const Lookup& lk, const SamplerDescriptor& d, float b,
-              const float (&lanes)[4][Lookup::kMaxLanes]) {
+              const float* const (&lanes)[4]) {
     float lod[Lookup::kMaxLanes];
     lodLanes(lk, d, lanes[0], lanes[1], lanes[2], lanes[3], b, lod);
     lk.chooseLevelsLanes<Lookup::kMaxLanes>(lod, key, f);
     mag = d.magFilter, min = d.minFilter, mip = d.mipmapFilter, lodMin = d.lodMinClamp,
     lodMax = d.lodMaxClamp;
     width = lk.width(0), height = lk.height(0), levels = lk.levelCount(), bias = b;
-    std::memcpy(deriv, lanes, sizeof deriv);
+    for (int k = 0; k < 4; ++k) std::memcpy(deriv[k], lanes[k], sizeof deriv[k]);
   }
 };
 thread_local LevelChoiceCache levelChoiceCache;
@@ -1052,9 +1096,10 @@ void sampleGradLanes(const TextureView& t, const Sampler& s, uint32_t layer, int
       // material samples its albedo and normal maps (one size) with one sampler at one uv.
       LevelChoiceCache& c = levelChoiceCache;
       const float* deriv[4] = {dudx + base, dvdx + base, dudy + base, dvdy + base};
-      float lanes[4][Lookup::kMaxLanes];
-      for (int k = 0; k < 4; ++k)
-        std::memcpy(lanes[k], padLanes<Lookup::kMaxLanes>(deriv[k], m, lanes[k]), sizeof lanes[k]);
+      // A whole batch is read in place; a short one is padded (padLanes).
+      float pad[4][Lookup::kMaxLanes];
+      const float* lanes[4];
+      for (int k = 0; k < 4; ++k) lanes[k] = padLanes<Lookup::kMaxLanes>(deriv[k], m, pad[k]);
       if (!c.holds(lk, d, bias, lanes)) c.choose(lk, d, bias, lanes);
       filterByLevels(lk, base, m, u, v, c.key, c.f, false, out);
     }
