@@ -9,8 +9,7 @@
 
 namespace tessera::raster {
 
-// The output merge's plan for one draw of the pass (see DrawData::MergePlan): the same
-// decisions shadeQuads made per batch from the pipeline and the pass.
+// The decisions shadeQuads' merge would otherwise make per batch (tile_kernel.hpp).
 DrawData::MergePlan planMerge(const PassContext& pc, const RenderPipeline& pipe) {
   const auto& desc = pipe.descriptor();
   const DepthStencilState* ds = desc.depthStencil ? &*desc.depthStencil : nullptr;
