@@ -103,9 +103,9 @@ struct QuadBatch {
   bool rowLayout = false;
   alignas(64) int64_t laneStep[3][N];
   // Every quad's barycentric weights at its four pixels, lam[i][4 q + p], kept from the early
-  // depth test (one sample per pixel), which computes them exactly as shadeQuads would: the same
-  // int64 edge at the pixel centre, times the triangle's double 1 / area, rounded to float.
-  bool lamCached = false;
+  // depth test, which computes them exactly as shadeQuads would: the same int64 edge at the
+  // pixel centre, times the triangle's double 1 / area, rounded to float. Set for every quad of
+  // a depthTested batch at one sample per pixel (the test then runs per quad, earlyZQuad).
   alignas(64) float lam[3][N];
   // The tile's fragment work so far, and its stage timestamps (mutable: shadeQuads takes the
   // batch as const).
@@ -155,9 +155,9 @@ template <int N, bool OneTri, bool Timed = false>
     quadOf[lane] = lane / 4, px[lane] = lane & 1, py[lane] = (lane >> 1) & 1;
   // Unused quads repeat quad 0, so their arithmetic stays finite and their sampling joins quad
   // 0's runs (they are never merged).
-  int qx[4], qy[4], tq[4]; // tq: each quad's index into b.tris
+  int qx[4], qy[4], tq[4], usedQuad[4]; // tq: each quad's index into b.tris
   for (int q = 0; q < 4; ++q) {
-    const int u = q < nQuads && q < N / 4 ? q : 0;
+    const int u = usedQuad[q] = q < nQuads && q < N / 4 ? q : 0;
     qx[q] = quads[u].x, qy[q] = quads[u].y, tq[q] = triOf(u);
   }
   // A per-triangle value on every lane, valueOf(q) being quad q's triangle's: one broadcast for a
@@ -192,14 +192,14 @@ template <int N, bool OneTri, bool Timed = false>
   using VLH = typename VectorOf<int64_t, H>::type;
   using VFH = typename VectorOf<float, H>::type;
   VF lam[3];
-  if (b.lamCached) {
+  if (b.depthTested && pc.samples == 1) { // the early depth test left them in b.lam
     // One 16-byte load per quad (the early depth test stored each quad's four weights as one):
     // a 64-byte load of four such stores still in flight would not forward.
     using VF4 = typename VectorOf<float, 4>::type;
     for (int i = 0; i < 3; ++i) {
       VF4 part[4];
-      for (int q = 0; q < 4; ++q)
-        std::memcpy(&part[q], b.lam[i] + 4 * (q < nQuads && q < N / 4 ? q : 0), sizeof part[q]);
+      for (int q = 0; q < N / 4; ++q)
+        std::memcpy(&part[q], b.lam[i] + 4 * usedQuad[q], sizeof part[q]);
       if constexpr (N == 4) {
         lam[i] = part[0];
       } else {

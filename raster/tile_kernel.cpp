@@ -236,7 +236,7 @@ template <int N, bool Timed>
     if (N == 16 && full && n == 0 && !earlyZ && pc.samples == 1 && cover == ~uint64_t(0)) {
       constexpr uint64_t kEveryPixel = 0x0001000100010001; // sample 0 of each of the four pixels
       // A flush resets only the counts, so the triangle is entered once for the four batches.
-      batch.depthTested = batch.lamCached = false, batch.tris[0] = &t, batch.edges[0] = es;
+      batch.depthTested = false, batch.tris[0] = &t, batch.edges[0] = es;
       // Each lane's edge steps from quad 0's first pixel, the same for the block's four
       // batches: lane 4 q + 2 r + c is 2 q + c columns and r rows away. (Vectors of the
       // columns and rows: the plain lane loop measured the full-screen pass 2-3% slower.)
@@ -315,7 +315,6 @@ template <int N, bool Timed>
           covWords |= uint64_t(pc.samples == 1 ? (covered >> p) & 1u : cov[p]) << (16 * p);
         if (mine < 0) {
           batch.depthTested = earlyZ; // one draw per batch, and earlyZ is the draw's
-          batch.lamCached = earlyZ && pc.samples == 1;
           mine = batch.nTris++;
           batch.tris[mine] = &t, batch.edges[mine] = es;
         }

@@ -1008,7 +1008,7 @@ void filterByLevels(const Lookup& lk, int base, int m, const float* u, const flo
   }
   int first = 0;
   for (int i = 1; i <= m; ++i) {
-    if (i < m && (oneRun || key[i] == key[first])) continue;
+    if (i < m && key[i] == key[first]) continue;
     Lookup::LaneBlock b;
     sampleLanes(lk, i - first, u + base + first, v + base + first,
                 Lookup::choiceOf(key[first], f[first]), f + first, b);
