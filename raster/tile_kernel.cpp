@@ -5,6 +5,7 @@
 #include "raster/quad_shading.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cstring>
 
 namespace tessera::raster {
@@ -265,70 +266,87 @@ template <int N, bool Timed>
       }
       return;
     }
+    // One quad with a covered sample: cov holds each pixel's covered-sample bits (MSAA only),
+    // covered bit p whether pixel p has one.
+    const auto visitQuad = [&](int qx, int qy, uint32_t covered, uint16_t(&cov)[4])
+        __attribute__((always_inline)) {
+      // A pixel an earlier triangle's pending quad covers: that quad is merged first (before
+      // this quad's early depth test reads the depth it may write).
+      for (int q = 0; q < ownFirst; ++q)
+        if (batch.quads[q].x == qx && batch.quads[q].y == qy &&
+            ((laneCover >> (4 * q)) & covered)) {
+          flush(false);
+          break;
+        }
+      if (earlyZ) {
+        if (pc.samples == 1)
+          covered = earlyZQuad(qx, qy, covered, n);
+        else
+          for (int p = 0; p < 4; ++p) {
+            for (uint32_t s = 0; s < pc.samples; ++s)
+              if (((cov[p] >> s) & 1u) && !passesEarlyZ(qx + (p & 1), qy + (p >> 1), s))
+                cov[p] &= uint16_t(~(1u << s));
+            covered = (covered & ~(1u << p)) | uint32_t(cov[p] != 0) << p;
+          }
+        if (!covered) return;
+      }
+      // The four coverage words go in as one 8-byte store (four 2-byte stores stall the
+      // 8-byte copy that follows).
+      uint64_t covWords = 0;
+      for (int p = 0; p < 4; ++p)
+        covWords |= uint64_t(pc.samples == 1 ? (covered >> p) & 1u : cov[p]) << (16 * p);
+      if (mine < 0) {
+        batch.depthTested = earlyZ; // one draw per batch, and earlyZ is the draw's
+        mine = batch.nTris++;
+        batch.tris[mine] = &t, batch.edges[mine] = es;
+      }
+      // x and y go in as one 8-byte store: shadeQuads reads them as one 8-byte load, which
+      // two 4-byte stores still in flight cannot forward to (measured: a stall on every batch).
+      QuadWork& qw = batch.quads[n];
+      const int xy[2] = {qx, qy};
+      static_assert(offsetof(QuadWork, y) == offsetof(QuadWork, x) + sizeof(int));
+      std::memcpy(&qw.x, xy, sizeof xy);
+      static_assert(sizeof qw.coverage == sizeof covWords);
+      std::memcpy(qw.coverage, &covWords, sizeof covWords);
+      batch.triOf[n] = uint8_t(mine);
+      laneCover |= covered << (4 * n);
+      if (++n == N / 4) flush(true);
+    };
+    if (pc.samples == 1) {
+      // The quads with a covered pixel are the set bits of a mask (bit 8 r + c for the quad at
+      // column c and row r of the block, both even), visited in the order of the loop below
+      // (rows, then columns) without a test of each empty quad.
+      constexpr uint64_t kQuadCorners = 0x0055005500550055; // even columns of even rows
+      uint64_t quads = (cover | cover >> 1 | cover >> 8 | cover >> 9) & kQuadCorners;
+      uint16_t none[4] = {};
+      while (quads) {
+        const int sh = std::countr_zero(quads);
+        quads &= quads - 1;
+        const uint32_t covered = (uint32_t(cover >> sh) & 3u) | (uint32_t(cover >> (sh + 8)) & 3u)
+                                                                    << 2;
+        visitQuad(bx + (sh & 7), by + (sh >> 3), covered, none);
+      }
+      return;
+    }
     for (int qy = bys & ~1; qy <= bye; qy += 2)
       for (int qx = bxs & ~1; qx <= bxe; qx += 2) {
         uint16_t cov[4] = {}; // per pixel: covered-sample bits
         uint32_t covered = 0; // bit p: pixel p has a covered sample
-        if (pc.samples == 1) {
-          const int sh = (qy - by) * 8 + (qx - bx);
-          covered = (uint32_t(cover >> sh) & 3u) | (uint32_t(cover >> (sh + 8)) & 3u) << 2;
-        } else
-          for (int p = 0; p < 4; ++p) {
-            int px = qx + (p & 1), py = qy + (p >> 1);
-            if (px < x0 || px > x1 || py < y0 || py > y1) continue; // outside bbox/scissor/tile
-            cov[p] = full ? allSamples : 0;
-            if (!full)
-              for (uint32_t s = 0; s < pc.samples; ++s) {
-                int64_t X = px * S + pc.sampleX[s], Y = py * S + pc.sampleY[s];
-                bool in = true;
-                for (int i = 0; i < 3 && in; ++i)
-                  in = es.A[i] * X + es.B[i] * Y + es.C[i] + t.edgeBias[i] >= 0;
-                cov[p] |= uint16_t(in) << s;
-              }
-            covered |= uint32_t(cov[p] != 0) << p;
-          }
-        if (!covered) continue;
-        // A pixel an earlier triangle's pending quad covers: that quad is merged first (before
-        // this quad's early depth test reads the depth it may write).
-        for (int q = 0; q < ownFirst; ++q)
-          if (batch.quads[q].x == qx && batch.quads[q].y == qy &&
-              ((laneCover >> (4 * q)) & covered)) {
-            flush(false);
-            break;
-          }
-        if (earlyZ) {
-          if (pc.samples == 1)
-            covered = earlyZQuad(qx, qy, covered, n);
-          else
-            for (int p = 0; p < 4; ++p) {
-              for (uint32_t s = 0; s < pc.samples; ++s)
-                if (((cov[p] >> s) & 1u) && !passesEarlyZ(qx + (p & 1), qy + (p >> 1), s))
-                  cov[p] &= uint16_t(~(1u << s));
-              covered = (covered & ~(1u << p)) | uint32_t(cov[p] != 0) << p;
+        for (int p = 0; p < 4; ++p) {
+          int px = qx + (p & 1), py = qy + (p >> 1);
+          if (px < x0 || px > x1 || py < y0 || py > y1) continue; // outside bbox/scissor/tile
+          cov[p] = full ? allSamples : 0;
+          if (!full)
+            for (uint32_t s = 0; s < pc.samples; ++s) {
+              int64_t X = px * S + pc.sampleX[s], Y = py * S + pc.sampleY[s];
+              bool in = true;
+              for (int i = 0; i < 3 && in; ++i)
+                in = es.A[i] * X + es.B[i] * Y + es.C[i] + t.edgeBias[i] >= 0;
+              cov[p] |= uint16_t(in) << s;
             }
-          if (!covered) continue;
+          covered |= uint32_t(cov[p] != 0) << p;
         }
-        // The four coverage words go in as one 8-byte store (four 2-byte stores stall the
-        // 8-byte copy that follows).
-        uint64_t covWords = 0;
-        for (int p = 0; p < 4; ++p)
-          covWords |= uint64_t(pc.samples == 1 ? (covered >> p) & 1u : cov[p]) << (16 * p);
-        if (mine < 0) {
-          batch.depthTested = earlyZ; // one draw per batch, and earlyZ is the draw's
-          mine = batch.nTris++;
-          batch.tris[mine] = &t, batch.edges[mine] = es;
-        }
-        // x and y go in as one 8-byte store: shadeQuads reads them as one 8-byte load, which
-        // two 4-byte stores still in flight cannot forward to (measured: a stall on every batch).
-        QuadWork& qw = batch.quads[n];
-        const int xy[2] = {qx, qy};
-        static_assert(offsetof(QuadWork, y) == offsetof(QuadWork, x) + sizeof(int));
-        std::memcpy(&qw.x, xy, sizeof xy);
-        static_assert(sizeof qw.coverage == sizeof covWords);
-        std::memcpy(qw.coverage, &covWords, sizeof covWords);
-        batch.triOf[n] = uint8_t(mine);
-        laneCover |= covered << (4 * n);
-        if (++n == N / 4) flush(true);
+        if (covered) visitQuad(qx, qy, covered, cov);
       }
   };
   // A small triangle (PBR spheres: a few pixels each) whose clipped box fits in one 8x8 block
