@@ -557,14 +557,15 @@ int main(int argc, char** argv) {
     if (m.work.empty() && frames > 0) {
       FragmentWork fw = rasterizerOf(*device)->stats().fragments;
       fw.batches /= frames, fw.quads /= frames, fw.coveredLanes /= frames,
-          fw.samplesWritten /= frames;
+          fw.samplesWritten /= frames, fw.packedBatches /= frames;
       m.work.push_back({"full-screen pass", fw});
     }
     if (!only.empty())
       for (const auto& [pass, fw] : m.work)
-        std::fprintf(stderr, "  work %-20s %llu batches, %llu quads, %.1f%% helper lanes\n",
+        std::fprintf(stderr,
+                     "  work %-20s %llu batches, %llu quads, %.1f%% helper lanes, %llu packed\n",
                      pass.c_str(), (unsigned long long)fw.batches, (unsigned long long)fw.quads,
-                     100.0 * fw.helperShare());
+                     100.0 * fw.helperShare(), (unsigned long long)fw.packedBatches);
     fs::path trace = fs::path(out) / "traces" / w.name;
     fs::create_directories(trace.parent_path());
     if (!replay.empty() && !skipDawn) {
@@ -842,13 +843,18 @@ int main(int argc, char** argv) {
     }
     md << "\n## Fragment work\n\nWhat one frame of each workload shades (`tessera render "
           "--stats` prints the same): batches of 16 lanes, their 2x2 quads, the lanes that cover "
-          "a pixel (the rest are helper lanes, shaded so that the covered ones have derivatives, "
-          "as on a GPU) and the samples written.\n\n| workload | pass | batches | quads | "
-          "covered lanes | helper lanes | samples written |\n|---|---|---|---|---|---|---|\n";
+          "a pixel (the rest are helper lanes, which give the covered ones their derivatives, as "
+          "on "
+          "a GPU) and the samples written. Where the entry point allows it, a batch with helper "
+          "lanes is not shaded as it is: its covered lanes are shaded packed 16 to a batch, after "
+          "their derivatives are taken over the quads (the last column).\n\n| workload | pass | "
+          "batches | quads | covered lanes | helper lanes | samples written | packed batches "
+          "|\n|---|---|---|---|---|---|---|---|\n";
     for (const Measured& m : results)
       for (const auto& [pass, fw] : m.work)
-        md << fmt::format("| {} | {} | {} | {} | {} | {:.1f}% | {} |\n", m.name, pass, fw.batches,
-                          fw.quads, fw.coveredLanes, 100.0 * fw.helperShare(), fw.samplesWritten);
+        md << fmt::format("| {} | {} | {} | {} | {} | {:.1f}% | {} | {} |\n", m.name, pass,
+                          fw.batches, fw.quads, fw.coveredLanes, 100.0 * fw.helperShare(),
+                          fw.samplesWritten, fw.packedBatches);
     md << "\n## Memory\n\nEach workload in a fresh process: growth of the resident set from before "
           "the device exists to "
           "its peak over setup and two frames, against what the frame must hold (the graph's peak "

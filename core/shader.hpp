@@ -59,7 +59,16 @@ struct VertexInvocation {
   const BindingTable* bindings = nullptr;
 };
 
-// A batch of N fragment lanes, in 2x2 quads (lane order per quad: (0,0) (1,0) (0,1) (1,1)).
+// Each lane's coarse derivatives of one @location input (EntryPoint::derivativeInput), taken
+// over the lane's own quad before the lanes were packed (EntryPoint::packsLanes).
+template <int N>
+struct InputDerivatives {
+  F32<N> ddx[4], ddy[4];
+};
+
+// A batch of N fragment lanes, in 2x2 quads (lane order per quad: (0,0) (1,0) (0,1) (1,1)), or,
+// for an entry point that allows it (EntryPoint::packsLanes), N covered fragments of any quads
+// of one draw and one facing, with no helper lanes (inputDerivatives set).
 template <int N>
 struct FragmentInvocation {
   static constexpr int kLanes = N;
@@ -73,6 +82,9 @@ struct FragmentInvocation {
   F32<N> fragDepth;                      // written only if the entry point says so
   LaneMask discardMask = 0;              // lanes that executed `discard`
   const BindingTable* bindings = nullptr;
+  // Packed lanes only: the derivatives of EntryPoint::derivativeInput (null for quads, whose
+  // derivatives come from their lanes; see wgsl::dpdxInput).
+  const InputDerivatives<N>* inputDerivatives = nullptr;
 };
 
 using VertexEntryFn = void (*)(VertexInvocation&);
@@ -88,6 +100,14 @@ struct EntryPoint {
   std::vector<StageVariable> outputs; // vertex: inter-stage; fragment: colour targets
   bool writesFragDepth = false;
   bool usesDiscard = false;
+  // The rasterizer may shade this fragment entry point's covered fragments packed 16 to a batch,
+  // from any quads, with no helper lanes. Only for an entry point that reads no per-quad value
+  // (primitive_index) and takes no derivative except those of one input, derivativeInput, read
+  // through wgsl::dpdxInput / dpdyInput (as textureSample at that input's value does): helper
+  // lanes exist only for derivatives, and these are taken over the quads before packing, so
+  // every result is the same as shading the quads.
+  bool packsLanes = false;
+  int derivativeInput = -1; // the @location whose derivatives are taken; -1: none
   VertexEntryFn vertex = nullptr;
   FragmentEntryRefFn fragmentRef = nullptr;
   FragmentEntrySimdFn fragmentSimd = nullptr;

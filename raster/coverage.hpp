@@ -49,8 +49,11 @@ inline EdgeSetup edgesOf(const Triangle& t) {
          barycentric(es, 2, X, Y) * t.z[2];
 }
 // The depth the depth test sees: biased, then clamped to the viewport's range.
+[[gnu::always_inline]] inline float testedDepth(float z, float depthBias, const Viewport& vp) {
+  return minNum(maxNum(z + depthBias, vp.minDepth), vp.maxDepth);
+}
 [[gnu::always_inline]] inline float testedDepth(float z, const Triangle& t, const Viewport& vp) {
-  return minNum(maxNum(z + t.depthBias, vp.minDepth), vp.maxDepth);
+  return testedDepth(z, t.depthBias, vp);
 }
 
 // The coverage of an 8x8-pixel block at one sample position per pixel (offset sx, sy in fixed

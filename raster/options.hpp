@@ -19,6 +19,10 @@ struct RasterOptions {
   bool exactTexelWeights = false;
   // Shade with the SIMD path (16 lanes); false runs the scalar reference path (4 lanes, one quad).
   bool simd = true;
+  // Shade the covered fragments of entry points that allow it (EntryPoint::packsLanes) packed 16
+  // to a batch, without the helper lanes their quads carry; false shades every quad batch as it
+  // is. The images are the same either way (tests/raster/lane_packing_test.cpp).
+  bool packLanes = true;
   // Fragment debugging (--debug-pixel): the quad containing this pixel runs the scalar reference
   // path and calls tessera_debug_fragment() first; -1 disables.
   int debugPixelX = -1, debugPixelY = -1;

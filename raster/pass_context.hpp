@@ -19,9 +19,10 @@
 namespace tessera::raster {
 
 // A tile's timestamp sums (stage timing): its whole run, its clear, and the timed batches'
-// shader calls and merges.
+// shader calls and merges, for quad batches and for batches of packed lanes (lane_pool.hpp).
 struct StageTicks {
   uint64_t tile = 0, clear = 0, shade = 0, merge = 0, timedBatches = 0;
+  uint64_t packedShade = 0, packedMerge = 0, timedPacked = 0;
 };
 
 // Stage timing (TileRasterizer::setStageTiming): a cheap timestamp, used only as shares of the
@@ -37,12 +38,13 @@ inline uint64_t stageTicks() {
 // One batch in this many is timed (the first of a tile, then every 8th): three timestamps on
 // every batch would add about a quarter to a full-screen pass's ~380 cycles per batch.
 constexpr uint64_t kStageSampleEvery = 8;
-// Adds the time from `start` to its end of scope to `merge` (the merge has several returns).
+// Adds the time from `start` to its end of scope to *sum, if set (the merge has several
+// returns).
 struct MergeClock {
-  StageTicks* ticks;
+  uint64_t* sum;
   uint64_t start;
   ~MergeClock() {
-    if (ticks) ticks->merge += stageTicks() - start;
+    if (sum) *sum += stageTicks() - start;
   }
 };
 
@@ -78,6 +80,7 @@ struct PassContext {
   PixelHistoryRecorder* history = nullptr;
   int debugPixel[2] = {-1, -1};
   bool stageTiming = false;
+  bool packLanes = true; // RasterOptions::packLanes
 };
 
 // The widest texel of any attachment format (rgba32float).

@@ -7,6 +7,8 @@
 #include "core/pipeline.hpp"
 #include "core/shader.hpp"
 #include "raster/coverage.hpp"
+#include "raster/direct_merge.hpp"
+#include "raster/lane_pool.hpp"
 #include "raster/output_merge.hpp"
 #include "raster/pass_context.hpp"
 #include "raster/pixel_history.hpp"
@@ -16,39 +18,6 @@
 #include <cstring>
 
 namespace tessera::raster {
-
-// A texel copy of a known-small size as a fixed-size move (a variable-size memcpy is a call).
-[[gnu::always_inline]] inline void copyTexel(std::byte* dst, const std::byte* src, size_t bytes) {
-  switch (bytes) {
-  case 1:
-    std::memcpy(dst, src, 1);
-    return;
-  case 2:
-    std::memcpy(dst, src, 2);
-    return;
-  case 4:
-    std::memcpy(dst, src, 4);
-    return;
-  case 8:
-    std::memcpy(dst, src, 8);
-    return;
-  case 16:
-    std::memcpy(dst, src, 16);
-    return;
-  case 32:
-    std::memcpy(dst, src, 32);
-    return;
-  default:
-    std::memcpy(dst, src, bytes);
-  }
-}
-
-// The depth stored at one sample of the depth attachment (what the depth test compares with).
-[[gnu::always_inline]] inline float storedDepth(TextureFormat format, const std::byte* texel) {
-  float stored[4];
-  loadTexel(format, texel, stored);
-  return stored[0];
-}
 
 // The 16 packed texels of four side-by-side quads (lane 4 q + 2 r + c is quad q's pixel (c, r))
 // written as the two rows of 8 texels they form: quad q's row r is the 64-bit element 2 q + r of
@@ -111,6 +80,8 @@ struct QuadBatch {
   // batch as const).
   mutable FragmentWork work;
   mutable StageTicks ticks;
+  // The tile's covered fragments waiting to be shaded packed (lane_pool.hpp; SIMD path only).
+  mutable LanePool pool;
 };
 
 // Shades the batch's quads and merges their covered samples. OneTri: the batch holds one
@@ -328,6 +299,55 @@ template <int N, bool OneTri, bool Timed = false>
         store(out, (pw[0] * a0 + pw[1] * a1 + pw[2] * a2) * rsum);
     }
   }
+  // Entry points that allow it (EntryPoint::packsLanes) shade a batch that has helper lanes as
+  // packed fragments (lane_pool.hpp): the quads were interpolated whole above, and the one
+  // differentiated input's derivatives are taken over them here (wgsl::dpdxCoarse's differences),
+  // so each covered lane keeps exactly the values the quad batch would shade it with. A batch
+  // with no helper lane is shaded as it is.
+  if constexpr (N == 16)
+    if (laneCover != 0xFFFFu && fs && fs->packsLanes && pc.packLanes && d.merge.direct) {
+      if (timed) ++b.ticks.timedBatches; // a timed batch whose shading and merge are 0
+      LanePool& pool = b.pool;
+      if (pool.n &&
+          (pool.draw != t0.draw || pool.front != t0.front || pool.depthTested != b.depthTested))
+        shadePackedLanes(pc, pool, pool.n, Timed, b.work, b.ticks);
+      pool.draw = t0.draw, pool.front = t0.front, pool.depthTested = b.depthTested;
+      const int at = pool.n;
+      VF bias;
+      spread(bias, [&](int q) { return b.tris[tq[q]]->depthBias; });
+      compressLanes(&lx, laneCover, pool.x + at), compressLanes(&ly, laneCover, pool.y + at);
+      compressLanes(inv.position[2].v, laneCover, pool.z + at);
+      compressLanes(inv.position[3].v, laneCover, pool.invW + at);
+      compressLanes(&bias, laneCover, pool.depthBias + at);
+      for (uint32_t loc = 0; loc < d.locations; ++loc)
+        for (int c = 0; c < d.components[loc]; ++c)
+          compressLanes(inv.inputs[loc][c].v, laneCover, pool.inputs[loc][c] + at);
+      if (fs->derivativeInput >= 0)
+        for (int c = 0; c < 4; ++c) {
+          VF v;
+          std::memcpy(&v, inv.inputs[fs->derivativeInput][c].v, sizeof v);
+          // Each quad's lanes 1 and 2 less its lane 0, on all four of its lanes.
+          const VF v0 = __builtin_shufflevector(v, v, 0, 0, 0, 0, 4, 4, 4, 4, 8, 8, 8, 8, 12, 12,
+                                                12, 12),
+                   v1 = __builtin_shufflevector(v, v, 1, 1, 1, 1, 5, 5, 5, 5, 9, 9, 9, 9, 13, 13,
+                                                13, 13),
+                   v2 = __builtin_shufflevector(v, v, 2, 2, 2, 2, 6, 6, 6, 6, 10, 10, 10, 10, 14,
+                                                14, 14, 14);
+          const VF dx = v1 - v0, dy = v2 - v0;
+          compressLanes(&dx, laneCover, pool.ddx[c] + at);
+          compressLanes(&dy, laneCover, pool.ddy[c] + at);
+        }
+      for (int q = 0; q < nQuads; ++q) {
+        const uint32_t c = (laneCover >> (4 * q)) & 15u;
+        const int col = quads[q].x - pool.tileX, row = quads[q].y - pool.tileY;
+        pool.pending[row] |= uint64_t(c & 3u) << col;
+        pool.pending[row + 1] |= uint64_t(c >> 2) << col;
+      }
+      pool.n += std::popcount(laneCover);
+      if (pool.n >= LanePool::kBatch)
+        shadePackedLanes(pc, pool, LanePool::kBatch, Timed, b.work, b.ticks);
+      return;
+    }
   const uint64_t shadeStart = timed ? stageTicks() : 0;
   if (fs) {
     if constexpr (N == 16) {
@@ -351,7 +371,7 @@ template <int N, bool OneTri, bool Timed = false>
 
   const uint64_t mergeStart = timed ? stageTicks() : 0;
   if (timed) b.ticks.shade += mergeStart - shadeStart, ++b.ticks.timedBatches;
-  const MergeClock mergeClock{timed ? &b.ticks : nullptr, mergeStart};
+  const MergeClock mergeClock{timed ? &b.ticks.merge : nullptr, mergeStart};
 
   // Output merge, per covered sample of every non-helper lane. Targets written without blending
   // or masks (and no pixel history, which needs each value) take the shader's output as is:
@@ -371,27 +391,16 @@ template <int N, bool OneTri, bool Timed = false>
   // The common case: one sample per pixel, no stencil, no pixel history, every written target
   // pre-encoded. The same tests as the general loop below, without its per-sample branches.
   if (plan.direct) {
-    const bool writesDepth = fs && fs->writesFragDepth;
     // The lanes written: covered, not discarded, sample 0 in the pipeline's mask, and through
     // the depth test (in lane order; a batch's quads are distinct pixels).
     uint32_t write = (sampleMask & 1u) ? laneCover & ~inv.discardMask : 0u;
-    if (hasDepth && (depthWrite || !b.depthTested))
-      for (uint32_t m = write; m; m &= m - 1) {
-        const int lane = std::countr_zero(m), q = lane / 4, p = lane % 4;
-        const int px = quads[q].x + (p & 1), py = quads[q].y + (p >> 1);
-        const float z = testedDepth(writesDepth ? inv.fragDepth[lane] : inv.position[2][lane],
-                                    *b.tris[triOf(q)], cmd.viewport);
-        std::byte* dsTexel = pc.depth.at(px, py, 0);
-        if (!b.depthTested &&
-            !compare(ds->depthCompare, z, storedDepth(pc.depth.format, dsTexel))) {
-          write &= ~(1u << lane);
-          continue;
-        }
-        if (depthWrite) {
-          const float nz[4] = {z, 0, 0, 0};
-          storeTexel(pc.depth.format, nz, dsTexel);
-        }
-      }
+    write = depthStep(
+        pc, d, inv, write, b.depthTested,
+        [&](int lane) {
+          const int q = lane / 4, p = lane % 4;
+          return std::pair{quads[q].x + (p & 1), quads[q].y + (p >> 1)};
+        },
+        [&](int lane) { return b.tris[triOf(lane / 4)]->depthBias; });
     b.work.samplesWritten += uint64_t(std::popcount(write));
     if (!write) return;
     // Four quads side by side, written whole (full-screen passes, large triangles): each of the

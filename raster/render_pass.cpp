@@ -135,6 +135,7 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
   pc.samples = pass.sampleCount;
   pc.subpixelBits = options_.subpixelBits;
   pc.simd = options_.simd;
+  pc.packLanes = options_.packLanes;
   pc.history = history_;
   pc.debugPixel[0] = options_.debugPixelX, pc.debugPixel[1] = options_.debugPixelY;
   pc.stageTiming = stageTiming_;
@@ -332,8 +333,13 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
       const StageTicks& k = tileTicks[ti];
       const double scale =
           k.timedBatches ? double(tileWork[ti].batches) / double(k.timedBatches) : 0.0;
-      total += double(k.tile), shade += net(k.shade, k.timedBatches) * scale;
-      merge += net(k.merge, k.timedBatches) * scale + double(k.clear);
+      const double packedScale =
+          k.timedPacked ? double(tileWork[ti].packedBatches) / double(k.timedPacked) : 0.0;
+      total += double(k.tile);
+      shade +=
+          net(k.shade, k.timedBatches) * scale + net(k.packedShade, k.timedPacked) * packedScale;
+      merge += net(k.merge, k.timedBatches) * scale +
+               net(k.packedMerge, k.timedPacked) * packedScale + double(k.clear);
     }
     if (total > 0) {
       shade = std::min(shade, total), merge = std::min(merge, total - shade);

@@ -4,20 +4,22 @@
 
 namespace tessera {
 
-// What the fragment stage did: batches shaded (16 lanes on the SIMD path, one quad on the
+// What the fragment stage did: batches of quads (16 lanes on the SIMD path, one quad on the
 // reference path), their quads, the lanes of those quads that cover a sample (the rest are
 // helper lanes, shaded only for derivatives), and the samples that passed every test and reached
-// the colour write.
+// the colour write. Where the entry point allows it (EntryPoint::packsLanes), a quad batch with
+// helper lanes is not shaded itself: its covered lanes are shaded packed 16 to a batch, counted
+// in packedBatches.
 struct FragmentWork {
-  uint64_t batches = 0, quads = 0, coveredLanes = 0, samplesWritten = 0;
+  uint64_t batches = 0, quads = 0, coveredLanes = 0, samplesWritten = 0, packedBatches = 0;
   FragmentWork& operator+=(const FragmentWork& o) {
     batches += o.batches, quads += o.quads, coveredLanes += o.coveredLanes,
-        samplesWritten += o.samplesWritten;
+        samplesWritten += o.samplesWritten, packedBatches += o.packedBatches;
     return *this;
   }
   FragmentWork operator-(const FragmentWork& o) const {
     return {batches - o.batches, quads - o.quads, coveredLanes - o.coveredLanes,
-            samplesWritten - o.samplesWritten};
+            samplesWritten - o.samplesWritten, packedBatches - o.packedBatches};
   }
   // The share of shaded lanes that cover no sample, in [0, 1].
   double helperShare() const {

@@ -236,6 +236,9 @@ template <int N, bool Timed>
     // below would build.
     if (N == 16 && full && n == 0 && !earlyZ && pc.samples == 1 && cover == ~uint64_t(0)) {
       constexpr uint64_t kEveryPixel = 0x0001000100010001; // sample 0 of each of the four pixels
+      // Packed fragments waiting on this block's pixels are merged first (see visitQuad).
+      if (batch.pool.pendingInBlock(bx, by))
+        shadePackedLanes(pc, batch.pool, batch.pool.n, Timed, batch.work, batch.ticks);
       // A flush resets only the counts, so the triangle is entered once for the four batches.
       batch.depthTested = false, batch.tris[0] = &t, batch.edges[0] = es;
       // Each lane's edge steps from quad 0's first pixel, the same for the block's four
@@ -277,6 +280,13 @@ template <int N, bool Timed>
             ((laneCover >> (4 * q)) & covered)) {
           flush(false);
           break;
+        }
+      // The same for a pixel a packed fragment waiting in the pool covers (after the flush
+      // above, which may have put the batch's quads there).
+      if constexpr (N == 16)
+        if (batch.pool.pendingIn(qx, qy) & covered) {
+          flush(false);
+          shadePackedLanes(pc, batch.pool, batch.pool.n, Timed, batch.work, batch.ticks);
         }
       if (earlyZ) {
         if (pc.samples == 1)
@@ -370,6 +380,7 @@ template <int N, bool Timed>
 FragmentWork rasterizeTileWith(PassContext& pc, const std::vector<const Triangle*>& tris, int x0,
                                int y0, int x1, int y1, StageTicks& ticks) {
   QuadBatch<N> batch;
+  batch.pool.tileX = x0, batch.pool.tileY = y0;
   for (const Triangle* t : tris) {
     if constexpr (N == 16)
       Timed ? rasterTriangleInTileSimdTimed(pc, batch, *t, x0, y0, x1, y1)
@@ -378,6 +389,7 @@ FragmentWork rasterizeTileWith(PassContext& pc, const std::vector<const Triangle
       rasterTriangleInTileImpl<N, Timed>(pc, batch, *t, x0, y0, x1, y1);
   }
   flushQuads<N, Timed>(pc, batch);
+  if (batch.pool.n) shadePackedLanes(pc, batch.pool, batch.pool.n, Timed, batch.work, batch.ticks);
   ticks = batch.ticks;
   return batch.work;
 }

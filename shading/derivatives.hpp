@@ -2,6 +2,7 @@
 // Coarse: one difference per quad (top row / left column); fine: per row or column.
 #pragma once
 #include "core/lanes.hpp"
+#include "core/shader.hpp"
 
 #include <cmath>
 
@@ -56,6 +57,19 @@ template <int N>
 F32<N> fwidth(const F32<N>& v) {
   return F32<N>::zip(dpdx(v), dpdy(v),
                      [](float a, float b) { return std::fabs(a) + std::fabs(b); });
+}
+
+// dpdx / dpdy of component c of the @location(location) input, as the implicit derivatives of
+// textureSample at that input see it: from the quad's lanes, or on packed lanes
+// (EntryPoint::packsLanes) from the derivatives taken over each lane's quad before packing (the
+// same differences of the same values). location must be the entry point's derivativeInput.
+template <int N>
+F32<N> dpdxInput(const FragmentInvocation<N>& f, uint32_t location, int c) {
+  return f.inputDerivatives ? f.inputDerivatives->ddx[c] : dpdx(f.inputs[location][c]);
+}
+template <int N>
+F32<N> dpdyInput(const FragmentInvocation<N>& f, uint32_t location, int c) {
+  return f.inputDerivatives ? f.inputDerivatives->ddy[c] : dpdy(f.inputs[location][c]);
 }
 
 } // namespace tessera::wgsl

@@ -111,6 +111,16 @@ Vec4<F32<N>> textureSample(const TextureView& t, const Sampler& s, const Vec2<F3
   return textureSampleGrad(t, s, uv, Vec2<F32<N>>{dpdx(uv.x), dpdx(uv.y)},
                            Vec2<F32<N>>{dpdy(uv.x), dpdy(uv.y)});
 }
+// textureSample(t, s, uv) where uv is the @location(location) input's x and y, unchanged: the
+// same result, its implicit derivatives read through dpdxInput / dpdyInput, so that it also
+// runs on packed lanes (location must be the entry point's EntryPoint::derivativeInput).
+template <int N>
+Vec4<F32<N>> textureSampleAtInput(const TextureView& t, const Sampler& s,
+                                  const FragmentInvocation<N>& f, uint32_t location) {
+  return textureSampleGrad(t, s, Vec2<F32<N>>{f.inputs[location][0], f.inputs[location][1]},
+                           Vec2<F32<N>>{dpdxInput(f, location, 0), dpdxInput(f, location, 1)},
+                           Vec2<F32<N>>{dpdyInput(f, location, 0), dpdyInput(f, location, 1)});
+}
 template <int N>
 Vec4<F32<N>> textureSampleBias(const TextureView& t, const Sampler& s, const Vec2<F32<N>>& uv,
                                float bias) {

@@ -256,6 +256,8 @@ int runRender(const RenderOptions& o, RenderSummary* summary) {
       if (fw.batches)
         std::printf("  %llu batches, %.1f%% helper lanes", (unsigned long long)fw.batches,
                     100.0 * fw.helperShare());
+      if (fw.packedBatches)
+        std::printf(", %llu packed batches", (unsigned long long)fw.packedBatches);
       std::printf("\n");
     }
     // Stage times sum over every pass (post-processing included); post is those passes' share.
@@ -277,10 +279,10 @@ int runRender(const RenderOptions& o, RenderSummary* summary) {
                 (unsigned long long)st.draws, (unsigned long long)st.passes);
     const FragmentWork& fw = st.fragments;
     std::printf("  fragments: %llu batches, %llu quads, %llu lanes covered (%.1f%% helper lanes), "
-                "%llu samples written\n",
+                "%llu samples written; %llu batches of packed lanes (no helpers)\n",
                 (unsigned long long)fw.batches, (unsigned long long)fw.quads,
                 (unsigned long long)fw.coveredLanes, 100.0 * fw.helperShare(),
-                (unsigned long long)fw.samplesWritten);
+                (unsigned long long)fw.samplesWritten, (unsigned long long)fw.packedBatches);
     std::printf("  peak transient texture memory: %.2f MiB\n",
                 double(out.peakTransientBytes) / (1 << 20));
   }

@@ -113,13 +113,14 @@ SurfaceSample<L> sample_surface(FragmentInvocation<Lanes>& f) {
   const auto& mat = f.bindings->template uniform<MaterialUniforms>(0, 1);
   const Sampler& samp = f.bindings->sampler(0, 5);
   Vec3<L> nGeom(in<L>(f.inputs[1][0]), in<L>(f.inputs[1][1]), in<L>(f.inputs[1][2]));
-  Vec2<F> uv(f.inputs[2][0], f.inputs[2][1]);
   Vec4<L> tangent(in<L>(f.inputs[3][0]), in<L>(f.inputs[3][1]), in<L>(f.inputs[3][2]),
                   in<L>(f.inputs[3][3]));
   if (!f.frontFacing) nGeom = -nGeom;
-  Vec4<F> albedo = textureSample(f.bindings->texture(0, 2), samp, uv);
-  Vec4<F> nTexel = textureSample(f.bindings->texture(0, 3), samp, uv);
-  Vec4<F> mr = textureSample(f.bindings->texture(0, 4), samp, uv);
+  // textureSample(t, samp, in.uv) at the uv input (location 2) as it arrives, which lets the
+  // entry points run on packed lanes (EntryPoint::packsLanes).
+  Vec4<F> albedo = textureSampleAtInput(f.bindings->texture(0, 2), samp, f, 2);
+  Vec4<F> nTexel = textureSampleAtInput(f.bindings->texture(0, 3), samp, f, 2);
+  Vec4<F> mr = textureSampleAtInput(f.bindings->texture(0, 4), samp, f, 2);
   SurfaceSample<L> s;
   s.baseColor = Vec3<L>(in<L>(albedo.x) * L(mat.baseColorFactor.x),
                         in<L>(albedo.y) * L(mat.baseColorFactor.y),
@@ -223,6 +224,9 @@ void addFragmentEntries(ShaderModuleDescriptor& m, const EntryPoint& fsTemplate,
     e->bindings = t->bindings, e->textureSamplerPairs = t->textureSamplerPairs;
     e->inputs = t->inputs, e->outputs = t->outputs;
   }
+  // fs_main and fs_gbuffer take derivatives only of the uv input (their textureSample calls);
+  // fs_deferred runs full-screen, where no quad has a helper lane.
+  for (EntryPoint* e : {&fs, &gb}) e->packsLanes = true, e->derivativeInput = 2;
   m.entryPoints.insert(m.entryPoints.end(), {fs, gb, def});
 }
 

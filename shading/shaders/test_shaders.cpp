@@ -57,8 +57,8 @@ struct FsOnes {
 struct FsSampleTexture {
   template <int N>
   static void run(FragmentInvocation<N>& f) {
-    wgsl::Vec2<F32<N>> uv(f.inputs[0][0], f.inputs[0][1]);
-    auto c = wgsl::textureSample(f.bindings->texture(0, 0), f.bindings->sampler(0, 1), uv);
+    // textureSample(t, s, in.uv.xy) at the input as it arrives (it can run on packed lanes).
+    auto c = wgsl::textureSampleAtInput(f.bindings->texture(0, 0), f.bindings->sampler(0, 1), f, 0);
     f.color[0][0] = c.x, f.color[0][1] = c.y, f.color[0][2] = c.z, f.color[0][3] = c.w;
   }
 };
@@ -78,9 +78,12 @@ struct FsLoadTexture {
   }
 };
 
+// The entry points without derivatives, or with those of input 0 alone, allow packed lanes
+// (EntryPoint::packsLanes), so the raster tests run that path (fs_load_texture keeps the quads').
 EntryPoint colorFs(EntryPoint e, InterpolationType interp = InterpolationType::Perspective) {
   e.inputs = {{0, ShaderBaseType::F32, 4, interp}};
   e.outputs = {{0, ShaderBaseType::F32, 4}};
+  e.packsLanes = true;
   return e;
 }
 
@@ -109,12 +112,15 @@ ShaderModuleDescriptor testShaderModule() {
   tex.bindings = {{0, 0, K::Texture, TextureViewDimension::D2, TextureSampleType::Float, 0},
                   {0, 1, K::Sampler, {}, {}, 0}};
   tex.textureSamplerPairs = {{0, 0, 0, 1}};
+  tex.derivativeInput = 0;
   EntryPoint depthTex = colorFs(fragmentEntry<FsSampleTexture>("fs_sample_depth"));
   depthTex.bindings = {
       {0, 0, K::DepthTexture, TextureViewDimension::D2, TextureSampleType::Depth, 0},
       {0, 1, K::Sampler, {}, {}, 0}};
   depthTex.textureSamplerPairs = {{0, 0, 0, 1}};
+  depthTex.derivativeInput = 0;
   EntryPoint load = colorFs(fragmentEntry<FsLoadTexture>("fs_load_texture"));
+  load.packsLanes = false;
   load.bindings = {
       {0, 0, K::Texture, TextureViewDimension::D2, TextureSampleType::UnfilterableFloat, 0}};
   EntryPoint fsDepth = colorFs(fragmentEntry<FsDepth>("fs_depth"));
@@ -123,6 +129,7 @@ ShaderModuleDescriptor testShaderModule() {
   fsDiscard.usesDiscard = true;
   EntryPoint front = fragmentEntry<FsFront>("fs_front");
   front.outputs = {{0, ShaderBaseType::F32, 4}};
+  ones.packsLanes = front.packsLanes = true;
   return {"test shaders",
           "test_shaders.wgsl",
           {vs, vsFlat, vsLinear, vsi, shaders::fullscreenVertexEntry(),

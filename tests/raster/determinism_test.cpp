@@ -1,5 +1,5 @@
-// Bit-identical output for every thread count and run, and between the SIMD and the scalar
-// reference shading paths.
+// Bit-identical output for every thread count and run, between the SIMD and the scalar
+// reference shading paths, and with packed lanes (RasterOptions::packLanes) or without.
 #include "support/render_helpers.hpp"
 
 #include "scenes/demo_scenes.hpp"
@@ -12,10 +12,12 @@ using namespace tessera;
 namespace {
 std::vector<uint8_t>
 renderBytes(const std::string& scene, uint32_t threads, bool simd,
-            shaders::ShadingArithmetic arithmetic = shaders::ShadingArithmetic::Exact) {
+            shaders::ShadingArithmetic arithmetic = shaders::ShadingArithmetic::Exact,
+            bool packLanes = true) {
   RasterOptions o;
   o.threads = threads;
   o.simd = simd;
+  o.packLanes = packLanes;
   auto device = createDevice(o);
   SceneRenderer r(*device);
   Scene s = builtinScene(scene);
@@ -47,6 +49,15 @@ TEST_CASE("the SIMD path and the scalar reference path agree bit for bit",
   for (const std::string& scene : builtinSceneNames()) {
     INFO(scene);
     REQUIRE(renderBytes(scene, 2, true) == renderBytes(scene, 2, false));
+  }
+}
+
+TEST_CASE("packed lanes and quad batches agree bit for bit", "[raster][determinism][packing]") {
+  // The PBR entry points pack (fs_main, fs_gbuffer): every scene's frame with and without.
+  for (const std::string& scene : builtinSceneNames()) {
+    INFO(scene);
+    REQUIRE(renderBytes(scene, 2, true) ==
+            renderBytes(scene, 2, true, shaders::ShadingArithmetic::Exact, false));
   }
 }
 
