@@ -960,12 +960,20 @@ vec4f sampleGradScalar(const TextureView& t, const Sampler& s, SampleCoord c, co
 namespace {
 // A run's results (lanes [first, first + n)) into the first `channels` output components: one
 // copy per component (a whole batch is a fixed 64-byte move).
-void scatter(const Lookup::LaneBlock& b, int first, int n, LaneOut out, int channels = 4) {
-  float* dst[4] = {out.x + first, out.y + first, out.z + first, out.w + first};
-  if (n == Lookup::kMaxLanes)
-    for (int c = 0; c < channels; ++c) std::memcpy(dst[c], b[c], sizeof(float) * Lookup::kMaxLanes);
-  else
-    for (int c = 0; c < channels; ++c) std::memcpy(dst[c], b[c], sizeof(float) * size_t(n));
+// (Each destination pointer is read on its own: built as an array, GCC read the four as one
+// 32-byte load of the LaneOut its caller had just stored as four 8-byte words, which cannot be
+// forwarded.)
+void scatter(const Lookup::LaneBlock& b, int first, int n, const LaneOut& out, int channels = 4) {
+  const auto copy = [&](float* dst, const float* src) {
+    if (n == Lookup::kMaxLanes)
+      std::memcpy(dst + first, src, sizeof(float) * Lookup::kMaxLanes);
+    else
+      std::memcpy(dst + first, src, sizeof(float) * size_t(n));
+  };
+  copy(out.x, b[0]);
+  if (channels > 1) copy(out.y, b[1]);
+  if (channels > 2) copy(out.z, b[2]);
+  if (channels > 3) copy(out.w, b[3]);
 }
 } // namespace
 
