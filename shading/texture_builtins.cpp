@@ -960,9 +960,10 @@ vec4f sampleGradScalar(const TextureView& t, const Sampler& s, SampleCoord c, co
 namespace {
 // A run's results (lanes [first, first + n)) into the first `channels` output components: one
 // copy per component (a whole batch is a fixed 64-byte move).
-// (Each destination pointer is read on its own: built as an array, GCC read the four as one
-// 32-byte load of the LaneOut its caller had just stored as four 8-byte words, which cannot be
-// forwarded.)
+// (Each destination pointer is read on its own. Built as an array, GCC read the four as one
+// 32-byte load of the LaneOut argument, the hottest spot of sampleGradLanes in the full-screen
+// pass; the caller writes those pointers shortly before, presumably as 8-byte words, which a
+// wider load cannot take forwarded. Full-screen pass 0.970 and 0.985 with this form.)
 void scatter(const Lookup::LaneBlock& b, int first, int n, const LaneOut& out, int channels = 4) {
   const auto copy = [&](float* dst, const float* src) {
     if (n == Lookup::kMaxLanes)
