@@ -134,3 +134,46 @@ TEST_CASE("packed lanes: a waiting fragment is merged before a whole block over 
     }
   CHECK(packed.bytes == render(false, v, CompareFunction::Less, false).bytes);
 }
+
+TEST_CASE("packed lanes: a later draw that blends over a waiting fragment sees it",
+          "[raster][packing]") {
+  // Draw 1 (packs): a red one-pixel triangle on P and three blue ones elsewhere, whose four lanes
+  // then wait in the pool. Draw 2 (additive blending, so shaded as quads): a green one-pixel
+  // triangle on P. P must read red + green; merged after draw 2, the red would overwrite it.
+  constexpr int P[2] = {9, 9};
+  for (bool pack : {true, false}) {
+    INFO("packLanes " << pack);
+    Harness h(1, true);
+    rasterizerOf(*h.device)->options().packLanes = pack;
+    auto color = h.target(W, H);
+    auto first = h.colorPipeline(TextureFormat::RGBA8Unorm);
+    first.primitive.cullMode = CullMode::None;
+    auto second = first;
+    second.fragment->targets[0].blend =
+        BlendState{{BlendOperation::Add, BlendFactor::One, BlendFactor::One},
+                   {BlendOperation::Add, BlendFactor::One, BlendFactor::One}};
+    std::vector<ColorVertex> v1, v2;
+    pixelTriangle(v1, P[0], P[1], 0.5f, 1, 0, 0);
+    for (int i = 0; i < 3; ++i) pixelTriangle(v1, 4 * i + 21, 1, 0.5f, 0, 0, 1);
+    pixelTriangle(v2, P[0], P[1], 0.5f, 0, 1, 0);
+    auto firstPipeline = h.device->createRenderPipeline(first);
+    auto secondPipeline = h.device->createRenderPipeline(second);
+    auto vb1 = h.vertices(v1), vb2 = h.vertices(v2);
+    // The harness draws last with the pipeline and buffer set here.
+    h.draw(color, second, vb2, uint32_t(v2.size()), {0, 0, 0, 0}, nullptr, 1.0f,
+           [&](RenderPassEncoder& pass) {
+             pass.setPipeline(firstPipeline);
+             pass.setVertexBuffer(0, vb1);
+             pass.draw(uint32_t(v1.size()));
+             pass.setPipeline(secondPipeline);
+             pass.setVertexBuffer(0, vb2);
+           });
+    const Image img = h.read(color);
+    const float* p = img.pixel(P[0], P[1]);
+    CHECK(p[0] == 1.0f);
+    CHECK(p[1] == 1.0f);
+    CHECK(p[2] == 0.0f);
+    CHECK(p[3] == 1.0f);
+    if (pack) CHECK(rasterizerOf(*h.device)->stats().fragments.packedBatches == 1u);
+  }
+}
