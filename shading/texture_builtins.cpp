@@ -669,7 +669,8 @@ private:
     // Linear indices in int32 (the size test above).
     const __m512i wv = _mm512_set1_epi32(int32_t(w));
     alignas(64) int32_t rows[2][16];
-    _mm512_store_si512(rows[0], _mm512_add_epi32(_mm512_mullo_epi32(y0, wv), x0));
+    const __m512i row0 = _mm512_add_epi32(_mm512_mullo_epi32(y0, wv), x0);
+    _mm512_store_si512(rows[0], row0);
     _mm512_store_si512(rows[1], _mm512_add_epi32(_mm512_mullo_epi32(y1, wv), x0));
     // Ahead along the three texel rows this batch reads (lane 0's two rows, and lane 2's
     // second: a batch of two pixel rows reads three), where quads further right read next.
@@ -680,10 +681,31 @@ private:
         // Every weight 0, as at one texel per pixel: the lerps below would return tap x0y0
         // exactly (t + (t' - t) 0 is t for the finite, non-negative values rgba8 decodes to),
         // so it alone is read. (A half float texel may be infinite or -0, where they do not.)
-        uint32_t loaded[16];
-        for (int l = 0; l < 16; ++l) std::memcpy(&loaded[l], lv.base + size_t(rows[0][l]) * 4, 4);
+        // Four quads side by side at one texel per pixel (full-screen passes): lane 4 q + 2 r + c
+        // reads texel 2 q + c of a run of 8 in row r, two runs of adjacent texels, read by two
+        // 32-byte loads and put in lane order by one permute, where the indices show it.
+        const int32_t first = rows[0][0], stride = rows[0][2] - first;
+        const __m512i column = _mm512_setr_epi32(0, 1, 0, 1, 2, 3, 2, 3, 4, 5, 4, 5, 6, 7, 6, 7);
+        const __m512i runs = _mm512_add_epi32(_mm512_set1_epi32(first), column);
+        constexpr __mmask16 kSecondRow = 0xCCCC; // lanes 2, 3, 6, 7, ... (r = 1)
+        const __m512i expected =
+            _mm512_mask_add_epi32(runs, kSecondRow, runs, _mm512_set1_epi32(stride));
         Ints16 words;
-        std::memcpy(&words, loaded, 64);
+        if (_mm512_cmpeq_epi32_mask(expected, row0) == 0xFFFF) {
+          const __m256i a =
+              _mm256_loadu_si256(reinterpret_cast<const __m256i*>(lv.base + size_t(first) * 4));
+          const __m256i b = _mm256_loadu_si256(
+              reinterpret_cast<const __m256i*>(lv.base + size_t(first + stride) * 4));
+          const __m512i both = _mm512_inserti64x4(_mm512_castsi256_si512(a), b, 1);
+          const __m512i order =
+              _mm512_setr_epi32(0, 1, 8, 9, 2, 3, 10, 11, 4, 5, 12, 13, 6, 7, 14, 15);
+          const __m512i texels = _mm512_permutexvar_epi32(order, both);
+          std::memcpy(&words, &texels, sizeof words);
+        } else {
+          uint32_t loaded[16];
+          for (int l = 0; l < 16; ++l) std::memcpy(&loaded[l], lv.base + size_t(rows[0][l]) * 4, 4);
+          std::memcpy(&words, loaded, 64);
+        }
         rgba8ToFloats16(words, o);
         return true;
       }

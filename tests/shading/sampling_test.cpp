@@ -734,20 +734,26 @@ TEST_CASE("bilinear rgba8 and rgba16float lanes equal the scalar filter at texel
             }
           };
           // Rows of 16 texel centres (x + 0.5) / w: at the left and right edges, inside, and at the
-          // top and bottom rows; then the same one ulp below and above, lane by lane.
+          // top and bottom rows; then the same one ulp below and above, lane by lane. Also in the
+          // lane order of four quads side by side (lane 4 q + 2 r + c at texel (2 q + c, r) from
+          // the first), as a full-screen pass reads them, two rows of 8 (read as two runs on
+          // x86-64-v4 where every weight is 0).
           const uint32_t xs[] = {0, 7, sz.w / 2 - 3, sz.w - 16}, ys[] = {0, 1, sz.h / 2, sz.h - 1};
-          for (uint32_t x0 : xs)
-            for (uint32_t y0 : ys)
-              for (int offset : {0, 1, 2}) {
-                float u[16], v[16];
-                for (int l = 0; l < 16; ++l) {
-                  u[l] = (float(x0 + uint32_t(l)) + 0.5f) / float(sz.w);
-                  v[l] = (float(y0) + 0.5f) / float(sz.h);
-                  if (offset == 1) u[l] = std::nextafter(u[l], l % 2 ? 2.0f : -2.0f);
-                  if (offset == 2) v[l] = std::nextafter(v[l], l % 3 ? -2.0f : 2.0f);
+          for (bool quads : {false, true})
+            for (uint32_t x0 : xs)
+              for (uint32_t y0 : ys)
+                for (int offset : {0, 1, 2}) {
+                  float u[16], v[16];
+                  for (int l = 0; l < 16; ++l) {
+                    const uint32_t dx = quads ? uint32_t(2 * (l / 4) + (l & 1)) : uint32_t(l);
+                    const uint32_t dy = quads ? uint32_t((l >> 1) & 1) : 0u;
+                    u[l] = (float(x0 + dx) + 0.5f) / float(sz.w);
+                    v[l] = (float(y0 + dy) + 0.5f) / float(sz.h);
+                    if (offset == 1) u[l] = std::nextafter(u[l], l % 2 ? 2.0f : -2.0f);
+                    if (offset == 2) v[l] = std::nextafter(v[l], l % 3 ? -2.0f : 2.0f);
+                  }
+                  check(u, v);
                 }
-                check(u, v);
-              }
           // Arbitrary footprints in the texture ([0, 1): the register form on every mode) and past
           // it ([0, 3): wrapped by repeat and mirror, clamped lanes back to the lane loops),
           // quarter-texel offsets (magnification), and footprints over [-2, 3) with lanes the split
