@@ -85,8 +85,9 @@ void shadePackedLanes(PassContext& pc, LanePool& pool, int m, bool stageTiming,
     work.samplesWritten += uint64_t(std::popcount(write));
     alignas(64) std::byte packed[N * kMaxTexelBytes];
     for (uint32_t t = plan.packed; t && write; t &= t - 1) {
-      const Attachment& att = pc.colors[std::countr_zero(t)];
-      encodeLanes<N>(att.format, inv.color[std::countr_zero(t)], packed);
+      const int target = std::countr_zero(t);
+      const Attachment& att = pc.colors[target];
+      encodeLanes<N>(att.format, inv.color[target], packed);
       for (uint32_t w = write; w; w &= w - 1) {
         const int lane = std::countr_zero(w);
         copyTexel(att.at(pool.x[lane], pool.y[lane], 0), packed + size_t(lane) * att.texelBytes,

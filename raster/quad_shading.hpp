@@ -84,6 +84,13 @@ struct QuadBatch {
   mutable LanePool pool;
 };
 
+// Shades and merges the batch's first m waiting packed fragments, all of them by default
+// (shadePackedLanes).
+template <bool Timed, int N>
+void flushPool(PassContext& pc, const QuadBatch<N>& b, int m = -1) {
+  shadePackedLanes(pc, b.pool, m < 0 ? b.pool.n : m, Timed, b.work, b.ticks);
+}
+
 // Shades the batch's quads and merges their covered samples. OneTri: the batch holds one
 // triangle (b.nTris == 1), whose values are broadcasts; compiled apart because the full-screen
 // pass measured 14% slower through the general code's per-quad indexing.
@@ -310,7 +317,7 @@ template <int N, bool OneTri, bool Timed = false>
       LanePool& pool = b.pool;
       if (pool.n &&
           (pool.draw != t0.draw || pool.front != t0.front || pool.depthTested != b.depthTested))
-        shadePackedLanes(pc, pool, pool.n, Timed, b.work, b.ticks);
+        flushPool<Timed>(pc, b);
       pool.draw = t0.draw, pool.front = t0.front, pool.depthTested = b.depthTested;
       const int at = pool.n;
       VF bias;
@@ -344,8 +351,7 @@ template <int N, bool OneTri, bool Timed = false>
         pool.pending[row + 1] |= uint64_t(c >> 2) << col;
       }
       pool.n += std::popcount(laneCover);
-      if (pool.n >= LanePool::kBatch)
-        shadePackedLanes(pc, pool, LanePool::kBatch, Timed, b.work, b.ticks);
+      if (pool.n >= LanePool::kBatch) flushPool<Timed>(pc, b, LanePool::kBatch);
       return;
     }
   const uint64_t shadeStart = timed ? stageTicks() : 0;

@@ -237,8 +237,7 @@ template <int N, bool Timed>
     if (N == 16 && full && n == 0 && !earlyZ && pc.samples == 1 && cover == ~uint64_t(0)) {
       constexpr uint64_t kEveryPixel = 0x0001000100010001; // sample 0 of each of the four pixels
       // Packed fragments waiting on this block's pixels are merged first (see visitQuad).
-      if (batch.pool.pendingInBlock(bx, by))
-        shadePackedLanes(pc, batch.pool, batch.pool.n, Timed, batch.work, batch.ticks);
+      if (batch.pool.pendingInBlock(bx, by)) flushPool<Timed>(pc, batch);
       // A flush resets only the counts, so the triangle is entered once for the four batches.
       batch.depthTested = false, batch.tris[0] = &t, batch.edges[0] = es;
       // Each lane's edge steps from quad 0's first pixel, the same for the block's four
@@ -286,7 +285,7 @@ template <int N, bool Timed>
       if constexpr (N == 16)
         if (batch.pool.pendingIn(qx, qy) & covered) {
           flush(false);
-          shadePackedLanes(pc, batch.pool, batch.pool.n, Timed, batch.work, batch.ticks);
+          flushPool<Timed>(pc, batch);
         }
       if (earlyZ) {
         if (pc.samples == 1)
@@ -389,7 +388,7 @@ FragmentWork rasterizeTileWith(PassContext& pc, const std::vector<const Triangle
       rasterTriangleInTileImpl<N, Timed>(pc, batch, *t, x0, y0, x1, y1);
   }
   flushQuads<N, Timed>(pc, batch);
-  if (batch.pool.n) shadePackedLanes(pc, batch.pool, batch.pool.n, Timed, batch.work, batch.ticks);
+  if (batch.pool.n) flushPool<Timed>(pc, batch);
   ticks = batch.ticks;
   return batch.work;
 }
