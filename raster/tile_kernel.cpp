@@ -258,8 +258,11 @@ template <int N, bool Timed>
         batch.rowLayout = true;
         for (int j = 0; j < N / 4; ++j) {
           QuadWork& qw = batch.quads[j];
-          const int xy[2] = {bx + 2 * j, by + r};
-          std::memcpy(&qw.x, xy, sizeof xy);
+          // Two 32-bit stores. Built as one 64-bit word (a memcpy of {x, y}), GCC reloaded the
+          // row, kept in a 32-bit stack slot that the loop increments, with a 64-bit load, which
+          // cannot take the value forwarded from the 32-bit store: a stall on every batch
+          // (full-screen pass 0.923, PBR frame 0.987 without it).
+          qw.x = bx + 2 * j, qw.y = by + r;
           std::memcpy(qw.coverage, &kEveryPixel, sizeof kEveryPixel);
           batch.triOf[j] = 0;
         }
