@@ -16,9 +16,13 @@ constexpr float kMinAlpha = 1.0e-3f;
 constexpr float kPi = std::numbers::pi_v<float>;
 
 inline float heaviside(float x) { return x > 0.0f ? 1.0f : 0.0f; }
+// One vector compare and select (0 for NaN, as above). As a lane loop (Lanes::map) GCC left it
+// scalar, 16 compares and stores that the next vector load could not take forwarded: three such
+// loops in fs_main were about 2.5% of the PBR frame.
 template <class T, int N, class M>
 Lanes<T, N, M> heaviside(const Lanes<T, N, M>& x) {
-  return Lanes<T, N, M>::map(x, [](T v) { return v > T(0) ? T(1) : T(0); });
+  using L = Lanes<T, N, M>;
+  return select(L(T(0)), L(T(1)), greaterThan(x, L(T(0))));
 }
 
 // glTF Appendix B: D = alpha^2 * H(N.H) / (pi * ((N.H)^2 (alpha^2 - 1) + 1)^2)

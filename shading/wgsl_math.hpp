@@ -195,7 +195,8 @@ Lanes<T, N, M> smoothstep(const Lanes<T, N, M>& lo, const Lanes<T, N, M>& hi,
 }
 template <class T, int N, class M>
 Lanes<T, N, M> step(const Lanes<T, N, M>& e, const Lanes<T, N, M>& x) {
-  return Lanes<T, N, M>::zip(e, x, [](T a, T b) { return b < a ? T(0) : T(1); });
+  using L = Lanes<T, N, M>; // a vector compare and select, as heaviside (brdf.hpp)
+  return select(L(T(1)), L(T(0)), lessThan(x, e));
 }
 
 // --- vectors ----------------------------------------------------------------------------------
