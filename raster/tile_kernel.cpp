@@ -261,7 +261,7 @@ template <int N, bool Timed>
           // Two 32-bit stores. Built as one 64-bit word (a memcpy of {x, y}), GCC reloaded the
           // row, kept in a 32-bit stack slot that the loop increments, with a 64-bit load, which
           // cannot take the value forwarded from the 32-bit store: a stall on every batch
-          // (full-screen pass 0.923, PBR frame 0.987 without it).
+          // (against that word: full-screen pass 0.923, PBR frame 0.987).
           qw.x = bx + 2 * j, qw.y = by + r;
           std::memcpy(qw.coverage, &kEveryPixel, sizeof kEveryPixel);
           batch.triOf[j] = 0;

@@ -5,6 +5,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <limits>
+#include <type_traits>
 
 using namespace tessera;
 
@@ -149,4 +152,38 @@ TEST_CASE("the BRDF stays finite at its singular corners", "[shading][brdf][robu
             REQUIRE(std::isfinite(r.x));
             REQUIRE(r.x >= 0.0f);
           }
+}
+
+// heaviside and step across lanes (vector compares and selects) against their definitions lane
+// by lane: glTF's H(x) = 1 for x > 0, else 0, and WGSL's step(edge, x) = 1 for edge <= x, else 0.
+// NaN is outside both definitions (WGSL may assume none at run time); the lanes keep the scalar
+// forms' choice there (H(NaN) = 0, step(edge, NaN) = step(NaN, x) = 1), so the SIMD and scalar
+// paths agree on every input.
+template <class T, int N>
+void checkHeavisideAndStep() {
+  const T inf = std::numeric_limits<T>::infinity(), nan = std::numeric_limits<T>::quiet_NaN(),
+          tiny = std::numeric_limits<T>::denorm_min();
+  const T values[] = {T(0), -T(0), tiny, -tiny, T(1), T(-1), T(0.5), inf, -inf, nan};
+  constexpr int kCount = int(sizeof values / sizeof values[0]);
+  for (int start = 0; start < kCount; ++start) {
+    Lanes<T, N> x, e;
+    for (int l = 0; l < N; ++l) x[l] = values[(start + l) % kCount], e[l] = values[l % kCount];
+    const Lanes<T, N> h = wgsl::heaviside(x), s = wgsl::step(e, x);
+    for (int l = 0; l < N; ++l) {
+      const T xv = x[l], ev = e[l];
+      const T expectH = xv > T(0) ? T(1) : T(0);
+      const T expectS = std::isnan(xv) || std::isnan(ev) ? T(1) : (ev <= xv ? T(1) : T(0));
+      INFO("lane " << l << ": x " << xv << ", edge " << ev);
+      CHECK(std::memcmp(&h.v[l], &expectH, sizeof(T)) == 0); // +0 and 1 exactly, never -0
+      CHECK(std::memcmp(&s.v[l], &expectS, sizeof(T)) == 0);
+      if constexpr (std::is_same_v<T, float>) CHECK(h.v[l] == wgsl::heaviside(xv));
+    }
+  }
+}
+
+TEST_CASE("heaviside and step across lanes follow their definitions on edge values",
+          "[shading][brdf]") {
+  checkHeavisideAndStep<float, 4>();
+  checkHeavisideAndStep<float, 16>();
+  checkHeavisideAndStep<double, 16>();
 }
