@@ -7,6 +7,7 @@
 #include "core/limits.hpp"
 
 #include <array>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -57,6 +58,13 @@ struct VertexInvocation {
   std::array<float, 4> position{0, 0, 0, 1};
   std::array<std::array<float, 4>, kMaxInterStageLocations> outputs{};
   const BindingTable* bindings = nullptr;
+  // Output l as one 16-byte store. The vertex stage copies each output out with a 16-byte load,
+  // which cannot take the four 4-byte stores GCC makes of `outputs[l] = {x, y, z, w}`
+  // forwarded: the load then waits for them to reach the cache, once per output and vertex.
+  void setOutput(uint32_t l, float x, float y, float z, float w) {
+    const VectorOf<float, 4>::type v = {x, y, z, w};
+    std::memcpy(outputs[l].data(), &v, sizeof v);
+  }
 };
 
 // Each lane's coarse derivatives of one @location input (EntryPoint::derivativeInput), taken

@@ -2,6 +2,7 @@
 #include "raster/lane_pool.hpp"
 #include "raster/direct_merge.hpp"
 
+#include <cstring>
 #include <utility>
 
 namespace tessera::raster {
@@ -95,8 +96,12 @@ void shadePackedLanes(PassContext& pc, LanePool& pool, int m, bool stageTiming,
       }
     }
   }
-  for (int l = 0; l < m; ++l)
-    pool.pending[pool.y[l] - pool.tileY] &= ~(uint64_t(1) << (pool.x[l] - pool.tileX));
+  // What waits now is lanes m.. : the bitmap is cleared whole (a few wide stores) and their
+  // pixels set again, rather than the m shaded lanes' bits cleared one by one (a chain of
+  // read-modify-writes on the same few rows).
+  std::memset(pool.pending, 0, sizeof pool.pending);
+  for (int l = m; l < pool.n; ++l)
+    pool.pending[pool.y[l] - pool.tileY] |= uint64_t(1) << (pool.x[l] - pool.tileX);
   pool.n -= m;
   if (pool.n) eachArray([&](auto* a) { std::memcpy(a, a + N, N * sizeof *a); });
 }

@@ -53,7 +53,8 @@ struct DrawData {
     bool direct = false; // the merge's fast path: every written target packed, one sample per
                          // pixel, no stencil, no pixel history
     bool depth = false, depthWrite = false; // the depth test runs; it writes the depth it tests
-    bool stencil = false;                   // the stencil test runs
+    bool earlyDepth = false;      // the depth test runs before shading (tile_kernel.cpp, planMerge)
+    bool stencil = false;         // the stencil test runs
     uint8_t stencilWriteMask = 0; // the bits the stencil op writes (0: read-only attachment)
   } merge;
   // Triangles wholly inside the x/y frustum with -w <= z < 0: visible under WebGL's [-1, 1] clip depth,

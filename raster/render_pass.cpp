@@ -30,15 +30,23 @@ struct TileRasterizer::Workers {
 
 // Each draw's geometry: its triangles after clipping and setup, in primitive order.
 struct DrawGeometry {
-  std::vector<AssembledPrimitive> prims; // the vertex stage's output, reused from pass to pass
   std::vector<Triangle> tris;
-  ScreenVertexCache screen; // the draw's vertices in framebuffer space, reused from pass to pass
   uint64_t clipped = 0, culled = 0, vertices = 0;
   double vertexMs = 0, setupMs = 0;
 };
 struct TileRasterizer::Scratch {
   std::vector<DrawData> draws;
   std::vector<DrawGeometry> geo;
+  // What a draw's setup needs only while it runs (the assembled primitives and the vertices in
+  // framebuffer space), one per worker thread: reused draw after draw, it stays in cache,
+  // where one per draw (5 MB of screen vertices in the PBR frame) was written cold every frame.
+  // A worker waiting in a draw's vertex stage may run another draw's geometry whole, but these
+  // are filled only after the vertex shading, so the two never hold them at once.
+  struct SetupScratch {
+    std::vector<AssembledPrimitive> prims;
+    ScreenVertexCache screen;
+  };
+  std::vector<SetupScratch> setup;
   std::vector<std::vector<const Triangle*>> bins; // per tile, in primitive order
   std::vector<FragmentWork> tileWork;             // per tile, summed into the stats after
   std::vector<StageTicks> tileTicks;              // per tile, with stage timing on
@@ -219,6 +227,7 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
   // submission order); with a pixel-history recorder, serially.
   std::vector<DrawGeometry>& geo = scratch_->geo;
   if (geo.size() < drawCount) geo.resize(drawCount);
+  scratch_->setup.resize(size_t(workers_->arena.max_concurrency()));
   for (size_t i = 0; i < drawCount; ++i) {
     DrawGeometry& g = geo[i];
     g.tris.clear(), g.clipped = g.culled = g.vertices = 0, g.vertexMs = g.setupMs = 0;
@@ -229,14 +238,15 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
     d.pipeline = pass.draws[i].pipeline.get();
     d.merge = planMerge(pc, *d.pipeline);
     auto tv = std::chrono::steady_clock::now();
-    runVertexStage(d, workers_->threads, geo[i].prims);
+    Scratch::SetupScratch& sc =
+        scratch_->setup[size_t(tbb::this_task_arena::current_thread_index())];
+    runVertexStage(d, workers_->threads, sc.prims);
     geo[i].vertexMs = msSince(tv);
     geo[i].vertices = d.vertices.size() / d.stride;
     auto ts = std::chrono::steady_clock::now();
-    prepareScreenVertices(d, sctx, geo[i].screen);
-    for (auto& p : geo[i].prims)
-      clipAndSetup(d, uint32_t(i), p, sctx, geo[i].screen, geo[i].tris, geo[i].clipped,
-                   geo[i].culled);
+    prepareScreenVertices(d, sctx, sc.screen);
+    for (auto& p : sc.prims)
+      clipAndSetup(d, uint32_t(i), p, sctx, sc.screen, geo[i].tris, geo[i].clipped, geo[i].culled);
     geo[i].setupMs = msSince(ts);
   };
   auto tg = std::chrono::steady_clock::now();

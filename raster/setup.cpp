@@ -54,10 +54,59 @@ bool coversWatched(const SetupContext& ctx, const Coordinate x[3], const Coordin
 }
 
 bool setupTriangle(const DrawData& d, uint32_t drawIndex, ScreenVertex v[3], uint32_t provoking,
-                   uint32_t primId, const SetupContext& ctx, std::vector<Triangle>& out,
-                   uint64_t& culled, bool isPolygon) {
+                   uint32_t primId, const SetupContext& ctx, const ScreenVertexCache& cache,
+                   std::vector<Triangle>& out, uint64_t& culled, bool isPolygon) {
   const auto& desc = d.pipeline->descriptor();
-  Triangle t{};
+  // Area and facing first, from the snapped positions (within the guard band, so the products
+  // are the int32 fields' own): about half the PBR spheres' triangles face away and are culled
+  // before the triangle is built.
+  int64_t area = edgeFunction(v[0].x, v[0].y, v[1].x, v[1].y, v[2].x, v[2].y);
+  if (area == 0) {
+    ++culled; // zero area after snapping: covers no sample
+    return false;
+  }
+  // Framebuffer Y points down, so a triangle counter-clockwise in clip space has area < 0 here.
+  const bool ccwOnScreen = area < 0;
+  const bool front = isPolygon ? (desc.primitive.frontFace == FrontFace::CCW) == ccwOnScreen : true;
+  if (isPolygon && ((desc.primitive.cullMode == CullMode::Front && front) ||
+                    (desc.primitive.cullMode == CullMode::Back && !front))) {
+    ++culled;
+    if (ctx.history) {
+      const int64_t x[3] = {v[0].x, v[1].x, v[2].x}, y[3] = {v[0].y, v[1].y, v[2].y};
+      if (coversWatched(ctx, x, y))
+        ctx.history->rejected(*d.cmd, drawIndex, primId, FragmentFate::Culled);
+    }
+    return false;
+  }
+  if (area < 0) {
+    std::swap(v[1], v[2]);
+    area = -area;
+  }
+  // Bounding box in pixels (pixel x holds samples in [x, x+1)), clipped to the draw's target,
+  // scissor and viewport.
+  const int64_t mnx = std::min({v[0].x, v[1].x, v[2].x}), mxx = std::max({v[0].x, v[1].x, v[2].x});
+  const int64_t mny = std::min({v[0].y, v[1].y, v[2].y}), mxy = std::max({v[0].y, v[1].y, v[2].y});
+  const int32_t minX = int32_t(std::max(cache.clipMinX, mnx >> ctx.subpixelBits));
+  const int32_t minY = int32_t(std::max(cache.clipMinY, mny >> ctx.subpixelBits));
+  const int32_t maxX = int32_t(std::min(cache.clipMaxX, mxx >> ctx.subpixelBits));
+  const int32_t maxY = int32_t(std::min(cache.clipMaxY, mxy >> ctx.subpixelBits));
+  if (ctx.history) {
+    const int hx = ctx.history->x(), hy = ctx.history->y();
+    const bool inClip = hx >= cache.clipMinX && hx <= cache.clipMaxX && hy >= cache.clipMinY &&
+                        hy <= cache.clipMaxY;
+    const int64_t x[3] = {v[0].x, v[1].x, v[2].x}, y[3] = {v[0].y, v[1].y, v[2].y};
+    if (!inClip && uint32_t(hx) < ctx.targetWidth && uint32_t(hy) < ctx.targetHeight &&
+        coversWatched(ctx, x, y))
+      ctx.history->rejected(*d.cmd, drawIndex, primId, FragmentFate::Scissored);
+  }
+  if (minX > maxX || minY > maxY) {
+    ++culled;
+    return false;
+  }
+  // Built in its slot of the output, field by field. (Built on the stack and copied, the copy's
+  // wide loads read fields still in narrow stores, which they cannot take forwarded.)
+  Triangle& t = out.emplace_back();
+  t.front = front;
   for (int i = 0; i < 3; ++i) {
     t.x[i] = int32_t(v[i].x); // within the guard band (see Triangle)
     t.y[i] = int32_t(v[i].y);
@@ -65,64 +114,17 @@ bool setupTriangle(const DrawData& d, uint32_t drawIndex, ScreenVertex v[3], uin
     t.invW[i] = v[i].invW;
     t.v[i] = v[i].slot;
   }
-  int64_t area = edgeFunction(t.x[0], t.y[0], t.x[1], t.y[1], t.x[2], t.y[2]);
-  if (area == 0) {
-    ++culled; // zero area after snapping: covers no sample
-    return false;
-  }
-  // Framebuffer Y points down, so a triangle counter-clockwise in clip space has area < 0 here.
-  bool ccwOnScreen = area < 0;
-  t.front = isPolygon ? (desc.primitive.frontFace == FrontFace::CCW) == ccwOnScreen : true;
-  if (isPolygon && ((desc.primitive.cullMode == CullMode::Front && t.front) ||
-                    (desc.primitive.cullMode == CullMode::Back && !t.front))) {
-    ++culled;
-    if (ctx.history && coversWatched(ctx, t.x, t.y))
-      ctx.history->rejected(*d.cmd, drawIndex, primId, FragmentFate::Culled);
-    return false;
-  }
-  if (area < 0) {
-    std::swap(t.x[1], t.x[2]), std::swap(t.y[1], t.y[2]);
-    std::swap(t.z[1], t.z[2]), std::swap(t.invW[1], t.invW[2]), std::swap(t.v[1], t.v[2]);
-    std::swap(v[1], v[2]);
-    area = -area;
-  }
+  t.minX = minX, t.minY = minY, t.maxX = maxX, t.maxY = maxY;
   t.invArea2 = 1.0 / double(area); // once per triangle, not per tile it touches
   t.provoking = provoking;
   // Edge i is opposite vertex i: (v1->v2), (v2->v0), (v0->v1). Top-left rule: with this
   // orientation an edge going up (dy < 0) is a left edge, a horizontal one going right is a top
   // edge; samples exactly on other edges belong to the neighbour.
   for (int i = 0; i < 3; ++i) {
-    int a = (i + 1) % 3, b = (i + 2) % 3;
-    int64_t dx = int64_t(t.x[b]) - t.x[a], dy = int64_t(t.y[b]) - t.y[a];
-    bool topLeft = dy < 0 || (dy == 0 && dx > 0);
+    const int a = (i + 1) % 3, b = (i + 2) % 3;
+    const int64_t dx = v[b].x - v[a].x, dy = v[b].y - v[a].y;
+    const bool topLeft = dy < 0 || (dy == 0 && dx > 0);
     t.edgeBias[i] = topLeft ? 0 : -1;
-  }
-  // Bounding box in pixels: pixel x holds samples in [x, x+1).
-  int64_t mnx = std::min({t.x[0], t.x[1], t.x[2]}), mxx = std::max({t.x[0], t.x[1], t.x[2]});
-  int64_t mny = std::min({t.y[0], t.y[1], t.y[2]}), mxy = std::max({t.y[0], t.y[1], t.y[2]});
-  const auto& vp = d.cmd->viewport;
-  const auto& sc = d.cmd->scissor;
-  int64_t clipMinX = std::max<int64_t>({0, int64_t(sc.x), int64_t(std::floor(vp.x))});
-  int64_t clipMinY = std::max<int64_t>({0, int64_t(sc.y), int64_t(std::floor(vp.y))});
-  int64_t clipMaxX = std::min<int64_t>({int64_t(ctx.targetWidth) - 1, int64_t(sc.x) + sc.width - 1,
-                                        int64_t(std::ceil(vp.x + vp.width)) - 1});
-  int64_t clipMaxY =
-      std::min<int64_t>({int64_t(ctx.targetHeight) - 1, int64_t(sc.y) + sc.height - 1,
-                         int64_t(std::ceil(vp.y + vp.height)) - 1});
-  t.minX = int32_t(std::max(clipMinX, mnx >> ctx.subpixelBits));
-  t.minY = int32_t(std::max(clipMinY, mny >> ctx.subpixelBits));
-  t.maxX = int32_t(std::min(clipMaxX, mxx >> ctx.subpixelBits));
-  t.maxY = int32_t(std::min(clipMaxY, mxy >> ctx.subpixelBits));
-  if (ctx.history) {
-    int hx = ctx.history->x(), hy = ctx.history->y();
-    bool inClip = hx >= clipMinX && hx <= clipMaxX && hy >= clipMinY && hy <= clipMaxY;
-    if (!inClip && uint32_t(hx) < ctx.targetWidth && uint32_t(hy) < ctx.targetHeight &&
-        coversWatched(ctx, t.x, t.y))
-      ctx.history->rejected(*d.cmd, drawIndex, primId, FragmentFate::Scissored);
-  }
-  if (t.minX > t.maxX || t.minY > t.maxY) {
-    ++culled;
-    return false;
   }
   // Depth bias (WebGPU spec, "depth bias"): bias = depthBias * r + slopeScale * maxSlope,
   // clamped by depthBiasClamp; r is the format's minimum resolvable difference.
@@ -132,7 +134,7 @@ bool setupTriangle(const DrawData& d, uint32_t drawIndex, ScreenVertex v[3], uin
     const auto& ds = *desc.depthStencil;
     double x1 = v[1].fx - v[0].fx, y1 = v[1].fy - v[0].fy, x2 = v[2].fx - v[0].fx,
            y2 = v[2].fy - v[0].fy;
-    double z1 = double(t.z[1]) - t.z[0], z2 = double(t.z[2]) - t.z[0];
+    double z1 = double(v[1].z) - v[0].z, z2 = double(v[2].z) - v[0].z;
     double den = x1 * y2 - x2 * y1;
     double dzdx = den != 0 ? (z1 * y2 - z2 * y1) / den : 0.0;
     double dzdy = den != 0 ? (x1 * z2 - x2 * z1) / den : 0.0;
@@ -147,7 +149,7 @@ bool setupTriangle(const DrawData& d, uint32_t drawIndex, ScreenVertex v[3], uin
       r = std::ldexp(1.0, -24);
       break;
     default: {
-      float maxZ = std::max({std::fabs(t.z[0]), std::fabs(t.z[1]), std::fabs(t.z[2])});
+      float maxZ = std::max({std::fabs(v[0].z), std::fabs(v[1].z), std::fabs(v[2].z)});
       int e = 0;
       std::frexp(maxZ, &e); // maxZ = m * 2^e with m in [0.5, 1): IEEE exponent is e - 1
       r = maxZ > 0 ? std::ldexp(1.0, (e - 1) - 23) : std::ldexp(1.0, -149);
@@ -162,7 +164,6 @@ bool setupTriangle(const DrawData& d, uint32_t drawIndex, ScreenVertex v[3], uin
   }
   t.draw = drawIndex;
   t.primitiveId = primId;
-  out.push_back(t);
   return true;
 }
 
@@ -206,10 +207,24 @@ struct ClipVolume {
   }
 };
 
+// The clip volumes without and with unclippedDepth, built once.
+const ClipVolume kClipVolumes[2] = {ClipVolume(false), ClipVolume(true)};
+const ClipVolume& clipVolumeOf(const DrawData& d) {
+  return kClipVolumes[d.pipeline->descriptor().primitive.unclippedDepth ? 1 : 0];
+}
+
 } // namespace
 
 void prepareScreenVertices(const DrawData& d, const SetupContext& ctx, ScreenVertexCache& cache) {
-  const ClipVolume clip(d.pipeline->descriptor().primitive.unclippedDepth);
+  const ClipVolume& clip = clipVolumeOf(d);
+  const auto& vp = d.cmd->viewport;
+  const auto& sc = d.cmd->scissor;
+  cache.clipMinX = std::max<int64_t>({0, int64_t(sc.x), int64_t(std::floor(vp.x))});
+  cache.clipMinY = std::max<int64_t>({0, int64_t(sc.y), int64_t(std::floor(vp.y))});
+  cache.clipMaxX = std::min<int64_t>({int64_t(ctx.targetWidth) - 1, int64_t(sc.x) + sc.width - 1,
+                                      int64_t(std::ceil(vp.x + vp.width)) - 1});
+  cache.clipMaxY = std::min<int64_t>({int64_t(ctx.targetHeight) - 1, int64_t(sc.y) + sc.height - 1,
+                                      int64_t(std::ceil(vp.y + vp.height)) - 1});
   const uint32_t n = uint32_t(d.vertices.size() / d.stride);
   cache.screen.resize(n), cache.inside.resize(n);
   for (uint32_t i = 0; i < n; ++i) {
@@ -221,7 +236,7 @@ void prepareScreenVertices(const DrawData& d, const SetupContext& ctx, ScreenVer
 uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive& prim,
                       const SetupContext& ctx, const ScreenVertexCache& cache,
                       std::vector<Triangle>& out, uint64_t& clippedCount, uint64_t& culledCount) {
-  const ClipVolume clip(d.pipeline->descriptor().primitive.unclippedDepth);
+  const ClipVolume& clip = clipVolumeOf(d);
   const auto inside = [&](uint32_t slot) {
     return slot < cache.inside.size() ? cache.inside[slot] != 0 : clip.inside(d.vertex(slot));
   };
@@ -238,7 +253,8 @@ uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive&
       // The common case: no clipping, no allocation.
       ScreenVertex tri[3] = {toScreenCached(prim.v[0]), toScreenCached(prim.v[1]),
                              toScreenCached(prim.v[2])};
-      setupTriangle(d, drawIndex, tri, prim.v[0], prim.primitiveId, ctx, out, culledCount, true);
+      setupTriangle(d, drawIndex, tri, prim.v[0], prim.primitiveId, ctx, cache, out, culledCount,
+                    true);
       return uint32_t(out.size() - before);
     }
     std::vector<uint32_t> poly{prim.v[0], prim.v[1], prim.v[2]};
@@ -281,7 +297,8 @@ uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive&
     for (uint32_t s : poly) sv.push_back(toScreenCached(s));
     for (size_t i = 1; i + 1 < sv.size(); ++i) {
       ScreenVertex tri[3] = {sv[0], sv[i], sv[i + 1]};
-      setupTriangle(d, drawIndex, tri, prim.v[0], prim.primitiveId, ctx, out, culledCount, true);
+      setupTriangle(d, drawIndex, tri, prim.v[0], prim.primitiveId, ctx, cache, out, culledCount,
+                    true);
     }
     return uint32_t(out.size() - before);
   }
@@ -335,8 +352,8 @@ uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive&
     q[3] = shifted(a, ox, oy);
   }
   ScreenVertex t1[3] = {q[0], q[1], q[2]}, t2[3] = {q[0], q[2], q[3]};
-  setupTriangle(d, drawIndex, t1, prim.v[0], prim.primitiveId, ctx, out, culledCount, false);
-  setupTriangle(d, drawIndex, t2, prim.v[0], prim.primitiveId, ctx, out, culledCount, false);
+  setupTriangle(d, drawIndex, t1, prim.v[0], prim.primitiveId, ctx, cache, out, culledCount, false);
+  setupTriangle(d, drawIndex, t2, prim.v[0], prim.primitiveId, ctx, cache, out, culledCount, false);
   return uint32_t(out.size() - before);
 }
 

@@ -42,6 +42,9 @@ struct ScreenVertex {
 struct ScreenVertexCache {
   std::vector<ScreenVertex> screen;
   std::vector<uint8_t> inside; // inside every clip plane (and w above its minimum)
+  // The pixels a triangle of the draw may cover (inclusive): target, scissor and viewport,
+  // intersected once per draw rather than once per triangle.
+  int64_t clipMinX = 0, clipMinY = 0, clipMaxX = -1, clipMaxY = -1;
 };
 void prepareScreenVertices(const DrawData& d, const SetupContext& ctx, ScreenVertexCache& cache);
 

@@ -35,6 +35,17 @@ DrawData::MergePlan planMerge(const PassContext& pc, const RenderPipeline& pipe)
     plan.packed |= uint8_t(1u << i);
   }
   plan.direct = allPacked && pc.samples == 1 && !plan.stencil && !pc.history;
+  // Early depth test: where a failing fragment can have no effect (no frag_depth, no stencil
+  // writes, no pixel history), samples that fail the depth test are dropped before shading.
+  bool stencilWrites = false;
+  if (ds && pc.stencilAspect)
+    for (const StencilFaceState* f : {&ds->stencilFront, &ds->stencilBack})
+      stencilWrites |= f->failOp != StencilOperation::Keep ||
+                       f->depthFailOp != StencilOperation::Keep ||
+                       f->passOp != StencilOperation::Keep || f->compare != CompareFunction::Always;
+  const EntryPoint* fs = pipe.fragmentEntry();
+  plan.earlyDepth = !pc.history && plan.depth && ds->depthCompare != CompareFunction::Always &&
+                    !stencilWrites && !(fs && fs->writesFragDepth);
   return plan;
 }
 
@@ -102,22 +113,12 @@ template <int N, bool Timed>
   int x0 = std::max(t.minX, tx0), y0 = std::max(t.minY, ty0);
   int x1 = std::min(t.maxX, tx1), y1 = std::min(t.maxY, ty1);
   if (x0 > x1 || y0 > y1) return;
-  // Early depth test: where a failing fragment can have no effect (no frag_depth, no stencil
-  // writes, no pixel history), samples that fail the depth test are dropped before shading.
-  // The depth is computed exactly as the merge computes it, so the results do not change.
+  // Early depth test (decided per draw, planMerge): the depth is computed exactly as the merge
+  // computes it, so the results do not change.
   const DrawData& dd = pc.draws[t.draw];
   const auto& pdesc = dd.pipeline->descriptor();
-  const EntryPoint* fsEntry = dd.pipeline->fragmentEntry();
   const DepthStencilState* dss = pdesc.depthStencil ? &*pdesc.depthStencil : nullptr;
-  bool stencilWrites = false;
-  if (dss && pc.stencilAspect)
-    for (const StencilFaceState* f : {&dss->stencilFront, &dss->stencilBack})
-      stencilWrites |= f->failOp != StencilOperation::Keep ||
-                       f->depthFailOp != StencilOperation::Keep ||
-                       f->passOp != StencilOperation::Keep || f->compare != CompareFunction::Always;
-  const bool earlyZ = !pc.history && dss && pc.depthAspect &&
-                      dss->depthCompare != CompareFunction::Always && !stencilWrites &&
-                      !(fsEntry && fsEntry->writesFragDepth);
+  const bool earlyZ = dd.merge.earlyDepth;
   const Viewport& vpt = dd.cmd->viewport;
   // Whether sample s of pixel (px, py) passes the early depth test (the merge's depth, computed
   // the same way).

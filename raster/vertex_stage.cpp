@@ -43,18 +43,57 @@ struct Fetch {
   uint64_t offset;
   uint32_t location;
   bool perInstance;
+  uint32_t floats; // 1-4 for the float32 formats, whose bytes are the floats; else 0
 };
 
-uint32_t readIndex(const IndexBufferBinding& ib, uint32_t i) {
+uint32_t floatsOf(VertexFormat f) {
+  switch (f) {
+  case VertexFormat::Float32:
+    return 1;
+  case VertexFormat::Float32x2:
+    return 2;
+  case VertexFormat::Float32x3:
+    return 3;
+  case VertexFormat::Float32x4:
+    return 4;
+  default:
+    return 0;
+  }
+}
+
+// count indices from position first of the index buffer, widened to 32 bits (one loop per
+// format, so the loops vectorize).
+void readIndices(const IndexBufferBinding& ib, uint32_t first, uint32_t count,
+                 std::vector<uint32_t>& out) {
+  out.resize(count);
   const std::byte* p = ib.buffer->data() + ib.offset;
   if (ib.format == IndexFormat::Uint16) {
-    uint16_t v;
-    std::memcpy(&v, p + size_t(i) * 2, 2);
-    return v;
+    for (uint32_t i = 0; i < count; ++i) {
+      uint16_t v;
+      std::memcpy(&v, p + (size_t(first) + i) * 2, 2);
+      out[i] = v;
+    }
+  } else
+    std::memcpy(out.data(), p + size_t(first) * 4, size_t(count) * 4);
+}
+
+// A float32 attribute's components, then the defaults (0, 0, 0, 1) for the rest: what
+// fetchVertexAttribute gives, without its per-component switch.
+void fetchFloats(const std::byte* src, uint32_t n, float out[4]) {
+  out[0] = out[1] = out[2] = 0.0f, out[3] = 1.0f;
+  switch (n) {
+  case 1:
+    std::memcpy(out, src, 4);
+    break;
+  case 2:
+    std::memcpy(out, src, 8);
+    break;
+  case 3:
+    std::memcpy(out, src, 12);
+    break;
+  default:
+    std::memcpy(out, src, 16);
   }
-  uint32_t v;
-  std::memcpy(&v, p + size_t(i) * 4, 4);
-  return v;
 }
 
 } // namespace
@@ -83,7 +122,7 @@ void runVertexStage(DrawData& d, uint32_t threads, std::vector<AssembledPrimitiv
     for (auto& a : layout.attributes)
       fetches.push_back({vb.buffer ? vb.buffer->data() + vb.offset : nullptr, layout.arrayStride,
                          a.format, a.offset, a.shaderLocation,
-                         layout.stepMode == VertexStepMode::Instance});
+                         layout.stepMode == VertexStepMode::Instance, floatsOf(a.format)});
   }
 
   // Which vertex ids to shade: [first, first+count) or the index range, per instance.
@@ -93,8 +132,7 @@ void runVertexStage(DrawData& d, uint32_t threads, std::vector<AssembledPrimitiv
   std::vector<uint32_t> indices;
   int64_t lo = 0, hi = -1;
   if (cmd.indexed) {
-    indices.resize(cmd.count);
-    for (uint32_t i = 0; i < cmd.count; ++i) indices[i] = readIndex(cmd.indexBuffer, cmd.first + i);
+    readIndices(cmd.indexBuffer, cmd.first, cmd.count, indices);
     lo = INT64_MAX, hi = INT64_MIN;
     for (uint32_t idx : indices) {
       if (restart && idx == restartValue) continue;
@@ -125,8 +163,11 @@ void runVertexStage(DrawData& d, uint32_t threads, std::vector<AssembledPrimitiv
     inv.bindings = &d.bindings;
     for (auto& f : fetches) {
       uint64_t element = f.perInstance ? inv.instanceIndex : inv.vertexIndex;
-      fetchVertexAttribute(f.format, f.base + element * f.stride + f.offset,
-                           inv.attributes[f.location].data());
+      const std::byte* src = f.base + element * f.stride + f.offset;
+      if (f.floats)
+        fetchFloats(src, f.floats, inv.attributes[f.location].data());
+      else
+        fetchVertexAttribute(f.format, src, inv.attributes[f.location].data());
     }
     vs.vertex(inv);
     float* out = d.vertices.data() + size_t(slot) * d.stride;

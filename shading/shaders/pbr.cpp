@@ -22,10 +22,10 @@ void vs_main(VertexInvocation& v) {
   vec4f n = obj.normalMatrix * vec4f(a[1][0], a[1][1], a[1][2], 0.0f);
   vec4f t = obj.model * vec4f(a[3][0], a[3][1], a[3][2], 0.0f);
   v.position = {clip.x, clip.y, clip.z, clip.w};
-  v.outputs[0] = {world.x, world.y, world.z, 0.0f};
-  v.outputs[1] = {n.x, n.y, n.z, 0.0f};
-  v.outputs[2] = {a[2][0], a[2][1], 0.0f, 0.0f};
-  v.outputs[3] = {t.x, t.y, t.z, a[3][3]};
+  v.setOutput(0, world.x, world.y, world.z, 0.0f);
+  v.setOutput(1, n.x, n.y, n.z, 0.0f);
+  v.setOutput(2, a[2][0], a[2][1], 0.0f, 0.0f);
+  v.setOutput(3, t.x, t.y, t.z, a[3][3]);
 }
 
 // fn perturb_normal: tangent-space normal map (green = +Y), scaled per glTF normalTexture.scale.
