@@ -4,7 +4,7 @@
 
 namespace tessera::raster {
 
-void binTriangles(const std::vector<Triangle>& tris, int tilesX, uint32_t subpixelBits,
+void binTriangles(std::span<const Triangle> tris, int tilesX, uint32_t subpixelBits,
                   std::vector<std::vector<const Triangle*>>& bins) {
   const int64_t S = int64_t(1) << subpixelBits;
   for (const Triangle& t : tris) {

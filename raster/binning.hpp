@@ -4,6 +4,7 @@
 #include "raster/primitives.hpp"
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace tessera::raster {
@@ -12,7 +13,7 @@ namespace tessera::raster {
 // meets, except tiles wholly outside one of its edges (tested at the tile corner that maximises
 // the edge function). bins holds tilesX tiles per row, row by row; drawn in the order the draws
 // are binned, the lists keep primitive order across the pass.
-void binTriangles(const std::vector<Triangle>& tris, int tilesX, uint32_t subpixelBits,
+void binTriangles(std::span<const Triangle> tris, int tilesX, uint32_t subpixelBits,
                   std::vector<std::vector<const Triangle*>>& bins);
 
 } // namespace tessera::raster

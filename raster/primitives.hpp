@@ -90,6 +90,10 @@ struct Triangle {
   bool front;
 };
 static_assert(sizeof(Triangle) == 104, "the size the comment above gives");
+// A draw's set-up triangles. emplace_back() leaves the new one unwritten (DefaultInitAllocator):
+// setup writes each of its fields in place, where a value-initialized one was first zeroed with
+// a `rep stos` per triangle.
+using TriangleList = std::vector<Triangle, DefaultInitAllocator<Triangle>>;
 
 // Edge function of edge a->b at point p: positive on the interior side of a triangle oriented
 // so that twice the area, edge(v0, v1, v2), is > 0 (clockwise on screen, framebuffer Y down).

@@ -30,7 +30,7 @@ struct TileRasterizer::Workers {
 
 // Each draw's geometry: its triangles after clipping and setup, in primitive order.
 struct DrawGeometry {
-  std::vector<Triangle> tris;
+  TriangleList tris;
   uint64_t clipped = 0, culled = 0, vertices = 0;
   double vertexMs = 0, setupMs = 0;
 };
@@ -245,8 +245,8 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
     geo[i].vertices = d.vertices.size() / d.stride;
     auto ts = std::chrono::steady_clock::now();
     prepareScreenVertices(d, sctx, sc.screen);
-    for (auto& p : sc.prims)
-      clipAndSetup(d, uint32_t(i), p, sctx, sc.screen, geo[i].tris, geo[i].clipped, geo[i].culled);
+    setupPrimitives(d, uint32_t(i), sc.prims, sctx, sc.screen, geo[i].tris, geo[i].clipped,
+                    geo[i].culled);
     geo[i].setupMs = msSince(ts);
   };
   auto tg = std::chrono::steady_clock::now();

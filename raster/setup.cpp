@@ -53,14 +53,62 @@ bool coversWatched(const SetupContext& ctx, const Coordinate x[3], const Coordin
   return (e0 >= 0 && e1 >= 0 && e2 >= 0) || (e0 <= 0 && e1 <= 0 && e2 <= 0);
 }
 
-bool setupTriangle(const DrawData& d, uint32_t drawIndex, ScreenVertex v[3], uint32_t provoking,
+// Whether a pipeline's polygons have a depth bias.
+bool hasDepthBias(const RenderPipelineDescriptor& desc) {
+  return desc.depthStencil &&
+         (desc.depthStencil->depthBias != 0 || desc.depthStencil->depthBiasSlopeScale != 0.0f);
+}
+
+// A triangle's depth bias (WebGPU spec, "depth bias"): bias = depthBias * r + slopeScale *
+// maxSlope, clamped by depthBiasClamp; r is the format's minimum resolvable difference. Out of
+// line: few pipelines set one.
+[[gnu::noinline]] float depthBiasOf(const DepthStencilState& ds, const SetupContext& ctx,
+                                    const ScreenVertex& a, const ScreenVertex& b,
+                                    const ScreenVertex& c) {
+  double x1 = b.fx - a.fx, y1 = b.fy - a.fy, x2 = c.fx - a.fx, y2 = c.fy - a.fy;
+  double z1 = double(b.z) - a.z, z2 = double(c.z) - a.z;
+  double den = x1 * y2 - x2 * y1;
+  double dzdx = den != 0 ? (z1 * y2 - z2 * y1) / den : 0.0;
+  double dzdy = den != 0 ? (x1 * z2 - x2 * z1) / den : 0.0;
+  double maxSlope = std::max(std::fabs(dzdx), std::fabs(dzdy));
+  double r;
+  switch (ctx.depthFormat) {
+  case TextureFormat::Depth16Unorm:
+    r = std::ldexp(1.0, -16);
+    break;
+  case TextureFormat::Depth24Plus:
+  case TextureFormat::Depth24PlusStencil8:
+    r = std::ldexp(1.0, -24);
+    break;
+  default: {
+    float maxZ = std::max({std::fabs(a.z), std::fabs(b.z), std::fabs(c.z)});
+    int e = 0;
+    std::frexp(maxZ, &e); // maxZ = m * 2^e with m in [0.5, 1): IEEE exponent is e - 1
+    r = maxZ > 0 ? std::ldexp(1.0, (e - 1) - 23) : std::ldexp(1.0, -149);
+  }
+  }
+  double bias = ds.depthBias * r + ds.depthBiasSlopeScale * maxSlope;
+  if (ds.depthBiasClamp > 0)
+    bias = std::min(bias, double(ds.depthBiasClamp));
+  else if (ds.depthBiasClamp < 0)
+    bias = std::max(bias, double(ds.depthBiasClamp));
+  return float(bias);
+}
+
+// The vertices come by reference, in registers: a triangle's three are not copied, only
+// reordered. (As an array of three pointers, the callee's 16-byte load of the first two could
+// not take the caller's 8-byte stores forwarded.)
+bool setupTriangle(const DrawData& d, uint32_t drawIndex, const ScreenVertex& v0,
+                   const ScreenVertex& v1, const ScreenVertex& v2, uint32_t provoking,
                    uint32_t primId, const SetupContext& ctx, const ScreenVertexCache& cache,
-                   std::vector<Triangle>& out, uint64_t& culled, bool isPolygon) {
+                   TriangleList& out, uint64_t& culled, bool isPolygon) {
   const auto& desc = d.pipeline->descriptor();
+  const ScreenVertex* p[3] = {&v0, &v1, &v2};
+  const auto v = [&](int i) -> const ScreenVertex& { return *p[i]; };
   // Area and facing first, from the snapped positions (within the guard band, so the products
   // are the int32 fields' own): about half the PBR spheres' triangles face away and are culled
   // before the triangle is built.
-  int64_t area = edgeFunction(v[0].x, v[0].y, v[1].x, v[1].y, v[2].x, v[2].y);
+  int64_t area = edgeFunction(v(0).x, v(0).y, v(1).x, v(1).y, v(2).x, v(2).y);
   if (area == 0) {
     ++culled; // zero area after snapping: covers no sample
     return false;
@@ -72,20 +120,20 @@ bool setupTriangle(const DrawData& d, uint32_t drawIndex, ScreenVertex v[3], uin
                     (desc.primitive.cullMode == CullMode::Back && !front))) {
     ++culled;
     if (ctx.history) {
-      const int64_t x[3] = {v[0].x, v[1].x, v[2].x}, y[3] = {v[0].y, v[1].y, v[2].y};
+      const int64_t x[3] = {v(0).x, v(1).x, v(2).x}, y[3] = {v(0).y, v(1).y, v(2).y};
       if (coversWatched(ctx, x, y))
         ctx.history->rejected(*d.cmd, drawIndex, primId, FragmentFate::Culled);
     }
     return false;
   }
   if (area < 0) {
-    std::swap(v[1], v[2]);
+    std::swap(p[1], p[2]);
     area = -area;
   }
   // Bounding box in pixels (pixel x holds samples in [x, x+1)), clipped to the draw's target,
   // scissor and viewport.
-  const int64_t mnx = std::min({v[0].x, v[1].x, v[2].x}), mxx = std::max({v[0].x, v[1].x, v[2].x});
-  const int64_t mny = std::min({v[0].y, v[1].y, v[2].y}), mxy = std::max({v[0].y, v[1].y, v[2].y});
+  const int64_t mnx = std::min({v(0).x, v(1).x, v(2).x}), mxx = std::max({v(0).x, v(1).x, v(2).x});
+  const int64_t mny = std::min({v(0).y, v(1).y, v(2).y}), mxy = std::max({v(0).y, v(1).y, v(2).y});
   const int32_t minX = int32_t(std::max(cache.clipMinX, mnx >> ctx.subpixelBits));
   const int32_t minY = int32_t(std::max(cache.clipMinY, mny >> ctx.subpixelBits));
   const int32_t maxX = int32_t(std::min(cache.clipMaxX, mxx >> ctx.subpixelBits));
@@ -94,7 +142,7 @@ bool setupTriangle(const DrawData& d, uint32_t drawIndex, ScreenVertex v[3], uin
     const int hx = ctx.history->x(), hy = ctx.history->y();
     const bool inClip = hx >= cache.clipMinX && hx <= cache.clipMaxX && hy >= cache.clipMinY &&
                         hy <= cache.clipMaxY;
-    const int64_t x[3] = {v[0].x, v[1].x, v[2].x}, y[3] = {v[0].y, v[1].y, v[2].y};
+    const int64_t x[3] = {v(0).x, v(1).x, v(2).x}, y[3] = {v(0).y, v(1).y, v(2).y};
     if (!inClip && uint32_t(hx) < ctx.targetWidth && uint32_t(hy) < ctx.targetHeight &&
         coversWatched(ctx, x, y))
       ctx.history->rejected(*d.cmd, drawIndex, primId, FragmentFate::Scissored);
@@ -108,11 +156,11 @@ bool setupTriangle(const DrawData& d, uint32_t drawIndex, ScreenVertex v[3], uin
   Triangle& t = out.emplace_back();
   t.front = front;
   for (int i = 0; i < 3; ++i) {
-    t.x[i] = int32_t(v[i].x); // within the guard band (see Triangle)
-    t.y[i] = int32_t(v[i].y);
-    t.z[i] = v[i].z;
-    t.invW[i] = v[i].invW;
-    t.v[i] = v[i].slot;
+    t.x[i] = int32_t(v(i).x); // within the guard band (see Triangle)
+    t.y[i] = int32_t(v(i).y);
+    t.z[i] = v(i).z;
+    t.invW[i] = v(i).invW;
+    t.v[i] = v(i).slot;
   }
   t.minX = minX, t.minY = minY, t.maxX = maxX, t.maxY = maxY;
   t.invArea2 = 1.0 / double(area); // once per triangle, not per tile it touches
@@ -122,46 +170,13 @@ bool setupTriangle(const DrawData& d, uint32_t drawIndex, ScreenVertex v[3], uin
   // edge; samples exactly on other edges belong to the neighbour.
   for (int i = 0; i < 3; ++i) {
     const int a = (i + 1) % 3, b = (i + 2) % 3;
-    const int64_t dx = v[b].x - v[a].x, dy = v[b].y - v[a].y;
+    const int64_t dx = v(b).x - v(a).x, dy = v(b).y - v(a).y;
     const bool topLeft = dy < 0 || (dy == 0 && dx > 0);
     t.edgeBias[i] = topLeft ? 0 : -1;
   }
-  // Depth bias (WebGPU spec, "depth bias"): bias = depthBias * r + slopeScale * maxSlope,
-  // clamped by depthBiasClamp; r is the format's minimum resolvable difference.
-  t.depthBias = 0.0f;
-  if (desc.depthStencil && isPolygon &&
-      (desc.depthStencil->depthBias != 0 || desc.depthStencil->depthBiasSlopeScale != 0.0f)) {
-    const auto& ds = *desc.depthStencil;
-    double x1 = v[1].fx - v[0].fx, y1 = v[1].fy - v[0].fy, x2 = v[2].fx - v[0].fx,
-           y2 = v[2].fy - v[0].fy;
-    double z1 = double(v[1].z) - v[0].z, z2 = double(v[2].z) - v[0].z;
-    double den = x1 * y2 - x2 * y1;
-    double dzdx = den != 0 ? (z1 * y2 - z2 * y1) / den : 0.0;
-    double dzdy = den != 0 ? (x1 * z2 - x2 * z1) / den : 0.0;
-    double maxSlope = std::max(std::fabs(dzdx), std::fabs(dzdy));
-    double r;
-    switch (ctx.depthFormat) {
-    case TextureFormat::Depth16Unorm:
-      r = std::ldexp(1.0, -16);
-      break;
-    case TextureFormat::Depth24Plus:
-    case TextureFormat::Depth24PlusStencil8:
-      r = std::ldexp(1.0, -24);
-      break;
-    default: {
-      float maxZ = std::max({std::fabs(v[0].z), std::fabs(v[1].z), std::fabs(v[2].z)});
-      int e = 0;
-      std::frexp(maxZ, &e); // maxZ = m * 2^e with m in [0.5, 1): IEEE exponent is e - 1
-      r = maxZ > 0 ? std::ldexp(1.0, (e - 1) - 23) : std::ldexp(1.0, -149);
-    }
-    }
-    double bias = ds.depthBias * r + ds.depthBiasSlopeScale * maxSlope;
-    if (ds.depthBiasClamp > 0)
-      bias = std::min(bias, double(ds.depthBiasClamp));
-    else if (ds.depthBiasClamp < 0)
-      bias = std::max(bias, double(ds.depthBiasClamp));
-    t.depthBias = float(bias);
-  }
+  t.depthBias = isPolygon && hasDepthBias(desc)
+                    ? depthBiasOf(*desc.depthStencil, ctx, v(0), v(1), v(2))
+                    : 0.0f;
   t.draw = drawIndex;
   t.primitiveId = primId;
   return true;
@@ -233,9 +248,11 @@ void prepareScreenVertices(const DrawData& d, const SetupContext& ctx, ScreenVer
   }
 }
 
-uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive& prim,
-                      const SetupContext& ctx, const ScreenVertexCache& cache,
-                      std::vector<Triangle>& out, uint64_t& clippedCount, uint64_t& culledCount) {
+// Clips one primitive in homogeneous space and appends the set-up triangles (lines and points
+// become 1-pixel-wide quads of two triangles). Returns the number appended.
+static uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive& prim,
+                             const SetupContext& ctx, const ScreenVertexCache& cache,
+                             TriangleList& out, uint64_t& clippedCount, uint64_t& culledCount) {
   const ClipVolume& clip = clipVolumeOf(d);
   const auto inside = [&](uint32_t slot) {
     return slot < cache.inside.size() ? cache.inside[slot] != 0 : clip.inside(d.vertex(slot));
@@ -251,10 +268,9 @@ uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive&
   if (prim.count == 3) {
     if (inside(prim.v[0]) && inside(prim.v[1]) && inside(prim.v[2])) {
       // The common case: no clipping, no allocation.
-      ScreenVertex tri[3] = {toScreenCached(prim.v[0]), toScreenCached(prim.v[1]),
-                             toScreenCached(prim.v[2])};
-      setupTriangle(d, drawIndex, tri, prim.v[0], prim.primitiveId, ctx, cache, out, culledCount,
-                    true);
+      setupTriangle(d, drawIndex, cache.screen[prim.v[0]], cache.screen[prim.v[1]],
+                    cache.screen[prim.v[2]], prim.v[0], prim.primitiveId, ctx, cache, out,
+                    culledCount, true);
       return uint32_t(out.size() - before);
     }
     std::vector<uint32_t> poly{prim.v[0], prim.v[1], prim.v[2]};
@@ -296,9 +312,8 @@ uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive&
     std::vector<ScreenVertex> sv;
     for (uint32_t s : poly) sv.push_back(toScreenCached(s));
     for (size_t i = 1; i + 1 < sv.size(); ++i) {
-      ScreenVertex tri[3] = {sv[0], sv[i], sv[i + 1]};
-      setupTriangle(d, drawIndex, tri, prim.v[0], prim.primitiveId, ctx, cache, out, culledCount,
-                    true);
+      setupTriangle(d, drawIndex, sv[0], sv[i], sv[i + 1], prim.v[0], prim.primitiveId, ctx, cache,
+                    out, culledCount, true);
     }
     return uint32_t(out.size() - before);
   }
@@ -351,10 +366,29 @@ uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive&
     q[0] = shifted(a, -ox, -oy), q[1] = shifted(b, -ox, -oy), q[2] = shifted(b, ox, oy),
     q[3] = shifted(a, ox, oy);
   }
-  ScreenVertex t1[3] = {q[0], q[1], q[2]}, t2[3] = {q[0], q[2], q[3]};
-  setupTriangle(d, drawIndex, t1, prim.v[0], prim.primitiveId, ctx, cache, out, culledCount, false);
-  setupTriangle(d, drawIndex, t2, prim.v[0], prim.primitiveId, ctx, cache, out, culledCount, false);
+  setupTriangle(d, drawIndex, q[0], q[1], q[2], prim.v[0], prim.primitiveId, ctx, cache, out,
+                culledCount, false);
+  setupTriangle(d, drawIndex, q[0], q[2], q[3], prim.v[0], prim.primitiveId, ctx, cache, out,
+                culledCount, false);
   return uint32_t(out.size() - before);
+}
+
+void setupPrimitives(DrawData& d, uint32_t drawIndex, const std::vector<AssembledPrimitive>& prims,
+                     const SetupContext& ctx, const ScreenVertexCache& cache, TriangleList& out,
+                     uint64_t& clippedCount, uint64_t& culledCount) {
+  const size_t cached = cache.inside.size();
+  const auto inside = [&](uint32_t slot) { return slot < cached && cache.inside[slot]; };
+  for (const AssembledPrimitive& prim : prims) {
+    // The common case, a triangle whose three vertices are inside the clip volume, here;
+    // clipping, lines and points in clipAndSetup (a call per primitive with a large frame was
+    // a third of the setup's time).
+    if (prim.count == 3 && inside(prim.v[0]) && inside(prim.v[1]) && inside(prim.v[2])) {
+      setupTriangle(d, drawIndex, cache.screen[prim.v[0]], cache.screen[prim.v[1]],
+                    cache.screen[prim.v[2]], prim.v[0], prim.primitiveId, ctx, cache, out,
+                    culledCount, true);
+    } else
+      clipAndSetup(d, drawIndex, prim, ctx, cache, out, clippedCount, culledCount);
+  }
 }
 
 } // namespace tessera::raster

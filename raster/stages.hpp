@@ -48,11 +48,11 @@ struct ScreenVertexCache {
 };
 void prepareScreenVertices(const DrawData& d, const SetupContext& ctx, ScreenVertexCache& cache);
 
-// Clips one primitive in homogeneous space and appends the set-up triangles (lines and points
-// become 1-pixel-wide quads of two triangles). Returns the number appended.
-uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPrimitive& prim,
-                      const SetupContext& ctx, const ScreenVertexCache& cache,
-                      std::vector<Triangle>& out, uint64_t& clippedCount, uint64_t& culledCount);
+// Clips a draw's primitives in homogeneous space, in order, and appends the set-up triangles
+// (lines and points become 1-pixel-wide quads of two triangles).
+void setupPrimitives(DrawData& d, uint32_t drawIndex, const std::vector<AssembledPrimitive>& prims,
+                     const SetupContext& ctx, const ScreenVertexCache& cache, TriangleList& out,
+                     uint64_t& clippedCount, uint64_t& culledCount);
 
 // Resolves the bind groups of a draw into its table (dynamic offsets applied).
 void resolveBindings(const DrawCommand& cmd, BindingTable& table);
