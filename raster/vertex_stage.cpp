@@ -133,12 +133,16 @@ void runVertexStage(DrawData& d, uint32_t threads, std::vector<AssembledPrimitiv
   int64_t lo = 0, hi = -1;
   if (cmd.indexed) {
     readIndices(cmd.indexBuffer, cmd.first, cmd.count, indices);
-    lo = INT64_MAX, hi = INT64_MIN;
-    for (uint32_t idx : indices) {
-      if (restart && idx == restartValue) continue;
-      lo = std::min<int64_t>(lo, idx), hi = std::max<int64_t>(hi, idx);
-    }
-    if (hi < lo) lo = 0, hi = -1;
+    // The range of the indices, restart values left out (the loop without them vectorizes).
+    uint32_t mn = UINT32_MAX, mx = 0;
+    bool any = false;
+    if (!restart) {
+      for (uint32_t idx : indices) mn = std::min(mn, idx), mx = std::max(mx, idx);
+      any = !indices.empty();
+    } else
+      for (uint32_t idx : indices)
+        if (idx != restartValue) mn = std::min(mn, idx), mx = std::max(mx, idx), any = true;
+    if (any) lo = mn, hi = mx;
   } else if (cmd.count) {
     lo = cmd.first, hi = int64_t(cmd.first) + cmd.count - 1;
   }
