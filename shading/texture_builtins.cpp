@@ -7,6 +7,7 @@
 #include "core/half.hpp"
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -1024,13 +1025,65 @@ bool sampleOneTexel(const Lookup& lk, const SamplerDescriptor& d, int n, LaneOut
   return true;
 }
 
+// A whole batch whose lanes choose different levels (Lookup::chooseLevelsLanes' keys differ) but
+// one filter, and at most four levels in all (quads whose LODs straddle a level, or differ more
+// at the PBR spheres' silhouettes): each level filtered once over all 16 lanes, then each lane
+// takes its own level or two and blends them as sampleLanes does, with the same operations, so
+// the same values (a lane's filter result depends on its own coordinates only). Runs of equal
+// keys, as filterByLevels forms otherwise, are four lanes long on average there (alternating
+// quads), a filter call per run and level. False where this does not apply.
+bool filterLevelsTogether(const Lookup& lk, int base, const float* u, const float* v,
+                          const uint32_t* key, const float* f, LaneOut out) {
+  constexpr int K = Lookup::kMaxLanes;
+  const uint32_t filter = key[0] >> 16;
+  uint64_t used = 0; // bit l: some lane reads level l (levels < kMaxViewLevels <= 32)
+  for (int l = 0; l < K; ++l) {
+    if ((key[l] >> 16) != filter) return false;
+    used |= uint64_t(1) << (key[l] & 255u) | uint64_t(1) << ((key[l] >> 8) & 255u);
+  }
+  // Beyond four levels the runs are fewer filter calls than one per level.
+  constexpr int kMaxLevels = 4;
+  const int count = std::popcount(used);
+  if (count > kMaxLevels) return false;
+  Lookup::LaneBlock level[kMaxLevels];
+  uint32_t levelOf[kMaxLevels];
+  int slot[32]; // a level's index in `level`
+  for (int i = 0; i < count; ++i, used &= used - 1) {
+    levelOf[i] = uint32_t(std::countr_zero(used));
+    slot[levelOf[i]] = i;
+    filterRun16(lk, levelOf[i], FilterMode(filter), K, u + base, v + base, level[i]);
+  }
+  for (int i = count; i < kMaxLevels; ++i) // never chosen below; set for the selects
+    std::memcpy(level[i], level[0], sizeof level[i]);
+  int32_t first[K], second[K]; // each lane's levels, as indices into `level`
+  for (int l = 0; l < K; ++l)
+    first[l] = slot[key[l] & 255u], second[l] = slot[(key[l] >> 8) & 255u];
+  const auto pick = [&](int32_t i, int c, int l) {
+    return i == 0   ? level[0][c][l]
+           : i == 1 ? level[1][c][l]
+           : i == 2 ? level[2][c][l]
+                    : level[3][c][l];
+  };
+  Lookup::LaneBlock b;
+  for (int c = 0; c < 4; ++c)
+    for (int l = 0; l < K; ++l) {
+      const float a = pick(first[l], c, l), n = pick(second[l], c, l);
+      b[c][l] = second[l] == first[l] ? a : a + (n - a) * f[l];
+    }
+  scatter(b, base, K, out);
+  return true;
+}
+
 // Lanes [base, base + m) filtered in runs of equal level keys (Lookup::chooseLevelsLanes), each
 // lane with its own weight of the second level; with oneRun every lane shares key[0].
 void filterByLevels(const Lookup& lk, int base, int m, const float* u, const float* v,
                     const uint32_t* key, const float* f, bool oneRun, LaneOut out) {
   // A whole batch of one key (the usual case: a batch's quads mostly choose the same levels) is
   // one run, found by one vector compare instead of the lane loop below.
-  if (!oneRun && m == Lookup::kMaxLanes) oneRun = oneKey16(key);
+  if (!oneRun && m == Lookup::kMaxLanes) {
+    oneRun = oneKey16(key);
+    if (!oneRun && filterLevelsTogether(lk, base, u, v, key, f, out)) return;
+  }
   if (oneRun) {
     Lookup::LaneBlock b;
     sampleLanes(lk, m, u + base, v + base, Lookup::choiceOf(key[0], f[0]), f, b);
