@@ -781,3 +781,66 @@ TEST_CASE("bilinear rgba8 and rgba16float lanes equal the scalar filter at texel
   REQUIRE(mismatches == 0); // first: the lanes' UNSCOPED_INFO go with the next assertion
   REQUIRE(checked > 0);
 }
+
+TEST_CASE("a batch whose quads choose different mip levels samples each lane as the scalar filter "
+          "does",
+          "[shading][sampling][lod]") {
+  // Trilinear rgba8 textures with random texels on every level. Each quad of a 16-lane batch gets
+  // its own footprint, so the lanes' level pairs differ across the batch: two to six levels in
+  // all, where the SIMD path filters each level over the whole batch (at most four levels) or
+  // runs of equal levels (more). Every lane must equal the scalar filter (sampleGradScalar),
+  // which samples one lane at a time in double.
+  auto device = createDevice();
+  uint32_t seed = 777;
+  const auto next = [&seed] { return seed = seed * 1664525u + 1013904223u; };
+  uint32_t checked = 0, mismatches = 0;
+  for (TextureFormat f : {TextureFormat::RGBA8UnormSrgb, TextureFormat::RGBA8Unorm}) {
+    TextureDescriptor td;
+    td.size = {64, 64, 1};
+    td.format = f;
+    td.mipLevelCount = 7;
+    td.usage = TextureUsage::TextureBinding | TextureUsage::CopyDst;
+    auto t = device->createTexture(td);
+    for (uint32_t level = 0; level < td.mipLevelCount; ++level) {
+      const uint32_t w = 64u >> level, h = 64u >> level;
+      for (uint32_t y = 0; y < h; ++y)
+        for (uint32_t x = 0; x < w; ++x)
+          for (int c = 0; c < 4; ++c) t->texel(level, 0, x, y)[c] = std::byte(next() >> 24);
+    }
+    auto view = t->createView();
+    for (AddressMode mode : {AddressMode::Repeat, AddressMode::ClampToEdge}) {
+      SamplerDescriptor sd;
+      sd.addressModeU = sd.addressModeV = mode;
+      sd.magFilter = sd.minFilter = FilterMode::Linear;
+      sd.mipmapFilter = MipmapFilterMode::Linear;
+      auto s = device->createSampler(sd);
+      // Each quad's LOD: a base LOD plus a per-quad step of `spread` levels (0.6 to 2.2 levels
+      // between quads: two to six levels per batch), from magnified (below 0) to the last level.
+      for (float spread : {0.6f, 1.0f, 1.4f, 2.2f})
+        for (int batch = 0; batch < 24; ++batch) {
+          float u[16], v[16], du[16], zero[16] = {};
+          const float base = float(batch % 6) - 1.5f;
+          for (int l = 0; l < 16; ++l) {
+            u[l] = float(next() >> 8) / 16777216.0f * 2.0f - 0.5f;
+            v[l] = float(next() >> 8) / 16777216.0f * 2.0f - 0.5f;
+            const float lod = base + spread * float((l / 4 + batch) % 4);
+            du[l] = std::exp2(lod) / 64.0f; // the x footprint, in texels of level 0
+          }
+          float out[4][16];
+          sampleGradLanes(*view, *s, 0, 16, u, v, du, zero, zero, du, 0.0f,
+                          {out[0], out[1], out[2], out[3]});
+          for (int l = 0; l < 16; ++l) {
+            ++checked;
+            if (!sameBits(sampleGradScalar(*view, *s, {u[l], v[l], 0}, {du[l], 0, 0, du[l]}, 0.0f),
+                          out, l)) {
+              ++mismatches;
+              UNSCOPED_INFO("format " << int(f) << " mode " << int(mode) << " spread " << spread
+                                      << " batch " << batch << " lane " << l);
+            }
+          }
+        }
+    }
+  }
+  REQUIRE(mismatches == 0);
+  REQUIRE(checked == 2 * 2 * 4 * 24 * 16);
+}
