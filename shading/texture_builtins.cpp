@@ -1036,10 +1036,11 @@ bool filterLevelsTogether(const Lookup& lk, int base, const float* u, const floa
                           const uint32_t* key, const float* f, LaneOut out) {
   constexpr int K = Lookup::kMaxLanes;
   const uint32_t filter = key[0] >> 16;
-  uint64_t used = 0; // bit l: some lane reads level l (levels < kMaxViewLevels <= 32)
+  uint32_t used = 0; // bit l: some lane reads level l
+  static_assert(kMaxViewLevels <= 32, "a level's bit in `used` and its entry in `slot`");
   for (int l = 0; l < K; ++l) {
     if ((key[l] >> 16) != filter) return false;
-    used |= uint64_t(1) << (key[l] & 255u) | uint64_t(1) << ((key[l] >> 8) & 255u);
+    used |= 1u << (key[l] & 255u) | 1u << ((key[l] >> 8) & 255u);
   }
   // Beyond four levels the runs are fewer filter calls than one per level.
   constexpr int kMaxLevels = 4;
@@ -1047,7 +1048,7 @@ bool filterLevelsTogether(const Lookup& lk, int base, const float* u, const floa
   if (count > kMaxLevels) return false;
   Lookup::LaneBlock level[kMaxLevels];
   uint32_t levelOf[kMaxLevels];
-  int slot[32]; // a level's index in `level`
+  int slot[kMaxViewLevels]; // a level's index in `level`
   for (int i = 0; i < count; ++i, used &= used - 1) {
     levelOf[i] = uint32_t(std::countr_zero(used));
     slot[levelOf[i]] = i;
