@@ -1026,7 +1026,7 @@ bool sampleOneTexel(const Lookup& lk, const SamplerDescriptor& d, int n, LaneOut
 }
 
 // A whole batch whose lanes choose different levels (Lookup::chooseLevelsLanes' keys differ) but
-// one filter, and at most four levels in all (quads whose LODs straddle a level, or differ more
+// one filter, and at most six levels in all (quads whose LODs straddle a level, or differ more
 // at the PBR spheres' silhouettes): each level filtered once over all 16 lanes, then each lane
 // takes its own level or two and blends them as sampleLanes does, with the same operations, so
 // the same values (a lane's filter result depends on its own coordinates only). Runs of equal
@@ -1042,35 +1042,31 @@ bool filterLevelsTogether(const Lookup& lk, int base, const float* u, const floa
     if ((key[l] >> 16) != filter) return false;
     used |= 1u << (key[l] & 255u) | 1u << ((key[l] >> 8) & 255u);
   }
-  // Beyond four levels the runs are fewer filter calls than one per level.
-  constexpr int kMaxLevels = 4;
+  // Six filter calls are still fewer than the runs' (about four runs of two levels each);
+  // batches with more levels are rare (a few hundred per PBR frame).
+  constexpr int kMaxLevels = 6;
   const int count = std::popcount(used);
   if (count > kMaxLevels) return false;
   Lookup::LaneBlock level[kMaxLevels];
-  uint32_t levelOf[kMaxLevels];
   int slot[kMaxViewLevels]; // a level's index in `level`
   for (int i = 0; i < count; ++i, used &= used - 1) {
-    levelOf[i] = uint32_t(std::countr_zero(used));
-    slot[levelOf[i]] = i;
-    filterRun16(lk, levelOf[i], FilterMode(filter), K, u + base, v + base, level[i]);
+    const uint32_t lv = uint32_t(std::countr_zero(used));
+    slot[lv] = i;
+    filterRun16(lk, lv, FilterMode(filter), K, u + base, v + base, level[i]);
   }
-  for (int i = count; i < kMaxLevels; ++i) // never chosen below; set for the selects
-    std::memcpy(level[i], level[0], sizeof level[i]);
   int32_t first[K], second[K]; // each lane's levels, as indices into `level`
   for (int l = 0; l < K; ++l)
     first[l] = slot[key[l] & 255u], second[l] = slot[(key[l] >> 8) & 255u];
-  const auto pick = [&](int32_t i, int c, int l) {
-    return i == 0   ? level[0][c][l]
-           : i == 1 ? level[1][c][l]
-           : i == 2 ? level[2][c][l]
-                    : level[3][c][l];
-  };
   Lookup::LaneBlock b;
-  for (int c = 0; c < 4; ++c)
-    for (int l = 0; l < K; ++l) {
-      const float a = pick(first[l], c, l), n = pick(second[l], c, l);
-      b[c][l] = second[l] == first[l] ? a : a + (n - a) * f[l];
-    }
+  for (int c = 0; c < 4; ++c) {
+    float a[K], n[K]; // each lane's first and second level's result
+    for (int l = 0; l < K; ++l) a[l] = n[l] = level[0][c][l];
+    for (int i = 1; i < count; ++i)
+      for (int l = 0; l < K; ++l)
+        a[l] = first[l] == i ? level[i][c][l] : a[l], n[l] = second[l] == i ? level[i][c][l] : n[l];
+    for (int l = 0; l < K; ++l)
+      b[c][l] = second[l] == first[l] ? a[l] : a[l] + (n[l] - a[l]) * f[l];
+  }
   scatter(b, base, K, out);
   return true;
 }
