@@ -38,8 +38,8 @@ struct TileRasterizer::Scratch {
   std::vector<DrawData> draws;
   std::vector<DrawGeometry> geo;
   // What a draw's setup needs only while it runs (the assembled primitives and the vertices in
-  // framebuffer space), one per worker thread: reused draw after draw, it stays in cache,
-  // where one per draw (5 MB of screen vertices in the PBR frame) was written cold every frame.
+  // framebuffer space), one per worker thread, reused draw after draw: one per draw held 5 MB of
+  // screen vertices in the PBR frame (no time difference was measurable).
   // A worker waiting in a draw's vertex stage may run another draw's geometry whole, but these
   // are filled only after the vertex shading, so the two never hold them at once.
   struct SetupScratch {

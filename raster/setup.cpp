@@ -267,9 +267,10 @@ static uint32_t clipAndSetup(DrawData& d, uint32_t drawIndex, const AssembledPri
 
   if (prim.count == 3) {
     if (inside(prim.v[0]) && inside(prim.v[1]) && inside(prim.v[2])) {
-      // The common case: no clipping, no allocation.
-      setupTriangle(d, drawIndex, cache.screen[prim.v[0]], cache.screen[prim.v[1]],
-                    cache.screen[prim.v[2]], prim.v[0], prim.primitiveId, ctx, cache, out,
+      // No clipping (setupPrimitives takes this case where all three are cached).
+      const ScreenVertex a = toScreenCached(prim.v[0]), b = toScreenCached(prim.v[1]),
+                         c = toScreenCached(prim.v[2]);
+      setupTriangle(d, drawIndex, a, b, c, prim.v[0], prim.primitiveId, ctx, cache, out,
                     culledCount, true);
       return uint32_t(out.size() - before);
     }

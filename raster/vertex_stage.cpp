@@ -61,7 +61,7 @@ uint32_t floatsOf(VertexFormat f) {
   }
 }
 
-// count indices from position first of the index buffer, widened to 32 bits (one loop per
+// `count` indices from position `first` of the index buffer, widened to 32 bits (one loop per
 // format, so the loops vectorize).
 void readIndices(const IndexBufferBinding& ib, uint32_t first, uint32_t count,
                  std::vector<uint32_t>& out) {
@@ -73,7 +73,7 @@ void readIndices(const IndexBufferBinding& ib, uint32_t first, uint32_t count,
       std::memcpy(&v, p + (size_t(first) + i) * 2, 2);
       out[i] = v;
     }
-  } else
+  } else if (count)
     std::memcpy(out.data(), p + size_t(first) * 4, size_t(count) * 4);
 }
 
