@@ -242,12 +242,17 @@ Stats dawnTimes(const std::string& replay, const std::string& backend, const fs:
                   replay, backend, wgsl, out.string(), frames, trace.string(), log.string());
   if (std::system(cmd.c_str()) != 0) {
     // The replay reports a failed trace as "dawn-replay: TRACE: message", then Dawn's context
-    // lines (" - While ..."): the message is kept.
+    // lines (" - While ..."): the message is kept. Failing before any trace (a backend that is
+    // not installed), it says "dawn-replay: message": that is kept where no trace's is.
     std::istringstream lines(fs::exists(log) ? slurp(log) : "");
-    const std::string prefix = "dawn-replay: " + trace.string() + ": ";
+    const std::string tool = "dawn-replay: ", prefix = tool + trace.string() + ": ";
     failure = "the replay failed";
+    bool traceMessage = false;
     for (std::string line; std::getline(lines, line);)
-      if (line.rfind(prefix, 0) == 0) failure = line.substr(prefix.size());
+      if (line.rfind(prefix, 0) == 0)
+        failure = line.substr(prefix.size()), traceMessage = true;
+      else if (!traceMessage && line.rfind(tool, 0) == 0)
+        failure = line.substr(tool.size());
     return {};
   }
   auto j = nlohmann::json::parse(slurp(out / trace.stem() / "timing.json"));
