@@ -8,6 +8,7 @@
 #include "core/lanes.hpp"
 #include "core/pipeline.hpp"
 
+#include <array>
 #include <cstring>
 
 #include <cmath>
@@ -169,16 +170,37 @@ inline void storeTexel(TextureFormat f, const float* v, std::byte* dst) {
 // one quiet NaN floatToHalf gives. Only called where kCpuIsV4 holds; inlined into the
 // x86-64-v4 clones of the tile kernel. tests/raster/output_merge_test.cpp checks it against
 // floatToHalf.
-[[gnu::target("avx512f,avx512bw,avx512vl")]] inline void floatsToHalves16(const float* in,
-                                                                          uint16_t* out) {
+[[gnu::target("avx512f,avx512bw,avx512vl")]] inline __m256i floatsToHalves16(const float* in) {
   const __m512 v = _mm512_loadu_ps(in);
   const __m256i h = _mm512_cvtps_ph(v, _MM_FROUND_TO_NEAREST_INT);
   const __m256i nan = _mm256_or_si256(
       _mm512_cvtepi32_epi16(_mm512_and_si512(_mm512_srli_epi32(_mm512_castps_si512(v), 16),
                                              _mm512_set1_epi32(0x8000))),
       _mm256_set1_epi16(0x7e00));
-  _mm256_storeu_si256(reinterpret_cast<__m256i*>(out),
-                      _mm256_mask_blend_epi16(_mm512_cmp_ps_mask(v, v, _CMP_UNORD_Q), h, nan));
+  return _mm256_mask_blend_epi16(_mm512_cmp_ps_mask(v, v, _CMP_UNORD_Q), h, nan);
+}
+// The 16 packed rgba16float texels of encodeLanes: each channel's halves (floatsToHalves16),
+// then texel l's four words put together by two word permutes over the four channels (as
+// rgba8x16 does for rgba8; packed lane by lane, GCC spent about 60 instructions per batch on it).
+// Only called where kCpuIsV4 holds.
+[[gnu::target("avx512f,avx512bw,avx512vl")]] inline void rgba16fx16(const F32<16>* color,
+                                                                    std::byte* out) {
+  // Word j of a permute's result is channel j % 4 of texel j / 4 (+ 8 for the second): from
+  // a = channels 0 | 1 (indices 0-31) or b = channels 2 | 3 (32-63).
+  alignas(64) static constexpr auto kTexelWords = [] {
+    std::array<std::array<uint16_t, 32>, 2> ix{};
+    for (int half = 0; half < 2; ++half)
+      for (int j = 0; j < 32; ++j) ix[half][j] = uint16_t(16 * (j % 4) + 8 * half + j / 4);
+    return ix;
+  }();
+  const __m512i a = _mm512_inserti64x4(_mm512_castsi256_si512(floatsToHalves16(color[0].v)),
+                                       floatsToHalves16(color[1].v), 1);
+  const __m512i b = _mm512_inserti64x4(_mm512_castsi256_si512(floatsToHalves16(color[2].v)),
+                                       floatsToHalves16(color[3].v), 1);
+  _mm512_storeu_si512(out,
+                      _mm512_permutex2var_epi16(a, _mm512_load_si512(kTexelWords[0].data()), b));
+  _mm512_storeu_si512(out + 64,
+                      _mm512_permutex2var_epi16(a, _mm512_load_si512(kTexelWords[1].data()), b));
 }
 // linearToSrgb8 of 16 floats: the bucket and the threshold are gathered (a 4-byte gather from
 // the byte table, kept to its first byte), then the same compares and selects.
@@ -272,18 +294,16 @@ template <int N>
     return;
   }
   case TextureFormat::RGBA16Float: {
-    uint16_t h[4][N];
-    bool done = false;
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
     if constexpr (N == 16)
       if (kCpuIsV4) { // the hardware conversion, 16 lanes per instruction
-        for (int c = 0; c < 4; ++c) floatsToHalves16(color[c].v, h[c]);
-        done = true;
+        rgba16fx16(color, out);
+        return;
       }
 #endif
-    if (!done)
-      for (int c = 0; c < 4; ++c)
-        for (int l = 0; l < N; ++l) h[c][l] = floatToHalf(color[c][l]);
+    uint16_t h[4][N];
+    for (int c = 0; c < 4; ++c)
+      for (int l = 0; l < N; ++l) h[c][l] = floatToHalf(color[c][l]);
     uint64_t word[N];
     for (int l = 0; l < N; ++l)
       word[l] = uint64_t(h[0][l]) | uint64_t(h[1][l]) << 16 | uint64_t(h[2][l]) << 32 |
