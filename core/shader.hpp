@@ -65,6 +65,25 @@ struct VertexInvocation {
     const VectorOf<float, 4>::type v = {x, y, z, w};
     std::memcpy(outputs[l].data(), &v, sizeof v);
   }
+  void setPosition(float x, float y, float z, float w) { position = {x, y, z, w}; }
+};
+
+// N vertices shaded at once, lane l being one vertex (EntryPoint::vertexSimd): the same fields as
+// VertexInvocation, one lane each.
+template <int N>
+struct VertexLanes {
+  static constexpr int kLanes = N;
+  uint32_t vertexIndex[N] = {}, instanceIndex[N] = {};
+  F32<N> attributes[kMaxVertexAttributes][4];
+  F32<N> position[4];
+  F32<N> outputs[kMaxInterStageLocations][4];
+  const BindingTable* bindings = nullptr;
+  void setOutput(uint32_t l, const F32<N>& x, const F32<N>& y, const F32<N>& z, const F32<N>& w) {
+    outputs[l][0] = x, outputs[l][1] = y, outputs[l][2] = z, outputs[l][3] = w;
+  }
+  void setPosition(const F32<N>& x, const F32<N>& y, const F32<N>& z, const F32<N>& w) {
+    position[0] = x, position[1] = y, position[2] = z, position[3] = w;
+  }
 };
 
 // Each lane's coarse derivatives of one @location input (EntryPoint::derivativeInput), taken
@@ -96,6 +115,7 @@ struct FragmentInvocation {
 };
 
 using VertexEntryFn = void (*)(VertexInvocation&);
+using VertexEntrySimdFn = void (*)(VertexLanes<16>&);
 using FragmentEntryRefFn = void (*)(FragmentInvocation<4>&);
 using FragmentEntrySimdFn = void (*)(FragmentInvocation<16>&);
 
@@ -117,6 +137,9 @@ struct EntryPoint {
   bool packsLanes = false;
   int derivativeInput = -1; // the @location whose derivatives are taken; -1: none
   VertexEntryFn vertex = nullptr;
+  // Optional: the same vertex shader over 16 vertices (runVertexSimd), which the SIMD path of
+  // the vertex stage runs where it is set; `vertex` stays the reference.
+  VertexEntrySimdFn vertexSimd = nullptr;
   FragmentEntryRefFn fragmentRef = nullptr;
   FragmentEntrySimdFn fragmentSimd = nullptr;
 };
@@ -137,6 +160,22 @@ template <class Shader>
 [[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"), gnu::flatten]] void
 runFragmentSimd(FragmentInvocation<16>& f) {
   Shader::template run<16>(f);
+}
+#endif
+
+// The 16-lane form of a vertex shader struct with `template <class T, class Invocation> static
+// void run(Invocation&)` (T: float for VertexInvocation, F32<N> for VertexLanes<N>), compiled
+// per ISA as runFragmentSimd is.
+#if defined(__clang__)
+template <class Shader>
+void runVertexSimd(VertexLanes<16>& v) {
+  Shader::template run<F32<16>>(v);
+}
+#else
+template <class Shader>
+[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"), gnu::flatten]] void
+runVertexSimd(VertexLanes<16>& v) {
+  Shader::template run<F32<16>>(v);
 }
 #endif
 

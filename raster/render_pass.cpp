@@ -240,7 +240,7 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
     auto tv = std::chrono::steady_clock::now();
     Scratch::SetupScratch& sc =
         scratch_->setup[size_t(tbb::this_task_arena::current_thread_index())];
-    runVertexStage(d, workers_->threads, sc.prims);
+    runVertexStage(d, workers_->threads, pc.simd, sc.prims);
     geo[i].vertexMs = msSince(tv);
     geo[i].vertices = d.vertices.size() / d.stride;
     auto ts = std::chrono::steady_clock::now();

@@ -16,10 +16,12 @@ struct AssembledPrimitive {
   uint32_t primitiveId;
 };
 
-// Resolves bind groups, fetches vertices and runs the vertex shader; fills d.vertices and
-// replaces prims with the assembled primitives (strip restarts handled). prims is the caller's so
-// its capacity survives from pass to pass.
-void runVertexStage(DrawData& d, uint32_t threads, std::vector<AssembledPrimitive>& prims);
+// Resolves bind groups, fetches vertices and runs the vertex shader (16 vertices at a time with
+// simd, where the entry point has that form); fills d.vertices and replaces prims with the
+// assembled primitives (strip restarts handled). prims is the caller's so its capacity survives
+// from pass to pass.
+void runVertexStage(DrawData& d, uint32_t threads, bool simd,
+                    std::vector<AssembledPrimitive>& prims);
 
 struct SetupContext {
   uint32_t targetWidth, targetHeight;

@@ -96,9 +96,44 @@ void fetchFloats(const std::byte* src, uint32_t n, float out[4]) {
   }
 }
 
+using Float4 = VectorOf<float, 4>::type;
+
+// fetchFloats' four components as one vector, built in registers (a vector load of the array
+// fetchFloats writes would wait on its narrower stores).
+Float4 fetchFloats4(const std::byte* src, uint32_t n) {
+  float x[4];
+  switch (n) {
+  case 1:
+    std::memcpy(x, src, 4);
+    return Float4{x[0], 0.0f, 0.0f, 1.0f};
+  case 2:
+    std::memcpy(x, src, 8);
+    return Float4{x[0], x[1], 0.0f, 1.0f};
+  case 3:
+    std::memcpy(x, src, 12);
+    return Float4{x[0], x[1], x[2], 1.0f};
+  default: {
+    Float4 v;
+    std::memcpy(&v, src, 16);
+    return v;
+  }
+  }
+}
+
+// Four vectors of four transposed in place: lane j of vector i becomes lane i of vector j.
+void transpose4(Float4& a, Float4& b, Float4& c, Float4& d) {
+  const Float4 t0 = __builtin_shufflevector(a, b, 0, 4, 1, 5),
+               t1 = __builtin_shufflevector(a, b, 2, 6, 3, 7),
+               t2 = __builtin_shufflevector(c, d, 0, 4, 1, 5),
+               t3 = __builtin_shufflevector(c, d, 2, 6, 3, 7);
+  a = __builtin_shufflevector(t0, t2, 0, 1, 4, 5), b = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+  c = __builtin_shufflevector(t1, t3, 0, 1, 4, 5), d = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
+}
+
 } // namespace
 
-void runVertexStage(DrawData& d, uint32_t threads, std::vector<AssembledPrimitive>& prims) {
+void runVertexStage(DrawData& d, uint32_t threads, bool simd,
+                    std::vector<AssembledPrimitive>& prims) {
   const DrawCommand& cmd = *d.cmd;
   const RenderPipeline& p = *d.pipeline;
   const auto& desc = p.descriptor();
@@ -179,16 +214,77 @@ void runVertexStage(DrawData& d, uint32_t threads, std::vector<AssembledPrimitiv
     for (uint32_t l = 0; l < d.locations; ++l)
       std::memcpy(out + 4 + 4 * l, inv.outputs[l].data(), 16);
   };
+  // The SIMD path, where the entry point has one (EntryPoint::vertexSimd): vertices
+  // [first, first + count) as the lanes of one invocation (count <= 16; the lanes past it
+  // repeat the first vertex and are not stored). Each lane's attributes are fetched as the scalar
+  // path fetches them, and its results stored the same way, so only the shader runs across lanes
+  // (the same IEEE operations lane by lane).
+  constexpr int K = 16;
+  auto shadeLanes = [&](VertexLanes<K>& inv, uint32_t first, uint32_t count) {
+    uint64_t vertexOf[K], instanceOf[K];
+    for (int lane = 0; lane < K; ++lane) {
+      const uint32_t slot = first + (uint32_t(lane) < count ? uint32_t(lane) : 0u);
+      const uint32_t inst = slot / range, local = slot % range;
+      const int64_t vid = lo + local;
+      inv.vertexIndex[lane] = uint32_t(cmd.indexed ? vid + cmd.baseVertex : vid);
+      inv.instanceIndex[lane] = cmd.firstInstance + inst;
+      vertexOf[lane] = inv.vertexIndex[lane], instanceOf[lane] = inv.instanceIndex[lane];
+    }
+    // Each attribute four lanes at a time: the lanes' four components, as fetched one vertex at
+    // a time, transposed into the components' lanes.
+    for (auto& f : fetches) {
+      const uint64_t* element = f.perInstance ? instanceOf : vertexOf;
+      for (int g = 0; g < K; g += 4) {
+        Float4 v[4];
+        for (int j = 0; j < 4; ++j) {
+          const std::byte* src = f.base + element[g + j] * f.stride + f.offset;
+          if (f.floats)
+            v[j] = fetchFloats4(src, f.floats);
+          else {
+            float x[4];
+            fetchVertexAttribute(f.format, src, x);
+            std::memcpy(&v[j], x, sizeof x);
+          }
+        }
+        transpose4(v[0], v[1], v[2], v[3]);
+        for (int c = 0; c < 4; ++c)
+          std::memcpy(inv.attributes[f.location][c].v + g, &v[c], sizeof v[c]);
+      }
+    }
+    for (uint32_t l = 0; l < d.locations; ++l)
+      for (int c = 0; c < 4; ++c) inv.outputs[l][c] = F32<K>(0.0f);
+    inv.setPosition(F32<K>(0.0f), F32<K>(0.0f), F32<K>(0.0f), F32<K>(1.0f));
+    inv.bindings = &d.bindings;
+    vs.vertexSimd(inv);
+    // Each output (the position first) transposed back, four lanes at a time, into the slots.
+    const auto storeOut = [&](const F32<K>* comp, uint32_t offset) {
+      for (uint32_t g = 0; g < count; g += 4) {
+        Float4 v[4];
+        for (int c = 0; c < 4; ++c) std::memcpy(&v[c], comp[c].v + g, sizeof v[c]);
+        transpose4(v[0], v[1], v[2], v[3]);
+        for (uint32_t j = 0; j < 4 && g + j < count; ++j)
+          std::memcpy(d.vertices.data() + size_t(first + g + j) * d.stride + offset, &v[j],
+                      sizeof v[j]);
+      }
+    };
+    storeOut(inv.position, 0);
+    for (uint32_t l = 0; l < d.locations; ++l) storeOut(inv.outputs[l], 4 + 4 * l);
+  };
+  const auto shadeRange = [&](uint32_t begin, uint32_t end) {
+    if (simd && vs.vertexSimd) {
+      VertexLanes<K> inv;
+      for (uint32_t s = begin; s < end; s += K) shadeLanes(inv, s, std::min<uint32_t>(K, end - s));
+    } else {
+      VertexInvocation inv;
+      for (uint32_t s = begin; s < end; ++s) shade(inv, s);
+    }
+  };
   constexpr uint32_t kGrain = 256; // vertices per task: amortises task overhead
   if (threads > 1 && total > kGrain)
-    tbb::parallel_for(tbb::blocked_range<uint32_t>(0, total, kGrain), [&](const auto& r) {
-      VertexInvocation inv;
-      for (uint32_t s = r.begin(); s < r.end(); ++s) shade(inv, s);
-    });
-  else {
-    VertexInvocation inv;
-    for (uint32_t s = 0; s < total; ++s) shade(inv, s);
-  }
+    tbb::parallel_for(tbb::blocked_range<uint32_t>(0, total, kGrain),
+                      [&](const auto& r) { shadeRange(r.begin(), r.end()); });
+  else
+    shadeRange(0, total);
 
   // Primitive assembly. A run is a stretch of the index list between strip restarts (the whole
   // list without them); its primitives are built straight from the list, no copy of the run.

@@ -12,21 +12,26 @@ using namespace wgsl;
 
 namespace {
 
-// @vertex fn vs_main
-void vs_main(VertexInvocation& v) {
-  const auto& frame = v.bindings->uniform<FrameUniforms>(0, 0);
-  const auto& obj = v.bindings->uniform<ObjectUniforms>(1, 0);
-  auto& a = v.attributes;
-  vec4f world = obj.model * vec4f(a[0][0], a[0][1], a[0][2], 1.0f);
-  vec4f clip = frame.viewProj * world;
-  vec4f n = obj.normalMatrix * vec4f(a[1][0], a[1][1], a[1][2], 0.0f);
-  vec4f t = obj.model * vec4f(a[3][0], a[3][1], a[3][2], 0.0f);
-  v.position = {clip.x, clip.y, clip.z, clip.w};
-  v.setOutput(0, world.x, world.y, world.z, 0.0f);
-  v.setOutput(1, n.x, n.y, n.z, 0.0f);
-  v.setOutput(2, a[2][0], a[2][1], 0.0f, 0.0f);
-  v.setOutput(3, t.x, t.y, t.z, a[3][3]);
-}
+// @vertex fn vs_main, for one vertex (T = float, VertexInvocation) or a lane batch of them
+// (T = F32<N>, VertexLanes<N>).
+struct VsMain {
+  template <class T, class Invocation>
+  static void run(Invocation& v) {
+    const auto& frame = v.bindings->template uniform<FrameUniforms>(0, 0);
+    const auto& obj = v.bindings->template uniform<ObjectUniforms>(1, 0);
+    auto& a = v.attributes;
+    Vec4<T> world = obj.model * Vec4<T>(a[0][0], a[0][1], a[0][2], T(1.0f));
+    Vec4<T> clip = frame.viewProj * world;
+    Vec4<T> n = obj.normalMatrix * Vec4<T>(a[1][0], a[1][1], a[1][2], T(0.0f));
+    Vec4<T> t = obj.model * Vec4<T>(a[3][0], a[3][1], a[3][2], T(0.0f));
+    v.setPosition(clip.x, clip.y, clip.z, clip.w);
+    v.setOutput(0, world.x, world.y, world.z, T(0.0f));
+    v.setOutput(1, n.x, n.y, n.z, T(0.0f));
+    v.setOutput(2, a[2][0], a[2][1], T(0.0f), T(0.0f));
+    v.setOutput(3, t.x, t.y, t.z, a[3][3]);
+  }
+};
+void vs_main(VertexInvocation& v) { VsMain::run<float>(v); }
 
 // fn perturb_normal: tangent-space normal map (green = +Y), scaled per glTF normalTexture.scale.
 // Degenerate inputs (zero normal, zero tangent, a (0,0,0) texel) fall back to the geometric
@@ -258,6 +263,7 @@ ShaderModuleDescriptor pbrShaderModule(ShadingArithmetic arithmetic) {
   vs.name = "vs_main";
   vs.stage = ShaderStageKind::Vertex;
   vs.vertex = &vs_main;
+  vs.vertexSimd = &runVertexSimd<VsMain>;
   vs.bindings = {{0, 0, K::UniformBuffer, {}, {}, sizeof(FrameUniforms)},
                  {1, 0, K::UniformBuffer, {}, {}, sizeof(ObjectUniforms)}};
   vs.inputs = {{0, ShaderBaseType::F32, 3},

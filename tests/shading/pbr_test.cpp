@@ -4,8 +4,12 @@
 #include "raster/rasterizer.hpp"
 #include "scenes/primitives.hpp"
 #include "scenes/scene_renderer.hpp"
+#include "shading/shaders/pbr.hpp"
 
+#include <bit>
 #include <catch2/catch.hpp>
+#include <cstring>
+#include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
 using namespace tessera;
@@ -81,4 +85,57 @@ TEST_CASE("a normal map bound as -srgb warns once, naming the texture and materi
   REQUIRE(w[0].code == "srgb-data-texture");
   REQUIRE_THAT(w[0].message,
                Catch::Matchers::Contains("'normal'") && Catch::Matchers::Contains("'test'"));
+}
+
+TEST_CASE("vs_main over 16 vertices gives each lane the scalar vertex shader's results bit for bit",
+          "[shading][pbr][simd]") {
+  // The vertex stage's SIMD path runs EntryPoint::vertexSimd where an entry point has it; the
+  // scalar `vertex` is the reference. Random attributes and matrices (a perspective projection
+  // and an arbitrary model with its normal matrix), 16 vertices at once against one at a time.
+  const auto module = shaders::pbrShaderModule(shaders::ShadingArithmetic::Exact);
+  const EntryPoint* vs = nullptr;
+  for (const EntryPoint& e : module.entryPoints)
+    if (e.stage == ShaderStageKind::Vertex && e.vertexSimd) vs = &e;
+  REQUIRE(vs != nullptr);
+  uint32_t seed = 99;
+  const auto next = [&seed] {
+    seed = seed * 1664525u + 1013904223u;
+    return float(seed >> 8) / 16777216.0f * 4.0f - 2.0f; // [-2, 2)
+  };
+  shaders::FrameUniforms frame{};
+  shaders::ObjectUniforms object{};
+  const glm::mat4 proj = glm::perspectiveRH_ZO(0.9f, 1.5f, 0.1f, 50.0f);
+  for (int trial = 0; trial < 8; ++trial) {
+    glm::mat4 model(1.0f);
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 3; ++r) model[c][r] = next();
+    const glm::mat4 viewProj = proj * glm::translate(glm::mat4(1.0f), {0, 0, -6.0f});
+    const glm::mat4 normal = glm::transpose(glm::inverse(model));
+    std::memcpy(&frame.viewProj, &viewProj, sizeof viewProj);
+    std::memcpy(&object.model, &model, sizeof model);
+    std::memcpy(&object.normalMatrix, &normal, sizeof normal);
+    BindingTable table;
+    table.slots[0][0].data = reinterpret_cast<const std::byte*>(&frame);
+    table.slots[1][0].data = reinterpret_cast<const std::byte*>(&object);
+    VertexLanes<16> lanes;
+    lanes.bindings = &table;
+    VertexInvocation one[16];
+    for (int l = 0; l < 16; ++l) {
+      one[l].bindings = &table;
+      for (int a = 0; a < 4; ++a)
+        for (int c = 0; c < 4; ++c) one[l].attributes[a][c] = lanes.attributes[a][c].v[l] = next();
+    }
+    vs->vertexSimd(lanes);
+    for (int l = 0; l < 16; ++l) {
+      vs->vertex(one[l]);
+      INFO("trial " << trial << " lane " << l);
+      for (int c = 0; c < 4; ++c) {
+        REQUIRE(std::bit_cast<uint32_t>(lanes.position[c][l]) ==
+                std::bit_cast<uint32_t>(one[l].position[c]));
+        for (int o = 0; o < 4; ++o)
+          REQUIRE(std::bit_cast<uint32_t>(lanes.outputs[o][c][l]) ==
+                  std::bit_cast<uint32_t>(one[l].outputs[o][c]));
+      }
+    }
+  }
 }
