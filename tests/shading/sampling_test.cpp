@@ -786,8 +786,8 @@ TEST_CASE("a batch whose quads choose different mip levels samples each lane as 
           "does",
           "[shading][sampling][lod]") {
   // Trilinear rgba8 textures with random texels on every level. Each quad of a 16-lane batch gets
-  // its own footprint, so the lanes' level pairs differ across the batch: two to six levels in
-  // all, where the SIMD path filters each level over the whole batch (at most four levels) or
+  // its own footprint, so the lanes' level pairs differ across the batch: two to seven levels in
+  // all, where the SIMD path filters each level over the whole batch (at most six levels) or
   // runs of equal levels (more). Every lane must equal the scalar filter (sampleGradScalar),
   // which samples one lane at a time in double.
   auto device = createDevice();
@@ -815,15 +815,19 @@ TEST_CASE("a batch whose quads choose different mip levels samples each lane as 
       sd.mipmapFilter = MipmapFilterMode::Linear;
       auto s = device->createSampler(sd);
       // Each quad's LOD: a base LOD plus a per-quad step of `spread` levels (0.6 to 2.2 levels
-      // between quads: two to six levels per batch), from magnified (below 0) to the last level.
-      for (float spread : {0.6f, 1.0f, 1.4f, 2.2f})
+      // between quads: two to seven levels per batch), from magnified (below 0) to the last level.
+      // Then steps of 0.45 levels from lane to lane, every level of the chain in one batch (more
+      // than six: the runs).
+      for (float spread : {0.6f, 1.0f, 1.4f, 2.2f, 0.45f})
         for (int batch = 0; batch < 24; ++batch) {
           float u[16], v[16], du[16], zero[16] = {};
           const float base = float(batch % 6) - 1.5f;
+          const bool perLane = spread < 0.5f;
           for (int l = 0; l < 16; ++l) {
             u[l] = float(next() >> 8) / 16777216.0f * 2.0f - 0.5f;
             v[l] = float(next() >> 8) / 16777216.0f * 2.0f - 0.5f;
-            const float lod = base + spread * float((l / 4 + batch) % 4);
+            const float lod =
+                perLane ? float(l) * spread - 0.5f : base + spread * float((l / 4 + batch) % 4);
             du[l] = std::exp2(lod) / 64.0f; // the x footprint, in texels of level 0
           }
           float out[4][16];
@@ -842,5 +846,5 @@ TEST_CASE("a batch whose quads choose different mip levels samples each lane as 
     }
   }
   REQUIRE(mismatches == 0);
-  REQUIRE(checked == 2 * 2 * 4 * 24 * 16);
+  REQUIRE(checked == 2 * 2 * 5 * 24 * 16);
 }
