@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cstring>
 #include <tbb/parallel_for.h>
+#include <tuple>
+#include <utility>
 
 namespace tessera::raster {
 
@@ -77,30 +79,12 @@ void readIndices(const IndexBufferBinding& ib, uint32_t first, uint32_t count,
     std::memcpy(out.data(), p + size_t(first) * 4, size_t(count) * 4);
 }
 
-// A float32 attribute's components, then the defaults (0, 0, 0, 1) for the rest: what
-// fetchVertexAttribute gives, without its per-component switch.
-void fetchFloats(const std::byte* src, uint32_t n, float out[4]) {
-  out[0] = out[1] = out[2] = 0.0f, out[3] = 1.0f;
-  switch (n) {
-  case 1:
-    std::memcpy(out, src, 4);
-    break;
-  case 2:
-    std::memcpy(out, src, 8);
-    break;
-  case 3:
-    std::memcpy(out, src, 12);
-    break;
-  default:
-    std::memcpy(out, src, 16);
-  }
-}
-
 using Float4 = VectorOf<float, 4>::type;
 
-// fetchFloats' four components as one vector, built in registers (a vector load of the array
-// fetchFloats writes would wait on its narrower stores).
-Float4 fetchFloats4(const std::byte* src, uint32_t n) {
+// A float32 attribute's n components, then the defaults (0, 0, 0, 1) for the rest: what
+// fetchVertexAttribute gives, without its per-component switch, as one vector built in registers
+// (a vector load of an array written component by component would wait on its narrower stores).
+Float4 fetchFloats(const std::byte* src, uint32_t n) {
   float x[4];
   switch (n) {
   case 1:
@@ -118,6 +102,17 @@ Float4 fetchFloats4(const std::byte* src, uint32_t n) {
     return v;
   }
   }
+}
+
+// Attribute f of element `element` (its vertex or instance index), as the shader reads it.
+Float4 fetchAttribute(const Fetch& f, uint64_t element) {
+  const std::byte* src = f.base + element * f.stride + f.offset;
+  if (f.floats) return fetchFloats(src, f.floats);
+  float x[4];
+  fetchVertexAttribute(f.format, src, x);
+  Float4 v;
+  std::memcpy(&v, x, sizeof v);
+  return v;
 }
 
 // Four vectors of four transposed in place: lane j of vector i becomes lane i of vector j.
@@ -192,21 +187,20 @@ void runVertexStage(DrawData& d, uint32_t threads, bool simd,
   // fetches and the outputs it writes (zeroing 512 bytes per vertex was 2% of the PBR frame).
   // Outputs the fragment stage reads are cleared per vertex all the same, so a vertex shader
   // that leaves one unwritten reads as 0, as with a fresh invocation.
+  // A slot's vertex and instance index.
+  const auto indicesOf = [&](uint32_t slot) {
+    const uint32_t inst = slot / range, local = slot % range;
+    const int64_t vid = lo + local;
+    return std::pair{uint32_t(cmd.indexed ? vid + cmd.baseVertex : vid), cmd.firstInstance + inst};
+  };
   auto shade = [&](VertexInvocation& inv, uint32_t slot) {
-    uint32_t inst = slot / range, local = slot % range;
     for (uint32_t l = 0; l < d.locations; ++l) inv.outputs[l] = {0, 0, 0, 0};
     inv.position = {0, 0, 0, 1};
-    int64_t vid = lo + local;
-    inv.vertexIndex = uint32_t(cmd.indexed ? vid + cmd.baseVertex : vid);
-    inv.instanceIndex = cmd.firstInstance + inst;
+    std::tie(inv.vertexIndex, inv.instanceIndex) = indicesOf(slot);
     inv.bindings = &d.bindings;
     for (auto& f : fetches) {
-      uint64_t element = f.perInstance ? inv.instanceIndex : inv.vertexIndex;
-      const std::byte* src = f.base + element * f.stride + f.offset;
-      if (f.floats)
-        fetchFloats(src, f.floats, inv.attributes[f.location].data());
-      else
-        fetchVertexAttribute(f.format, src, inv.attributes[f.location].data());
+      const Float4 v = fetchAttribute(f, f.perInstance ? inv.instanceIndex : inv.vertexIndex);
+      std::memcpy(inv.attributes[f.location].data(), &v, sizeof v);
     }
     vs.vertex(inv);
     float* out = d.vertices.data() + size_t(slot) * d.stride;
@@ -221,31 +215,16 @@ void runVertexStage(DrawData& d, uint32_t threads, bool simd,
   // (the same IEEE operations lane by lane).
   constexpr int K = 16;
   auto shadeLanes = [&](VertexLanes<K>& inv, uint32_t first, uint32_t count) {
-    uint64_t vertexOf[K], instanceOf[K];
-    for (int lane = 0; lane < K; ++lane) {
-      const uint32_t slot = first + (uint32_t(lane) < count ? uint32_t(lane) : 0u);
-      const uint32_t inst = slot / range, local = slot % range;
-      const int64_t vid = lo + local;
-      inv.vertexIndex[lane] = uint32_t(cmd.indexed ? vid + cmd.baseVertex : vid);
-      inv.instanceIndex[lane] = cmd.firstInstance + inst;
-      vertexOf[lane] = inv.vertexIndex[lane], instanceOf[lane] = inv.instanceIndex[lane];
-    }
+    for (int lane = 0; lane < K; ++lane)
+      std::tie(inv.vertexIndex[lane], inv.instanceIndex[lane]) =
+          indicesOf(first + (uint32_t(lane) < count ? uint32_t(lane) : 0u));
     // Each attribute four lanes at a time: the lanes' four components, as fetched one vertex at
     // a time, transposed into the components' lanes.
     for (auto& f : fetches) {
-      const uint64_t* element = f.perInstance ? instanceOf : vertexOf;
+      const uint32_t* element = f.perInstance ? inv.instanceIndex : inv.vertexIndex;
       for (int g = 0; g < K; g += 4) {
         Float4 v[4];
-        for (int j = 0; j < 4; ++j) {
-          const std::byte* src = f.base + element[g + j] * f.stride + f.offset;
-          if (f.floats)
-            v[j] = fetchFloats4(src, f.floats);
-          else {
-            float x[4];
-            fetchVertexAttribute(f.format, src, x);
-            std::memcpy(&v[j], x, sizeof x);
-          }
-        }
+        for (int j = 0; j < 4; ++j) v[j] = fetchAttribute(f, element[g + j]);
         transpose4(v[0], v[1], v[2], v[3]);
         for (int c = 0; c < 4; ++c)
           std::memcpy(inv.attributes[f.location][c].v + g, &v[c], sizeof v[c]);
