@@ -177,8 +177,13 @@ Lanes<T, N, M> absLanes(const Lanes<T, N, M>& a) {
   return L::template elementwise<L::Op::Abs>(a, a);
 }
 
-// A lane mask: bit i set means lane i is active.
+// A lane mask: bit i set means lane i is active. 32 bits: shaders run 4 or 16 lanes; the
+// comparisons and select below are limited to that width.
 using LaneMask = uint32_t;
+// The mask of an invocation of N lanes: 64 bits for the 64-lane block invocations of entry points
+// that use no mask (EntryPoint::fragmentBlock), which only the rasterizer sets.
+template <int N>
+using LaneMaskOf = std::conditional_t<(N > 32), uint64_t, LaneMask>;
 
 // The vector types of N lanes of T and of same-sized integers, and lane i's bit of a mask
 // (1 << i) per lane, for the vector forms of the comparisons and select below (the bit loops
@@ -253,6 +258,7 @@ template <int N, class VI>
 template <bool Strict, class T, int N, class M>
 [[gnu::always_inline]] inline LaneMask compareLanes(const Lanes<T, N, M>& a,
                                                     const Lanes<T, N, M>& b) {
+  static_assert(N <= 32, "a LaneMask holds 32 lanes");
   LaneMask m = 0;
   if constexpr (Lanes<T, N, M>::kNative) {
     using LV = LaneVectors<T, N>;
@@ -285,6 +291,7 @@ LaneMask lessEqual(const Lanes<T, N, M>& a, const Lanes<T, N, M>& b) {
 // select(f, t, cond) per lane with WGSL's argument order.
 template <class T, int N, class M>
 Lanes<T, N, M> select(const Lanes<T, N, M>& f, const Lanes<T, N, M>& t, LaneMask cond) {
+  static_assert(N <= 32, "a LaneMask holds 32 lanes");
   Lanes<T, N, M> r;
   if constexpr (Lanes<T, N, M>::kNative) {
     using LV = LaneVectors<T, N>;

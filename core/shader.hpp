@@ -95,7 +95,8 @@ struct InputDerivatives {
 
 // A batch of N fragment lanes, in 2x2 quads (lane order per quad: (0,0) (1,0) (0,1) (1,1)), or,
 // for an entry point that allows it (EntryPoint::packsLanes), N covered fragments of any quads
-// of one draw and one facing, with no helper lanes (inputDerivatives set).
+// of one draw and one facing, with no helper lanes (inputDerivatives set). N = 64
+// (kBlockLanes): an 8x8-pixel block of one triangle (EntryPoint::fragmentBlock).
 template <int N>
 struct FragmentInvocation {
   static constexpr int kLanes = N;
@@ -103,11 +104,11 @@ struct FragmentInvocation {
   F32<N> inputs[kMaxInterStageLocations][4]; // interpolated @location inputs
   bool frontFacing = true;                   // one facing per batch
   uint32_t primitiveIndex[N / 4] = {};   // per quad: a batch may hold several triangles of one draw
-  LaneMask helperMask = 0;               // lanes that only feed derivatives
-  LaneMask activeMask = 0;               // lanes with real or helper work
+  LaneMaskOf<N> helperMask = 0;          // lanes that only feed derivatives
+  LaneMaskOf<N> activeMask = 0;          // lanes with real or helper work
   F32<N> color[kMaxColorAttachments][4]; // @location(i) outputs
   F32<N> fragDepth;                      // written only if the entry point says so
-  LaneMask discardMask = 0;              // lanes that executed `discard`
+  LaneMaskOf<N> discardMask = 0;         // lanes that executed `discard`
   const BindingTable* bindings = nullptr;
   // Packed lanes only: the derivatives of EntryPoint::derivativeInput (null for quads, whose
   // derivatives come from their lanes; see wgsl::dpdxInput).
@@ -118,6 +119,10 @@ using VertexEntryFn = void (*)(VertexInvocation&);
 using VertexEntrySimdFn = void (*)(VertexLanes<16>&);
 using FragmentEntryRefFn = void (*)(FragmentInvocation<4>&);
 using FragmentEntrySimdFn = void (*)(FragmentInvocation<16>&);
+// The lanes of a block invocation: the 16 quads of an 8x8-pixel block, in rows of four quads
+// (lane 16 r + 4 q + 2 y + x is pixel (2 q + x, 2 r + y) of the block).
+constexpr int kBlockLanes = 64;
+using FragmentEntryBlockFn = void (*)(FragmentInvocation<kBlockLanes>&);
 
 struct EntryPoint {
   std::string name;
@@ -142,6 +147,14 @@ struct EntryPoint {
   VertexEntrySimdFn vertexSimd = nullptr;
   FragmentEntryRefFn fragmentRef = nullptr;
   FragmentEntrySimdFn fragmentSimd = nullptr;
+  // Optional: the SIMD path over a whole 8x8 block (runFragmentBlock), which the tile kernel
+  // runs for a block of one triangle covering every pixel, where the merge writes the output as
+  // is (DrawData::MergePlan::wholeBlocks); the per-batch work before and after the shader is
+  // then done once for 64 lanes instead of four times for 16 (full-screen passes: 0.76 of the
+  // time). Only for an entry point whose lanes are independent of any mask (no discard, select
+  // or comparison mask, whose LaneMask holds 32 lanes: lanes.hpp asserts it): each lane's result
+  // is then the one a batch of 16 gives it.
+  FragmentEntryBlockFn fragmentBlock = nullptr;
 };
 
 // The SIMD path of a shader, compiled once per ISA (AVX-512, AVX2, baseline x86-64) and chosen at
@@ -160,6 +173,19 @@ template <class Shader>
 [[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"), gnu::flatten]] void
 runFragmentSimd(FragmentInvocation<16>& f) {
   Shader::template run<16>(f);
+}
+#endif
+// The block form of a shader (EntryPoint::fragmentBlock), compiled per ISA as runFragmentSimd.
+#if defined(__clang__)
+template <class Shader>
+void runFragmentBlock(FragmentInvocation<kBlockLanes>& f) {
+  Shader::template run<kBlockLanes>(f);
+}
+#else
+template <class Shader>
+[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"), gnu::flatten]] void
+runFragmentBlock(FragmentInvocation<kBlockLanes>& f) {
+  Shader::template run<kBlockLanes>(f);
 }
 #endif
 
@@ -188,6 +214,13 @@ EntryPoint fragmentEntry(std::string name) {
   e.stage = ShaderStageKind::Fragment;
   e.fragmentRef = &Shader::template run<4>;
   e.fragmentSimd = &runFragmentSimd<Shader>;
+  return e;
+}
+// fragmentEntry with the block form too (EntryPoint::fragmentBlock says which shaders may).
+template <class Shader>
+EntryPoint blockFragmentEntry(std::string name) {
+  EntryPoint e = fragmentEntry<Shader>(std::move(name));
+  e.fragmentBlock = &runFragmentBlock<Shader>;
   return e;
 }
 

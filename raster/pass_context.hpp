@@ -80,7 +80,8 @@ struct PassContext {
   PixelHistoryRecorder* history = nullptr;
   int debugPixel[2] = {-1, -1};
   bool stageTiming = false;
-  bool packLanes = true; // RasterOptions::packLanes
+  bool packLanes = true;    // RasterOptions::packLanes
+  bool blockShading = true; // RasterOptions::blockShading
 };
 
 // The widest texel of any attachment format (rgba32float).

@@ -56,6 +56,10 @@ struct DrawData {
     bool earlyDepth = false;      // the depth test runs before shading (tile_kernel.cpp, planMerge)
     bool stencil = false;         // the stencil test runs
     uint8_t stencilWriteMask = 0; // the bits the stencil op writes (0: read-only attachment)
+    // Whole 8x8 blocks of one triangle run the entry point's block form (EntryPoint::
+    // fragmentBlock, quad_shading.hpp's shadeBlock): the direct merge with no depth test, every
+    // lane written (no discard, sample 0 in the mask) and every target 4 or 8 bytes a texel.
+    bool wholeBlocks = false;
   } merge;
   // Triangles wholly inside the x/y frustum with -w <= z < 0: visible under WebGL's [-1, 1] clip depth,
   // clipped by WebGPU's [0, 1]; counted for the "WebGL projection" diagnostic.

@@ -91,6 +91,86 @@ void flushPool(PassContext& pc, const QuadBatch<N>& b, int m = -1) {
   shadePackedLanes(pc, b.pool, m < 0 ? b.pool.n : m, Timed, b.work, b.ticks);
 }
 
+// Two halves of H lanes (H = 8 for N = 16, a register of doubles' worth) as one vector of N
+// (one piece for N = 4). Through a reference: vectors are never passed or returned by value,
+// whose ABI depends on the ISA (lanes.hpp).
+template <int N, class VFH>
+[[gnu::always_inline]] inline void joinHalves(const VFH& lo, const VFH& hi,
+                                              typename VectorOf<float, N>::type& out) {
+  if constexpr (N == 4)
+    out = lo;
+  else
+    out = __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+}
+
+// The barycentric weights of four quads side by side of one triangle (QuadBatch::rowLayout),
+// whose first pixel centre is (X0, Y0) in fixed point: each lane's edge is quad 0's plus its
+// step (laneStep), exact in int64, then float(double(edge) * invArea), as weightOf. In pieces of
+// H lanes: a vector of 16 doubles has no register type, and GCC kept such values in memory,
+// built element by element (a store-forwarding stall).
+template <int N>
+[[gnu::always_inline]] inline void rowWeights(const EdgeSetup& es, const int64_t (&laneStep)[3][N],
+                                              int64_t X0, int64_t Y0,
+                                              typename VectorOf<float, N>::type (&lam)[3]) {
+  constexpr int H = N < 8 ? N : 8;
+  using VDH = typename VectorOf<double, H>::type;
+  using VLH = typename VectorOf<int64_t, H>::type;
+  using VFH = typename VectorOf<float, H>::type;
+  for (int i = 0; i < 3; ++i) {
+    const int64_t e0 = edgeAt(es, i, X0, Y0);
+    VFH piece[2];
+    for (int h = 0; h < N / H; ++h) {
+      VLH step;
+      std::memcpy(&step, laneStep[i] + h * H, sizeof step);
+      piece[h] = __builtin_convertvector(__builtin_convertvector(step + e0, VDH) * es.invArea, VFH);
+    }
+    joinHalves<N>(piece[0], piece[N / H - 1], lam[i]);
+  }
+}
+
+// @builtin(position).z and .w of the lanes (stored to posZ and posW) from their weights and
+// their vertices' z and 1/w, and the perspective-correct weights: pw_i = l_i / w_i, then one
+// reciprocal of their sum (rsum), as GPUs interpolate (a reciprocal per lane, a multiply per
+// component).
+template <class VF>
+[[gnu::always_inline]] inline void depthAndPerspective(const VF (&lam)[3], const VF (&z)[3],
+                                                       const VF (&invW)[3], float* posZ,
+                                                       float* posW, VF (&pw)[3], VF& rsum) {
+  const VF depth = lam[0] * z[0] + lam[1] * z[1] + lam[2] * z[2];
+  const VF w = lam[0] * invW[0] + lam[1] * invW[1] + lam[2] * invW[2];
+  std::memcpy(posZ, &depth, sizeof depth), std::memcpy(posW, &w, sizeof w);
+  for (int i = 0; i < 3; ++i) pw[i] = lam[i] * invW[i];
+  rsum = 1.0f / (pw[0] + pw[1] + pw[2]);
+}
+
+// The draw's @location inputs of the lanes, from their weights (lam, and pw and rsum from
+// depthAndPerspective): vertexValue(v, k, out) sets out to the lanes' component k of vertex v
+// (0-2; 3 the provoking vertex, for flat inputs), dst(loc, c) is where component c of input loc
+// goes. Only the components the fragment stage declares; the rest read as 0.
+template <class VF, class VertexValue, class Dst>
+[[gnu::always_inline]] inline void
+interpolateLocations(const DrawData& d, const VF (&lam)[3], const VF (&pw)[3], const VF& rsum,
+                     const VertexValue& vertexValue, const Dst& dst) {
+  for (uint32_t loc = 0; loc < d.locations; ++loc) {
+    const InterpolationType it = d.interpolation[loc];
+    for (int c = 0; c < 4; ++c) {
+      const int k = 4 + 4 * int(loc) + c;
+      VF v;
+      if (c >= d.components[loc]) {
+        v = VF{} + 0.0f;
+      } else if (it == InterpolationType::Flat) {
+        vertexValue(3, k, v);
+      } else {
+        VF a0, a1, a2;
+        vertexValue(0, k, a0), vertexValue(1, k, a1), vertexValue(2, k, a2);
+        v = it == InterpolationType::Linear ? lam[0] * a0 + lam[1] * a1 + lam[2] * a2
+                                            : (pw[0] * a0 + pw[1] * a1 + pw[2] * a2) * rsum;
+      }
+      std::memcpy(dst(loc, c), &v, sizeof v);
+    }
+  }
+}
+
 // Shades the batch's quads and merges their covered samples. OneTri: the batch holds one
 // triangle (b.nTris == 1), whose values are broadcasts; compiled apart because the full-screen
 // pass measured 14% slower through the general code's per-quad indexing.
@@ -200,16 +280,7 @@ template <int N, bool OneTri, bool Timed = false>
       const EdgeSetup& es = b.edges[0];
       VFH piece[3][2];
       if (b.rowLayout) {
-        const int64_t X0 = quads[0].x * S + S / 2, Y0 = quads[0].y * S + S / 2;
-        for (int i = 0; i < 3; ++i) {
-          const int64_t e0 = edgeAt(es, i, X0, Y0);
-          for (int h = 0; h < N / H; ++h) {
-            VLH step;
-            std::memcpy(&step, b.laneStep[i] + h * H, sizeof step);
-            piece[i][h] =
-                __builtin_convertvector(__builtin_convertvector(step + e0, VDH) * es.invArea, VFH);
-          }
-        }
+        rowWeights<N>(es, b.laneStep, quads[0].x * S + S / 2, quads[0].y * S + S / 2, lam);
       } else {
         using VIH = typename VectorOf<int32_t, H>::type;
         for (int h = 0; h < N / H; ++h) {
@@ -224,13 +295,7 @@ template <int N, bool OneTri, bool Timed = false>
                 __builtin_convertvector(__builtin_convertvector(e, VDH) * es.invArea, VFH);
           }
         }
-      }
-      for (int i = 0; i < 3; ++i) {
-        if constexpr (N == H)
-          lam[i] = piece[i][0];
-        else
-          lam[i] = __builtin_shufflevector(piece[i][0], piece[i][1], 0, 1, 2, 3, 4, 5, 6, 7, 8, 9,
-                                           10, 11, 12, 13, 14, 15);
+        for (int i = 0; i < 3; ++i) joinHalves<N>(piece[i][0], piece[i][1], lam[i]);
       }
     } else {
       VLH quadOfH, pxH, pyH;
@@ -274,38 +339,14 @@ template <int N, bool OneTri, bool Timed = false>
     spread(z[k], [&](int q) { return b.tris[tq[q]]->z[k]; });
     spread(invW[k], [&](int q) { return b.tris[tq[q]]->invW[k]; });
   }
-  store(inv.position[2], lam[0] * z[0] + lam[1] * z[1] + lam[2] * z[2]);
-  store(inv.position[3], lam[0] * invW[0] + lam[1] * invW[1] + lam[2] * invW[2]);
-  // Perspective-correct weights once per lane: q_i = l_i / w_i, then one reciprocal of their
-  // sum, as GPUs interpolate (a reciprocal per lane, a multiply per component).
-  const VF pw[3] = {lam[0] * invW[0], lam[1] * invW[1], lam[2] * invW[2]};
-  const VF rsum = 1.0f / (pw[0] + pw[1] + pw[2]);
-  for (uint32_t loc = 0; loc < d.locations; ++loc) {
-    const InterpolationType it = d.interpolation[loc];
-    // Only the components the fragment stage declares; the rest read as 0.
-    for (int c = 0; c < 4; ++c) {
-      const int k = 4 + 4 * int(loc) + c;
-      F32<N>& out = inv.inputs[loc][c];
-      if (c >= d.components[loc]) {
-        store(out, VF{} + 0.0f);
-        continue;
-      }
-      if (it == InterpolationType::Flat) {
-        VF v;
-        spread(v, [&](int q) { return quadVertex[3][q][k]; });
-        store(out, v);
-        continue;
-      }
-      VF a0, a1, a2;
-      spread(a0, [&](int q) { return quadVertex[0][q][k]; });
-      spread(a1, [&](int q) { return quadVertex[1][q][k]; });
-      spread(a2, [&](int q) { return quadVertex[2][q][k]; });
-      if (it == InterpolationType::Linear)
-        store(out, lam[0] * a0 + lam[1] * a1 + lam[2] * a2);
-      else
-        store(out, (pw[0] * a0 + pw[1] * a1 + pw[2] * a2) * rsum);
-    }
-  }
+  VF pw[3], rsum;
+  depthAndPerspective(lam, z, invW, inv.position[2].v, inv.position[3].v, pw, rsum);
+  interpolateLocations(
+      d, lam, pw, rsum,
+      [&](int v, int k, VF& out) __attribute__((always_inline)) {
+        spread(out, [&](int q) { return quadVertex[v][q][k]; });
+      },
+      [&](uint32_t loc, int c) { return inv.inputs[loc][c].v; });
   // Entry points that allow it (EntryPoint::packsLanes) shade a batch that has helper lanes as
   // packed fragments (lane_pool.hpp): the quads were interpolated whole above, and the one
   // differentiated input's derivatives are taken over them here (wgsl::dpdxCoarse's differences),
@@ -545,6 +586,72 @@ template <int N, bool OneTri, bool Timed = false>
                          s, z, storedZ, hasDepth);
       }
     }
+}
+
+// An 8x8 block at (bx, by) that triangle t (edges es) covers whole, shaded as one invocation of
+// the entry point's block form (EntryPoint::fragmentBlock; DrawData::MergePlan::wholeBlocks
+// holds) and merged as the direct merge writes it: its lanes are the four batches of a row of
+// quads each that the tile kernel would build (rowLayout, whose laneStep b holds), with the same
+// weights, inputs and texels lane by lane, and every lane is written.
+template <bool Timed>
+[[gnu::always_inline]] inline void shadeBlock(PassContext& pc, const QuadBatch<16>& b,
+                                              const Triangle& t, const EdgeSetup& es, int bx,
+                                              int by) {
+  constexpr int N = kBlockLanes, kRows = N / 16; // rows of four quads, 16 lanes each
+  using VF = typename VectorOf<float, 16>::type;
+  using VI = typename VectorOf<int32_t, 16>::type;
+  const DrawData& d = pc.draws[t.draw];
+  const int64_t S = int64_t(1) << pc.subpixelBits;
+  const bool timed = Timed && b.work.batches % kStageSampleEvery == 0;
+  b.work.batches += kRows, b.work.quads += N / 4, b.work.coveredLanes += N;
+  b.work.samplesWritten += N, ++b.work.blocks;
+  FragmentInvocation<N> inv;
+  inv.frontFacing = t.front;
+  for (int q = 0; q < N / 4; ++q) inv.primitiveIndex[q] = t.primitiveId;
+  inv.bindings = &d.bindings;
+  inv.activeMask = ~LaneMaskOf<N>(0), inv.helperMask = 0, inv.discardMask = 0;
+  const float* vertex[4] = {};
+  if (d.locations) {
+    for (int k = 0; k < 3; ++k) vertex[k] = d.vertex(t.v[k]);
+    vertex[3] = d.vertex(t.provoking);
+  }
+  VF z[3], invW[3];
+  for (int k = 0; k < 3; ++k) z[k] = VF{} + t.z[k], invW[k] = VF{} + t.invW[k];
+  // Lane 4 q + 2 y + x of a row is pixel (2 q + x, y) from the row's first.
+  const VI column = {0, 1, 0, 1, 2, 3, 2, 3, 4, 5, 4, 5, 6, 7, 6, 7};
+  const VI row = {0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 1};
+  for (int r = 0; r < kRows; ++r) {
+    const int y = by + 2 * r, at = 16 * r;
+    VF lam[3];
+    rowWeights<16>(es, b.laneStep, bx * S + S / 2, y * S + S / 2, lam);
+    const VF px = __builtin_convertvector(column + bx, VF) + 0.5f,
+             py = __builtin_convertvector(row + y, VF) + 0.5f;
+    std::memcpy(inv.position[0].v + at, &px, sizeof px);
+    std::memcpy(inv.position[1].v + at, &py, sizeof py);
+    VF pw[3], rsum;
+    depthAndPerspective(lam, z, invW, inv.position[2].v + at, inv.position[3].v + at, pw, rsum);
+    interpolateLocations(
+        d, lam, pw, rsum, [&](int v, int k, VF& out) { out = VF{} + vertex[v][k]; },
+        [&](uint32_t loc, int c) { return inv.inputs[loc][c].v + at; });
+  }
+  const uint64_t shadeStart = timed ? stageTicks() : 0;
+  d.pipeline->fragmentEntry()->fragmentBlock(inv);
+  const uint64_t mergeStart = timed ? stageTicks() : 0;
+  if (timed) b.ticks.shade += mergeStart - shadeStart, b.ticks.timedBatches += kRows;
+  const MergeClock mergeClock{timed ? &b.ticks.merge : nullptr, mergeStart};
+  // Each row's 16 lanes encoded as a batch's are, and stored as its two rows of 8 texels.
+  for (uint32_t m = d.merge.packed; m; m &= m - 1) {
+    const Attachment& att = pc.colors[std::countr_zero(m)];
+    const F32<N>* color = inv.color[std::countr_zero(m)];
+    for (int r = 0; r < kRows; ++r) {
+      F32<16> lanes[4];
+      for (int c = 0; c < 4; ++c) std::memcpy(lanes[c].v, color[c].v + 16 * r, sizeof lanes[c].v);
+      alignas(64) std::byte packed[16 * kMaxTexelBytes];
+      encodeLanes<16>(att.format, lanes, packed);
+      storeWholeRows(packed, att.texelBytes, att.at(bx, by + 2 * r, 0),
+                     att.at(bx, by + 2 * r + 1, 0));
+    }
+  }
 }
 
 template <int N>

@@ -12,14 +12,21 @@ namespace tessera {
 // in packedBatches.
 struct FragmentWork {
   uint64_t batches = 0, quads = 0, coveredLanes = 0, samplesWritten = 0, packedBatches = 0;
+  // 8x8 blocks shaded as one invocation of 64 lanes (EntryPoint::fragmentBlock), each also
+  // counted as its four batches of 16.
+  uint64_t blocks = 0;
   FragmentWork& operator+=(const FragmentWork& o) {
     batches += o.batches, quads += o.quads, coveredLanes += o.coveredLanes,
-        samplesWritten += o.samplesWritten, packedBatches += o.packedBatches;
+        samplesWritten += o.samplesWritten, packedBatches += o.packedBatches, blocks += o.blocks;
     return *this;
   }
   FragmentWork operator-(const FragmentWork& o) const {
-    return {batches - o.batches, quads - o.quads, coveredLanes - o.coveredLanes,
-            samplesWritten - o.samplesWritten, packedBatches - o.packedBatches};
+    return {batches - o.batches,
+            quads - o.quads,
+            coveredLanes - o.coveredLanes,
+            samplesWritten - o.samplesWritten,
+            packedBatches - o.packedBatches,
+            blocks - o.blocks};
   }
   // The share of shaded lanes that cover no sample, in [0, 1].
   double helperShare() const {

@@ -46,6 +46,13 @@ DrawData::MergePlan planMerge(const PassContext& pc, const RenderPipeline& pipe)
   const EntryPoint* fs = pipe.fragmentEntry();
   plan.earlyDepth = !pc.history && plan.depth && ds->depthCompare != CompareFunction::Always &&
                     !stencilWrites && !(fs && fs->writesFragDepth);
+  bool rowTexels = plan.packed != 0; // every written target's texels can be stored as rows
+  for (uint32_t m = plan.packed; m; m &= m - 1) {
+    const size_t bytes = pc.colors[std::countr_zero(m)].texelBytes;
+    rowTexels &= bytes == 4 || bytes == 8; // storeWholeRows' two layouts
+  }
+  plan.wholeBlocks = pc.blockShading && plan.direct && !plan.depth && rowTexels && fs &&
+                     fs->fragmentBlock && !fs->usesDiscard && (desc.multisample.mask & 1u);
   return plan;
 }
 
@@ -192,6 +199,7 @@ template <int N, bool Timed>
   // extreme sample positions; a block outside one edge is skipped, a block inside all three needs
   // no per-sample edge test. Blocks are quad-aligned, so no quad straddles two.
   constexpr int kBlock = 8;
+  static_assert(kBlock * kBlock == kBlockLanes, "a block invocation is one block");
   // The block test's three edges as the lanes of one vector (lane 3 repeats edge 0): each edge's
   // least and greatest value over a block come from the corners its A and B signs pick. Edge by
   // edge (int64 products and selects), the block loop's lines took about 3% of the PBR frame.
@@ -254,6 +262,12 @@ template <int N, bool Timed>
           std::memcpy(batch.laneStep[i] + 8, &hi, sizeof hi);
         }
       }
+      // An entry point with a block form shades the whole block as one invocation.
+      if constexpr (N == 16)
+        if (dd.merge.wholeBlocks) {
+          shadeBlock<Timed>(pc, batch, t, es, bx, by);
+          return;
+        }
       for (int r = 0; r < kBlock; r += 2) {
         batch.nTris = 1;
         batch.rowLayout = true;

@@ -1207,12 +1207,15 @@ void sampleGradLanes(const TextureView& t, const Sampler& s, uint32_t layer, int
     const Footprint fp{dudx[i], dvdx[i], dudy[i], dvdy[i]};
     const LodPlan p = planLod(lk, d, fp, bias);
     const Lookup::LevelChoice c = lk.chooseLevels(p.lod);
-    int end = i + 1; // a run never exceeds kMaxLanes lanes from its first
+    // A run never exceeds kMaxLanes lanes from its first (a call may have more: block
+    // invocations have 64): one that has them all is flushed before it takes more.
+    if (!(i > first && i - first < Lookup::kMaxLanes && plan.probes == 1 && p.probes == 1 &&
+          c == choice))
+      flush(i), plan = p, choice = c;
+    int end = i + 1;
     while (end < n && end - first < Lookup::kMaxLanes &&
            sameFootprint(fp, {dudx[end], dvdx[end], dudy[end], dvdy[end]}))
       ++end;
-    if (!(i > first && plan.probes == 1 && p.probes == 1 && c == choice))
-      flush(i), plan = p, choice = c;
     i = end;
   }
   flush(n);

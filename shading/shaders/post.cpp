@@ -138,7 +138,7 @@ void pbrNeutral(float c[3]) {
 ShaderModuleDescriptor fullscreenShaderModule() {
   return {"fullscreen",
           "fullscreen.wgsl",
-          {fullscreenVertexEntry(), postFragmentEntry(fragmentEntry<FsBlit>("fs_blit"), 0)}};
+          {fullscreenVertexEntry(), postFragmentEntry(blockFragmentEntry<FsBlit>("fs_blit"), 0)}};
 }
 
 ShaderModuleDescriptor toneMapShaderModule() {

@@ -108,7 +108,7 @@ ShaderModuleDescriptor testShaderModule() {
   vsi.outputs = {{0, ShaderBaseType::F32, 4}};
   EntryPoint ones = fragmentEntry<FsOnes>("fs_ones");
   ones.outputs = {{0, ShaderBaseType::F32, 4}};
-  EntryPoint tex = colorFs(fragmentEntry<FsSampleTexture>("fs_sample_texture"));
+  EntryPoint tex = colorFs(blockFragmentEntry<FsSampleTexture>("fs_sample_texture"));
   tex.bindings = {{0, 0, K::Texture, TextureViewDimension::D2, TextureSampleType::Float, 0},
                   {0, 1, K::Sampler, {}, {}, 0}};
   tex.textureSamplerPairs = {{0, 0, 0, 1}};
@@ -133,10 +133,10 @@ ShaderModuleDescriptor testShaderModule() {
   return {"test shaders",
           "test_shaders.wgsl",
           {vs, vsFlat, vsLinear, vsi, shaders::fullscreenVertexEntry(),
-           colorFs(fragmentEntry<FsColor>("fs_color")),
-           colorFs(fragmentEntry<FsColor>("fs_color_flat"), InterpolationType::Flat),
-           colorFs(fragmentEntry<FsColor>("fs_color_linear"), InterpolationType::Linear), fsDiscard,
-           fsDepth, front, ones, tex, depthTex, load}};
+           colorFs(blockFragmentEntry<FsColor>("fs_color")),
+           colorFs(blockFragmentEntry<FsColor>("fs_color_flat"), InterpolationType::Flat),
+           colorFs(blockFragmentEntry<FsColor>("fs_color_linear"), InterpolationType::Linear),
+           fsDiscard, fsDepth, front, ones, tex, depthTex, load}};
 }
 
 } // namespace tessera::test
