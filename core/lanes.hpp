@@ -50,38 +50,16 @@ struct Lanes {
   static constexpr bool kNative =
       (N & (N - 1)) == 0 && (std::is_same_v<T, float> || std::is_same_v<T, double>);
   enum class Op { Add, Sub, Mul, Div, Neg, Min, Max, Abs };
+  // Vectors of more than 128 bytes (the 64 lanes of block invocations) are taken in pieces of
+  // 64 bytes, one AVX-512 register: at 256 bytes GCC lowered the selects of min and max lane by
+  // lane (the tone map's block form measured 1.5x slower than four batches of 16).
+  static constexpr int kPiece = sizeof(T) * N > 128 ? int(64 / sizeof(T)) : N;
   template <Op op>
   [[gnu::always_inline]] static Lanes elementwise(const Lanes& a, const Lanes& b) {
     Lanes r;
-    if constexpr (kNative) {
-      typedef T V __attribute__((vector_size(sizeof(T) * N)));
-      V x, y, z;
-      std::memcpy(&x, a.v, sizeof x), std::memcpy(&y, b.v, sizeof y);
-      if constexpr (op == Op::Add)
-        z = x + y;
-      else if constexpr (op == Op::Sub)
-        z = x - y;
-      else if constexpr (op == Op::Mul)
-        z = x * y;
-      else if constexpr (op == Op::Div)
-        z = x / y;
-      else if constexpr (op == Op::Neg)
-        z = -x;
-      // IEEE minNum / maxNum: a NaN operand yields the other one (as minNum / maxNum below).
-      else if constexpr (op == Op::Min)
-        z = ((x < y) | (y != y)) ? x : y;
-      else if constexpr (op == Op::Max)
-        z = ((x > y) | (y != y)) ? x : y;
-      else if constexpr (op == Op::Abs) { // clear the sign bit, as fabs
-        typedef std::conditional_t<sizeof(T) == 4, uint32_t, uint64_t> U;
-        typedef U VU __attribute__((vector_size(sizeof(T) * N)));
-        VU bits;
-        std::memcpy(&bits, &x, sizeof bits);
-        bits &= ~(U(1) << (8 * sizeof(T) - 1));
-        std::memcpy(&z, &bits, sizeof z);
-      }
-      std::memcpy(r.v, &z, sizeof z);
-    } else {
+    if constexpr (kNative)
+      for (int at = 0; at < N; at += kPiece) pieceWise<op>(a.v + at, b.v + at, r.v + at);
+    else
       for (int i = 0; i < N; ++i) {
         const T p = a.v[i], q = b.v[i];
         if constexpr (op == Op::Add)
@@ -101,8 +79,38 @@ struct Lanes {
         else if constexpr (op == Op::Abs)
           r.v[i] = std::fabs(p);
       }
-    }
     return r;
+  }
+  // elementwise on kPiece lanes from a, b and r.
+  template <Op op>
+  [[gnu::always_inline]] static void pieceWise(const T* a, const T* b, T* r) {
+    typedef T V __attribute__((vector_size(sizeof(T) * kPiece)));
+    V x, y, z;
+    std::memcpy(&x, a, sizeof x), std::memcpy(&y, b, sizeof y);
+    if constexpr (op == Op::Add)
+      z = x + y;
+    else if constexpr (op == Op::Sub)
+      z = x - y;
+    else if constexpr (op == Op::Mul)
+      z = x * y;
+    else if constexpr (op == Op::Div)
+      z = x / y;
+    else if constexpr (op == Op::Neg)
+      z = -x;
+    // IEEE minNum / maxNum: a NaN operand yields the other one (as minNum / maxNum below).
+    else if constexpr (op == Op::Min)
+      z = ((x < y) | (y != y)) ? x : y;
+    else if constexpr (op == Op::Max)
+      z = ((x > y) | (y != y)) ? x : y;
+    else if constexpr (op == Op::Abs) { // clear the sign bit, as fabs
+      typedef std::conditional_t<sizeof(T) == 4, uint32_t, uint64_t> U;
+      typedef U VU __attribute__((vector_size(sizeof(T) * kPiece)));
+      VU bits;
+      std::memcpy(&bits, &x, sizeof bits);
+      bits &= ~(U(1) << (8 * sizeof(T) - 1));
+      std::memcpy(&z, &bits, sizeof z);
+    }
+    std::memcpy(r, &z, sizeof z);
   }
 
   template <class Op>

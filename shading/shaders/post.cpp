@@ -142,10 +142,11 @@ ShaderModuleDescriptor fullscreenShaderModule() {
 }
 
 ShaderModuleDescriptor toneMapShaderModule() {
-  return {"tonemap",
-          "tonemap.wgsl",
-          {fullscreenVertexEntry(), pixelLoadFragmentEntry(fragmentEntry<FsToneMap>("fs_tonemap"),
-                                                           sizeof(ToneMapUniforms))}};
+  return {
+      "tonemap",
+      "tonemap.wgsl",
+      {fullscreenVertexEntry(), pixelLoadFragmentEntry(blockFragmentEntry<FsToneMap>("fs_tonemap"),
+                                                       sizeof(ToneMapUniforms))}};
 }
 
 } // namespace tessera::shaders

@@ -15,18 +15,22 @@ using namespace tessera;
 namespace {
 constexpr uint32_t kW = 7, kH = 5;
 
-// Texel (x, y) channel c: distinct multiples of 1/32 in [0, 4.5), exact in half precision.
-float inputValue(uint32_t x, uint32_t y, int c) {
-  return float(x + kW * y) / 32.0f + float(c) * 0.375f + (c == 3 ? 0.0f : 0.0625f);
+// Texel (x, y) channel c of a kW-wide input: distinct multiples of 1/32 in [0, 4.5), exact in
+// half precision (wider inputs repeat them every 144 texels).
+float inputValue(uint32_t x, uint32_t y, int c, uint32_t w = kW) {
+  return float((x + w * y) % 144) / 32.0f + float(c) * 0.375f + (c == 3 ? 0.0f : 0.0625f);
 }
 
-// Runs the post chain `s` asks for on the input above and returns the rgba32float output.
-std::vector<float> runChain(FrameSettings s) {
+// Runs the post chain `s` asks for on the input above, of size kW x kH, and returns the
+// output, in `format`, decoded to floats; work: the passes' fragment work.
+std::vector<float> runChain(FrameSettings s, uint32_t kW = ::kW, uint32_t kH = ::kH,
+                            TextureFormat format = TextureFormat::RGBA32Float,
+                            FragmentWork* work = nullptr) {
   auto device = createDevice();
   std::vector<uint16_t> halves;
   for (uint32_t y = 0; y < kH; ++y)
     for (uint32_t x = 0; x < kW; ++x)
-      for (int c = 0; c < 4; ++c) halves.push_back(floatToHalf(inputValue(x, y, c)));
+      for (int c = 0; c < 4; ++c) halves.push_back(floatToHalf(inputValue(x, y, c, kW)));
   TextureDescriptor td;
   td.label = "hdr input";
   td.size = {kW, kH, 1};
@@ -35,10 +39,10 @@ std::vector<float> runChain(FrameSettings s) {
   auto input = device->createTexture(td);
   device->queue().writeTexture({input, 0}, halves.data(), halves.size() * 2, {0, kW * 8, kH},
                                {kW, kH, 1});
-  s.width = kW, s.height = kH, s.outputFormat = TextureFormat::RGBA32Float;
+  s.width = kW, s.height = kH, s.outputFormat = format;
   FrameGraph g;
   const ResourceId hdr = g.importTexture("hdr", input);
-  const ResourceId out = g.createTexture("out", {kW, kH, TextureFormat::RGBA32Float});
+  const ResourceId out = g.createTexture("out", {kW, kH, format});
   g.markOutput(out);
   PostPasses post(*device);
   post.addChain(g, s, hdr, out);
@@ -47,8 +51,8 @@ std::vector<float> runChain(FrameSettings s) {
   std::vector<float> result(kW * kH * 4);
   for (uint32_t y = 0; y < kH; ++y)
     for (uint32_t x = 0; x < kW; ++x)
-      decodeTexel(TextureFormat::RGBA32Float, g.texture(out)->texel(0, 0, x, y),
-                  &result[(y * kW + x) * 4]);
+      decodeTexel(format, g.texture(out)->texel(0, 0, x, y), &result[(y * kW + x) * 4]);
+  if (work) *work = rasterizerOf(*device)->stats().fragments;
   return result;
 }
 } // namespace
@@ -65,6 +69,28 @@ TEST_CASE("tone map reads each pixel's own input texel", "[passes][post]") {
       const float* p = &got[(y * kW + x) * 4];
       // The lane shader runs acesFit's operations in the same order (no contraction): equal bits.
       for (int c = 0; c < 3; ++c) REQUIRE(p[c] == shaders::acesFit(inputValue(x, y, c) * 1.5f));
+      REQUIRE(p[3] == 1.0f);
+    }
+}
+
+TEST_CASE("tone map's block invocations give each pixel the curve of its own texel",
+          "[passes][post]") {
+  // 37x21 into rgba16float: 4x2 whole 8x8 blocks, shaded as 64-lane invocations
+  // (EntryPoint::fragmentBlock), and partial ones at the edges, shaded as batches of 16.
+  FrameSettings s;
+  s.effects.tonemap = true;
+  s.exposure = 1.5f;
+  s.toneMap = shaders::ToneMapOperator::AcesFit;
+  constexpr uint32_t w = 37, h = 21;
+  FragmentWork work;
+  const std::vector<float> got = runChain(s, w, h, TextureFormat::RGBA16Float, &work);
+  CHECK(work.blocks == 8u);
+  for (uint32_t y = 0; y < h; ++y)
+    for (uint32_t x = 0; x < w; ++x) {
+      INFO("pixel " << x << "," << y);
+      const float* p = &got[(y * w + x) * 4];
+      for (int c = 0; c < 3; ++c)
+        REQUIRE(p[c] == halfToFloat(floatToHalf(shaders::acesFit(inputValue(x, y, c, w) * 1.5f))));
       REQUIRE(p[3] == 1.0f);
     }
 }
