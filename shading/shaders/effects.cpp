@@ -200,16 +200,16 @@ ShaderModuleDescriptor bloomShaderModule() {
   return {"bloom",
           "bloom.wgsl",
           {fullscreenVertexEntry(),
-           postFragmentEntry(fragmentEntry<FsBloomPrefilter>("fs_bloom_prefilter"), u),
-           postFragmentEntry(fragmentEntry<FsBloomDown>("fs_bloom_down"), u),
-           postFragmentEntry(fragmentEntry<FsBloomUp>("fs_bloom_up"), 0, {3}),
-           postFragmentEntry(fragmentEntry<FsBloomComposite>("fs_bloom_composite"), u, {3})}};
+           postFragmentEntry(blockFragmentEntry<FsBloomPrefilter>("fs_bloom_prefilter"), u),
+           postFragmentEntry(blockFragmentEntry<FsBloomDown>("fs_bloom_down"), u),
+           postFragmentEntry(blockFragmentEntry<FsBloomUp>("fs_bloom_up"), 0, {3}),
+           postFragmentEntry(blockFragmentEntry<FsBloomComposite>("fs_bloom_composite"), u, {3})}};
 }
 ShaderModuleDescriptor gradeShaderModule() {
   return {"grade",
           "grade.wgsl",
           {fullscreenVertexEntry(),
-           pixelLoadFragmentEntry(fragmentEntry<FsGrade>("fs_grade"), sizeof(GradeUniforms))}};
+           pixelLoadFragmentEntry(blockFragmentEntry<FsGrade>("fs_grade"), sizeof(GradeUniforms))}};
 }
 ShaderModuleDescriptor fxaaShaderModule() {
   return {"fxaa",

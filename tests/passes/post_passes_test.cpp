@@ -22,11 +22,13 @@ float inputValue(uint32_t x, uint32_t y, int c, uint32_t w = kW) {
 }
 
 // Runs the post chain `s` asks for on the input above, of size kW x kH, and returns the
-// output, in `format`, decoded to floats; work: the passes' fragment work.
+// output, in `format`, decoded to floats; work: the passes' fragment work; blocks:
+// RasterOptions::blockShading.
 std::vector<float> runChain(FrameSettings s, uint32_t kW = ::kW, uint32_t kH = ::kH,
                             TextureFormat format = TextureFormat::RGBA32Float,
-                            FragmentWork* work = nullptr) {
+                            FragmentWork* work = nullptr, bool blocks = true) {
   auto device = createDevice();
+  rasterizerOf(*device)->options().blockShading = blocks;
   std::vector<uint16_t> halves;
   for (uint32_t y = 0; y < kH; ++y)
     for (uint32_t x = 0; x < kW; ++x)
@@ -93,6 +95,22 @@ TEST_CASE("tone map's block invocations give each pixel the curve of its own tex
         REQUIRE(p[c] == halfToFloat(floatToHalf(shaders::acesFit(inputValue(x, y, c, w) * 1.5f))));
       REQUIRE(p[3] == 1.0f);
     }
+}
+
+TEST_CASE("the post chain's block invocations give the frame its batches give", "[passes][post]") {
+  // Bloom (its levels down and up, and the composite), tone map and grade have block forms
+  // (EntryPoint::fragmentBlock); 70x45 has whole 8x8 blocks at the top levels and none below.
+  FrameSettings s;
+  s.effects.bloom = s.effects.tonemap = s.effects.grade = true;
+  s.bloom.threshold = 0.5f;
+  s.grade.contrast = 1.2f, s.grade.saturation = 0.7f;
+  FragmentWork blockWork, batchWork;
+  const auto blocks = runChain(s, 70, 45, TextureFormat::RGBA16Float, &blockWork, true);
+  const auto batches = runChain(s, 70, 45, TextureFormat::RGBA16Float, &batchWork, false);
+  CHECK(blockWork.blocks > 0u);
+  CHECK(batchWork.blocks == 0u);
+  CHECK(blockWork.batches == batchWork.batches);
+  REQUIRE(blocks == batches);
 }
 
 TEST_CASE("grade reads each pixel's own input texel", "[passes][post]") {
