@@ -278,11 +278,11 @@ template <int N, bool OneTri, bool Timed = false>
     // runs) and the PBR frame's tone map 8.2 -> 7.7 ms (medians of 3).
     if constexpr (OneTri) {
       const EdgeSetup& es = b.edges[0];
-      VFH piece[3][2];
       if (b.rowLayout) {
         rowWeights<N>(es, b.laneStep, quads[0].x * S + S / 2, quads[0].y * S + S / 2, lam);
       } else {
         using VIH = typename VectorOf<int32_t, H>::type;
+        VFH piece[3][2];
         for (int h = 0; h < N / H; ++h) {
           VIH hx, hy;
           std::memcpy(&hx, reinterpret_cast<const int32_t*>(&lx) + h * H, sizeof hx);
