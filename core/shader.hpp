@@ -149,11 +149,13 @@ struct EntryPoint {
   FragmentEntrySimdFn fragmentSimd = nullptr;
   // Optional: the SIMD path over a whole 8x8 block (runFragmentBlock), which the tile kernel
   // runs for a block of one triangle covering every pixel, where the merge writes the output as
-  // is (DrawData::MergePlan::wholeBlocks); the per-batch work before and after the shader is
-  // then done once for 64 lanes instead of four times for 16 (full-screen passes: 0.76 of the
-  // time). Only for an entry point whose lanes are independent of any mask (no discard, select
-  // or comparison mask, whose LaneMask holds 32 lanes: lanes.hpp asserts it): each lane's result
-  // is then the one a batch of 16 gives it.
+  // is (DrawData::MergePlan::wholeBlocks); the per-batch work around the shader, and each
+  // texture call's, is then done once for 64 lanes instead of four times for 16 (the 1080p
+  // full-screen pass: 0.75 of the time; the tone map 3.4 ms against 5.4; four 16-lane calls
+  // from the same block code kept only about 60% of those gains). Only for an entry point whose
+  // lanes are independent of any mask (no discard, select or comparison mask, whose LaneMask
+  // holds 32 lanes: lanes.hpp asserts it): each lane's result is then the one a batch of 16
+  // gives it.
   FragmentEntryBlockFn fragmentBlock = nullptr;
 };
 
