@@ -562,15 +562,17 @@ int main(int argc, char** argv) {
     if (m.work.empty() && frames > 0) {
       FragmentWork fw = rasterizerOf(*device)->stats().fragments;
       fw.batches /= frames, fw.quads /= frames, fw.coveredLanes /= frames,
-          fw.samplesWritten /= frames, fw.packedBatches /= frames;
+          fw.samplesWritten /= frames, fw.packedBatches /= frames, fw.blocks /= frames;
       m.work.push_back({"full-screen pass", fw});
     }
     if (!only.empty())
       for (const auto& [pass, fw] : m.work)
         std::fprintf(stderr,
-                     "  work %-20s %llu batches, %llu quads, %.1f%% helper lanes, %llu packed\n",
+                     "  work %-20s %llu batches, %llu quads, %.1f%% helper lanes, %llu packed, "
+                     "%llu blocks\n",
                      pass.c_str(), (unsigned long long)fw.batches, (unsigned long long)fw.quads,
-                     100.0 * fw.helperShare(), (unsigned long long)fw.packedBatches);
+                     100.0 * fw.helperShare(), (unsigned long long)fw.packedBatches,
+                     (unsigned long long)fw.blocks);
     fs::path trace = fs::path(out) / "traces" / w.name;
     fs::create_directories(trace.parent_path());
     if (!replay.empty() && !skipDawn) {
@@ -852,14 +854,16 @@ int main(int argc, char** argv) {
           "on "
           "a GPU) and the samples written. Where the entry point allows it, a batch with helper "
           "lanes is not shaded as it is: its covered lanes are shaded packed 16 to a batch, after "
-          "their derivatives are taken over the quads (the last column).\n\n| workload | pass | "
-          "batches | quads | covered lanes | helper lanes | samples written | packed batches "
-          "|\n|---|---|---|---|---|---|---|---|\n";
+          "their derivatives are taken over the quads (packed batches). Where the entry point has "
+          "a block form, an 8x8 block that one triangle covers whole is shaded as one invocation "
+          "of 64 lanes (block invocations; each also counts as its four batches).\n\n| workload "
+          "| pass | batches | quads | covered lanes | helper lanes | samples written | packed "
+          "batches | block invocations |\n|---|---|---|---|---|---|---|---|---|\n";
     for (const Measured& m : results)
       for (const auto& [pass, fw] : m.work)
-        md << fmt::format("| {} | {} | {} | {} | {} | {:.1f}% | {} | {} |\n", m.name, pass,
+        md << fmt::format("| {} | {} | {} | {} | {} | {:.1f}% | {} | {} | {} |\n", m.name, pass,
                           fw.batches, fw.quads, fw.coveredLanes, 100.0 * fw.helperShare(),
-                          fw.samplesWritten, fw.packedBatches);
+                          fw.samplesWritten, fw.packedBatches, fw.blocks);
     md << "\n## Memory\n\nEach workload in a fresh process: growth of the resident set from before "
           "the device exists to "
           "its peak over setup and two frames, against what the frame must hold (the graph's peak "

@@ -258,6 +258,7 @@ int runRender(const RenderOptions& o, RenderSummary* summary) {
                     100.0 * fw.helperShare());
       if (fw.packedBatches)
         std::printf(", %llu packed batches", (unsigned long long)fw.packedBatches);
+      if (fw.blocks) std::printf(", %llu block invocations", (unsigned long long)fw.blocks);
       std::printf("\n");
     }
     // Stage times sum over every pass (post-processing included); post is those passes' share.
@@ -279,10 +280,12 @@ int runRender(const RenderOptions& o, RenderSummary* summary) {
                 (unsigned long long)st.draws, (unsigned long long)st.passes);
     const FragmentWork& fw = st.fragments;
     std::printf("  fragments: %llu batches, %llu quads, %llu lanes covered (%.1f%% helper lanes), "
-                "%llu samples written; %llu batches of packed lanes (no helpers)\n",
+                "%llu samples written; %llu batches of packed lanes (no helpers); %llu whole 8x8 "
+                "blocks shaded as one 64-lane invocation (each also counted as 4 batches)\n",
                 (unsigned long long)fw.batches, (unsigned long long)fw.quads,
                 (unsigned long long)fw.coveredLanes, 100.0 * fw.helperShare(),
-                (unsigned long long)fw.samplesWritten, (unsigned long long)fw.packedBatches);
+                (unsigned long long)fw.samplesWritten, (unsigned long long)fw.packedBatches,
+                (unsigned long long)fw.blocks);
     std::printf("  peak transient texture memory: %.2f MiB\n",
                 double(out.peakTransientBytes) / (1 << 20));
   }
