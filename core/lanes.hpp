@@ -52,7 +52,7 @@ struct Lanes {
   enum class Op { Add, Sub, Mul, Div, Neg, Min, Max, Abs };
   // Vectors of more than 128 bytes (the 64 lanes of block invocations) are taken in pieces of
   // 64 bytes, one AVX-512 register: at 256 bytes GCC lowered the selects of min and max lane by
-  // lane (the tone map's block form measured 1.5x slower than four batches of 16).
+  // lane (the tone map's block form took 7.8 ms, against 5.4 ms as four batches of 16).
   static constexpr int kPiece = sizeof(T) * N > 128 ? int(64 / sizeof(T)) : N;
   template <Op op>
   [[gnu::always_inline]] static Lanes elementwise(const Lanes& a, const Lanes& b) {
