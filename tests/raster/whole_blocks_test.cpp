@@ -115,10 +115,10 @@ TEST_CASE("a full-screen triangle runs one block invocation per 8x8 block inside
 TEST_CASE("a block invocation samples each of its quads as a batch of 16 does",
           "[raster][simd][batching][sampling]") {
   // fs_sample_texture samples at its input (the vertices' colour as uv) with implicit
-  // derivatives: the random perspective triangles magnify and minify a mipmapped sRGB texture of
-  // odd size with linear filters and repeat, so each quad has its own footprint, level and
-  // weights. The block invocation samples its 64 lanes in runs of 16; every texel must be the
-  // reference path's.
+  // derivatives: the random perspective triangles stretch a mipmapped sRGB texture of odd size
+  // (linear filters, repeat) over the target, each vertex with its own w and uv, so the quads'
+  // footprints and weights differ. The block invocation samples its 64 lanes in runs of 16;
+  // every texel must be the reference path's.
   const auto vertices = largeTriangles();
   const auto frame = [&](bool simd, bool blocks) {
     Harness h(2, simd);
