@@ -25,7 +25,7 @@ struct RasterOptions {
   bool packLanes = true;
   // Shade an 8x8 block of one triangle that covers every pixel as one invocation of 64 lanes,
   // for entry points that have that form (EntryPoint::fragmentBlock); false shades it as four
-  // batches of 16. The images are the same either way (tests/raster/block_shading_test.cpp).
+  // batches of 16. The images are the same either way (tests/raster/whole_blocks_test.cpp).
   bool blockShading = true;
   // Fragment debugging (--debug-pixel): the quad containing this pixel runs the scalar reference
   // path and calls tessera_debug_fragment() first; -1 disables.
