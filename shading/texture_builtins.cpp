@@ -862,6 +862,27 @@ filterRun16(const Lookup& lk, uint32_t level, FilterMode filter, int n, const fl
   lk.filterLanes<Lookup::kMaxLanes>(level, filter, n, u, v, o);
 }
 
+// filterRun16 over n lanes, a multiple of 16, on one level with one filter, each run's result
+// stored straight to the call's outputs: a view whose level choice ignores the LOD
+// (filterWholeRuns). One call for a block invocation's 64 lanes instead of a chain of calls per
+// run, each filling a LaneBlock that scatter then copies out: the 1080p full-screen pass
+// measured 0.810 (5 alternated rounds, 4.2 -> 3.4 ms); calling this once per run of 16 gave
+// 3.6 ms against 3.5 in a prototype.
+#if !defined(__clang__)
+[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
+#endif
+[[gnu::noinline, gnu::flatten]] void
+filterRuns16(const Lookup& lk, uint32_t level, FilterMode filter, int n, const float* u,
+             const float* v, LaneOut out) {
+  constexpr int K = Lookup::kMaxLanes;
+  for (int base = 0; base < n; base += K) {
+    Lookup::LaneBlock o;
+    lk.filterLanes<K>(level, filter, K, u + base, v + base, o);
+    std::memcpy(out.x + base, o[0], sizeof o[0]), std::memcpy(out.y + base, o[1], sizeof o[1]);
+    std::memcpy(out.z + base, o[2], sizeof o[2]), std::memcpy(out.w + base, o[3], sizeof o[3]);
+  }
+}
+
 // n lanes that share one filter and levels (ch); f holds each lane's weight of ch.l1 (all of them
 // ch.f where f is null).
 template <int K>
@@ -1107,6 +1128,16 @@ void filterOneChoice(const Lookup& lk, int base, int m, const float* u, const fl
   lk.chooseLevelsLanes<1>(lod, key, f); // one choice for every lane
   filterByLevels(lk, base, m, u, v, key, f, true, out);
 }
+// Lanes [0, n) of such a view: its one level filtered in whole runs of 16 by one call
+// (filterRuns16), then the lanes past the last whole run as filterOneChoice does.
+void filterWholeRuns(const Lookup& lk, int n, const float* u, const float* v, LaneOut out) {
+  constexpr int K = Lookup::kMaxLanes;
+  const int whole = n - n % K;
+  // One level (choiceIgnoresLod), so the choice of LOD 0 has l1 == l0 and no blend.
+  const Lookup::LevelChoice ch = lk.chooseLevels(0.0f);
+  if (whole) filterRuns16(lk, ch.l0, ch.filter, whole, u, v, out);
+  if (whole < n) filterOneChoice(lk, whole, n - whole, u, v, out);
+}
 } // namespace
 
 namespace {
@@ -1165,13 +1196,12 @@ void sampleGradLanes(const TextureView& t, const Sampler& s, uint32_t layer, int
     // on its coordinates and that choice. Where the choice cannot depend on the LOD
     // (choiceIgnoresLod) it is made once; otherwise the LODs of 16 lanes and their level choices
     // are computed across lanes.
-    const bool lodFree = lk.choiceIgnoresLod();
+    if (lk.choiceIgnoresLod()) {
+      filterWholeRuns(lk, n, u, v, out);
+      return;
+    }
     for (int base = 0; base < n; base += Lookup::kMaxLanes) {
       const int m = std::min(n - base, Lookup::kMaxLanes);
-      if (lodFree) {
-        filterOneChoice(lk, base, m, u, v, out);
-        continue;
-      }
       // The level choice depends only on the derivatives, the bias, the sampler and the level
       // sizes; the last one made on this thread is reused when they are the same, as when a
       // material samples its albedo and normal maps (one size) with one sampler at one uv.
@@ -1229,14 +1259,13 @@ void sampleLevelLanes(const TextureView& t, const Sampler& s, uint32_t layer, in
   const Lookup lk(t, &s, layer);
   const auto& d = s.descriptor();
   if (sampleOneTexel(lk, d, n, out)) return;
+  if (lk.choiceIgnoresLod()) {
+    filterWholeRuns(lk, n, u, v, out);
+    return;
+  }
   constexpr int K = Lookup::kMaxLanes;
-  const bool lodFree = lk.choiceIgnoresLod();
   for (int base = 0; base < n; base += K) {
     const int m = std::min(n - base, K);
-    if (lodFree) {
-      filterOneChoice(lk, base, m, u, v, out);
-      continue;
-    }
     float pad[K], lodc[K];
     const float* raw = padLanes<K>(lod + base, m, pad);
     for (int l = 0; l < K; ++l)

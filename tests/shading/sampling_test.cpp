@@ -848,3 +848,78 @@ TEST_CASE("a batch whose quads choose different mip levels samples each lane as 
   REQUIRE(mismatches == 0);
   REQUIRE(checked == 2 * 2 * 5 * 24 * 16);
 }
+
+TEST_CASE("calls of 1 to 64 lanes on a one-level view sample as one lane at a time",
+          "[shading][sampling]") {
+  // A one-level view's level choice ignores the LOD, so its lanes are filtered in whole runs of
+  // 16 by one call, and the lanes past the last whole run one run at a time. Each lane must get
+  // the scalar path's result bit for bit, at every call size, in each format the fast filters
+  // take (rgba8 sRGB and unorm, rgba16float) and one they do not, with the samplers' rounded and
+  // exact texel weights.
+  for (bool exact : {false, true}) {
+    RasterOptions options;
+    options.exactTexelWeights = exact;
+    Fixture fx(options);
+    for (TextureFormat f : {TextureFormat::RGBA8UnormSrgb, TextureFormat::RGBA8Unorm,
+                            TextureFormat::RGBA16Float, TextureFormat::RGBA32Float}) {
+      // 40 x 24 (not powers of two: repeat wraps by the modulo there) and 32 x 16.
+      for (uint32_t size : {0u, 1u}) {
+        const uint32_t w = size ? 32 : 40, h = size ? 16 : 24;
+        auto t = texture2d(*fx.device, w, h, f);
+        uint32_t state = 12345u + w;
+        const auto next = [&] { return state = state * 1664525u + 1013904223u; };
+        const size_t bytes = t->texelBytes();
+        for (uint32_t y = 0; y < h; ++y)
+          for (uint32_t x = 0; x < w; ++x) {
+            std::byte* p = t->texel(0, 0, x, y);
+            for (size_t b = 0; b < bytes; ++b) p[b] = std::byte(next() >> 24);
+            if (f == TextureFormat::RGBA16Float) // finite halves: no NaN or infinity
+              for (int c = 0; c < 4; ++c) p[2 * c + 1] &= std::byte(0x7b);
+            if (f == TextureFormat::RGBA32Float)
+              for (int c = 0; c < 4; ++c) {
+                const float value = float(next() >> 8) / 65536.0f - 128.0f;
+                std::memcpy(p + 4 * c, &value, 4);
+              }
+          }
+        auto view = t->createView();
+        for (AddressMode mode :
+             {AddressMode::ClampToEdge, AddressMode::Repeat, AddressMode::MirrorRepeat})
+          for (FilterMode filter : {FilterMode::Nearest, FilterMode::Linear}) {
+            auto s = fx.sampler(mode, filter);
+            for (int pattern = 0; pattern < 3; ++pattern)
+              for (int n : {64, 53, 32, 16, 7, 1}) {
+                // Pattern 0: an 8x8 block at one texel per pixel, in the block invocation's lane
+                // order (lane 16 r + 4 q + 2 y + x is pixel (2 q + x, 2 r + y)) at texel centres
+                // as a full-screen pass computes them; 1: random coordinates in [-0.5, 1.5);
+                // 2: pattern 0 with a lane in each run off by a quarter texel.
+                float u[64], v[64], zero[64] = {}, out[4][64], lod[64], level[4][64];
+                for (int l = 0; l < 64; ++l) {
+                  const int px = 2 * ((l >> 2) & 3) + (l & 1) + 8,
+                            py = 2 * (l >> 4) + ((l >> 1) & 1) + 4;
+                  u[l] = (float(px) + 0.5f) / float(w), v[l] = (float(py) + 0.5f) / float(h);
+                  if (pattern == 1)
+                    u[l] = float(next() >> 8) / 16777216.0f * 2.0f - 0.5f,
+                    v[l] = float(next() >> 8) / 16777216.0f * 2.0f - 0.5f;
+                  if (pattern == 2 && l % 16 == 5) u[l] += 0.25f / float(w);
+                  lod[l] = float(l % 5) - 1.0f; // ignored by a one-level view
+                }
+                sampleGradLanes(*view, *s, 0, n, u, v, zero, zero, zero, zero, 0.0f,
+                                {out[0], out[1], out[2], out[3]});
+                sampleLevelLanes(*view, *s, 0, n, u, v, lod,
+                                 {level[0], level[1], level[2], level[3]});
+                for (int l = 0; l < n; ++l) {
+                  INFO("exact " << exact << " format " << int(f) << " " << w << "x" << h << " mode "
+                                << int(mode) << " filter " << int(filter) << " pattern " << pattern
+                                << " lanes " << n << " lane " << l);
+                  const vec4f e = sampleGradScalar(*view, *s, {u[l], v[l], 0}, {}, 0.0f);
+                  const float got[4] = {out[0][l], out[1][l], out[2][l], out[3][l]},
+                              gotLevel[4] = {level[0][l], level[1][l], level[2][l], level[3][l]};
+                  REQUIRE(std::memcmp(&e, got, sizeof got) == 0);
+                  REQUIRE(std::memcmp(&e, gotLevel, sizeof gotLevel) == 0);
+                }
+              }
+          }
+      }
+    }
+  }
+}
