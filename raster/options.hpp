@@ -27,6 +27,11 @@ struct RasterOptions {
   // for entry points that have that form (EntryPoint::fragmentBlock); false shades it as four
   // batches of 16. The images are the same either way (tests/raster/whole_blocks_test.cpp).
   bool blockShading = true;
+  // Drop the fragments that fail the depth test before shading them, where that cannot change the
+  // result (no frag_depth, stencil writes or pixel history: DrawData::MergePlan::earlyDepth);
+  // false leaves the test to the output merge. The images are the same either way
+  // (tests/raster/early_depth_test.cpp).
+  bool earlyDepth = true;
   // Fragment debugging (--debug-pixel): the quad containing this pixel runs the scalar reference
   // path and calls tessera_debug_fragment() first; -1 disables.
   int debugPixelX = -1, debugPixelY = -1;

@@ -41,6 +41,47 @@ inline bool compare(CompareFunction f, float a, float b) { // "a op b": fragment
   return true;
 }
 
+// compare for the lanes of two vectors, as a mask (bit l: lane l passes): the same comparison
+// per lane, with the function's switch once for all of them.
+template <class VF>
+[[gnu::always_inline]] inline uint32_t compareMask(CompareFunction f, const VF& a, const VF& b) {
+  using VI = decltype(a < b);
+  VI r;
+  switch (f) {
+  case CompareFunction::Never:
+    return 0;
+  case CompareFunction::Less:
+    r = a < b;
+    break;
+  case CompareFunction::Equal:
+    r = a == b;
+    break;
+  case CompareFunction::LessEqual:
+    r = a <= b;
+    break;
+  case CompareFunction::Greater:
+    r = a > b;
+    break;
+  case CompareFunction::NotEqual:
+    r = a != b;
+    break;
+  case CompareFunction::GreaterEqual:
+    r = a >= b;
+    break;
+  default:
+    r = (a == a) | (a != a); // Always, Undefined
+  }
+#if defined(__x86_64__) && defined(__GNUC__)
+  if constexpr (sizeof(VF) == 16) { // four lanes: their sign bits by one movmskps (SSE)
+    typedef float V4SF __attribute__((vector_size(16)));
+    return uint32_t(__builtin_ia32_movmskps(reinterpret_cast<V4SF>(r)));
+  }
+#endif
+  uint32_t m = 0;
+  for (int l = 0; l < int(sizeof(VF) / sizeof(float)); ++l) m |= uint32_t(r[l] != 0) << l;
+  return m;
+}
+
 inline bool compareU(CompareFunction f, uint32_t a, uint32_t b) {
   return compare(f, float(a), float(b)); // 8-bit values are exact in float
 }

@@ -82,6 +82,7 @@ struct PassContext {
   bool stageTiming = false;
   bool packLanes = true;    // RasterOptions::packLanes
   bool blockShading = true; // RasterOptions::blockShading
+  bool earlyDepth = true;   // RasterOptions::earlyDepth
 };
 
 // The widest texel of any attachment format (rgba32float).

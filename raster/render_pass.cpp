@@ -145,6 +145,7 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
   pc.simd = options_.simd;
   pc.packLanes = options_.packLanes;
   pc.blockShading = options_.blockShading;
+  pc.earlyDepth = options_.earlyDepth;
   pc.history = history_;
   pc.debugPixel[0] = options_.debugPixelX, pc.debugPixel[1] = options_.debugPixelY;
   pc.stageTiming = stageTiming_;

@@ -44,7 +44,7 @@ DrawData::MergePlan planMerge(const PassContext& pc, const RenderPipeline& pipe)
                        f->depthFailOp != StencilOperation::Keep ||
                        f->passOp != StencilOperation::Keep || f->compare != CompareFunction::Always;
   const EntryPoint* fs = pipe.fragmentEntry();
-  plan.earlyDepth = !pc.history && plan.depth && ds->depthCompare != CompareFunction::Always &&
+  plan.earlyDepth = pc.earlyDepth && !pc.history && plan.depth && ds->depthCompare != CompareFunction::Always &&
                     !stencilWrites && !(fs && fs->writesFragDepth);
   bool rowTexels = plan.packed != 0; // every written target's texels can be stored as rows
   for (uint32_t m = plan.packed; m; m &= m - 1) {
@@ -137,9 +137,15 @@ template <int N, bool Timed>
   // passesEarlyZ for the covered pixels of a quad at one sample per pixel, as bits. The four
   // depths are computed as vectors of the quad's four pixels, the same operations in the same
   // order as depthAt and testedDepth (pixel by pixel, their int64 edges, double weights and
-  // NaN-aware clamps were the kernel's hottest lines in the PBR frame). Only covered pixels are
-  // read (a quad's right column may lie past an odd-width target). The weights go to slot of
-  // the batch (QuadBatch::lam), where the quad will be if it passes.
+  // NaN-aware clamps were the kernel's hottest lines in the PBR frame). The weights go to slot
+  // of the batch (QuadBatch::lam), where the quad will be if it passes. Only covered pixels are
+  // read (a quad's right column may lie past an odd-width target); a whole quad on depth32float
+  // reads its two rows of two floats, and the four compares are one vector compare (pixel by
+  // pixel, through storedDepth's format switch and compare's: PBR frame 0.992, 5 alternated
+  // rounds). (Each edge's values as the one at the quad's first pixel plus exact int64 steps,
+  // instead of the vector multiplies, measured 1.003: not kept.)
+  const bool depth32 = pc.depth.format == TextureFormat::Depth32Float;
+  const CompareFunction depthCompare = dss ? dss->depthCompare : CompareFunction::Always;
   const auto earlyZQuad = [&](int qx, int qy, uint32_t covered, int slot)
       __attribute__((always_inline)) {
     using VL = VectorOf<int64_t, 4>::type;
@@ -157,15 +163,22 @@ template <int N, bool Timed>
     const VF lo = VF{} + vpt.minDepth, hi = VF{} + vpt.maxDepth;
     z = ((z > lo) | (lo != lo)) ? z : lo; // maxNum
     z = ((z < hi) | (hi != hi)) ? z : hi; // minNum
-    float zs[4], stored[4];
-    std::memcpy(zs, &z, sizeof zs);
-    for (int p = 0; p < 4; ++p)
-      stored[p] = (covered >> p) & 1u
-                      ? storedDepth(pc.depth.format, pc.depth.at(qx + (p & 1), qy + (p >> 1), 0))
-                      : 0.0f;
-    uint32_t pass = 0;
-    for (int p = 0; p < 4; ++p) pass |= uint32_t(compare(dss->depthCompare, zs[p], stored[p])) << p;
-    return covered & pass;
+    VF stored;
+    if (depth32 && covered == 0xFu) {
+      // Each row as one 8-byte load, joined in registers (written into halves of a vector in
+      // memory, the 16-byte load of it could not take the two stores forwarded).
+      using VF2 = VectorOf<float, 2>::type;
+      VF2 top, bottom;
+      std::memcpy(&top, pc.depth.at(qx, qy, 0), sizeof top);
+      std::memcpy(&bottom, pc.depth.at(qx, qy + 1, 0), sizeof bottom);
+      stored = __builtin_shufflevector(top, bottom, 0, 1, 2, 3);
+    } else {
+      for (int p = 0; p < 4; ++p)
+        stored[p] = (covered >> p) & 1u
+                        ? storedDepth(pc.depth.format, pc.depth.at(qx + (p & 1), qy + (p >> 1), 0))
+                        : 0.0f;
+    }
+    return covered & compareMask(depthCompare, z, stored);
   };
   // Sample offsets' extent, for the block tests below.
   int64_t sxMin = pc.sampleX[0], sxMax = sxMin, syMin = pc.sampleY[0], syMax = syMin;

@@ -24,7 +24,8 @@ tessera_test(test_raster raster/coordinates_test.cpp raster/fill_rule_test.cpp r
   raster/output_merge_test.cpp raster/topology_test.cpp raster/msaa_test.cpp raster/determinism_test.cpp
   raster/vertex_fetch_test.cpp raster/pixel_history_test.cpp
   raster/hard_cases_test.cpp raster/quad_batching_test.cpp raster/whole_blocks_test.cpp
-  raster/work_counts_test.cpp raster/binning_test.cpp raster/lane_packing_test.cpp)
+  raster/work_counts_test.cpp raster/binning_test.cpp raster/lane_packing_test.cpp
+  raster/early_depth_test.cpp)
 
 # Install + find_package(tessera CONFIG) from a downstream project.
 add_test(NAME install.downstream_find_package
