@@ -18,10 +18,14 @@
 
 namespace tessera::raster {
 
-inline bool compare(CompareFunction f, float a, float b) { // "a op b": fragment vs stored
+// "a op b" (fragment vs stored) for floats (a bool) or vectors of them (each lane all ones or
+// zero): one switch for the scalar and the vector form, so they cannot disagree.
+template <class T>
+[[gnu::always_inline]] inline auto compareOp(CompareFunction f, const T& a, const T& b)
+    -> decltype(a < b) {
   switch (f) {
   case CompareFunction::Never:
-    return false;
+    return decltype(a < b){};
   case CompareFunction::Less:
     return a < b;
   case CompareFunction::Equal:
@@ -36,41 +40,17 @@ inline bool compare(CompareFunction f, float a, float b) { // "a op b": fragment
     return a >= b;
   case CompareFunction::Always:
   case CompareFunction::Undefined:
-    return true;
+    break;
   }
-  return true;
+  return (a == a) | (a != a); // true (NaN included)
 }
+inline bool compare(CompareFunction f, float a, float b) { return compareOp(f, a, b); }
 
-// compare for the lanes of two vectors, as a mask (bit l: lane l passes): the same comparison
-// per lane, with the function's switch once for all of them.
+// compare for the lanes of two float vectors, as a mask (bit l: lane l passes), with the
+// function's switch once for all of them.
 template <class VF>
 [[gnu::always_inline]] inline uint32_t compareMask(CompareFunction f, const VF& a, const VF& b) {
-  using VI = decltype(a < b);
-  VI r;
-  switch (f) {
-  case CompareFunction::Never:
-    return 0;
-  case CompareFunction::Less:
-    r = a < b;
-    break;
-  case CompareFunction::Equal:
-    r = a == b;
-    break;
-  case CompareFunction::LessEqual:
-    r = a <= b;
-    break;
-  case CompareFunction::Greater:
-    r = a > b;
-    break;
-  case CompareFunction::NotEqual:
-    r = a != b;
-    break;
-  case CompareFunction::GreaterEqual:
-    r = a >= b;
-    break;
-  default:
-    r = (a == a) | (a != a); // Always, Undefined
-  }
+  const auto r = compareOp(f, a, b);
 #if defined(__x86_64__) && defined(__GNUC__)
   if constexpr (sizeof(VF) == 16) { // four lanes: their sign bits by one movmskps (SSE)
     typedef float V4SF __attribute__((vector_size(16)));

@@ -44,8 +44,9 @@ DrawData::MergePlan planMerge(const PassContext& pc, const RenderPipeline& pipe)
                        f->depthFailOp != StencilOperation::Keep ||
                        f->passOp != StencilOperation::Keep || f->compare != CompareFunction::Always;
   const EntryPoint* fs = pipe.fragmentEntry();
-  plan.earlyDepth = pc.earlyDepth && !pc.history && plan.depth && ds->depthCompare != CompareFunction::Always &&
-                    !stencilWrites && !(fs && fs->writesFragDepth);
+  plan.earlyDepth = pc.earlyDepth && !pc.history && plan.depth &&
+                    ds->depthCompare != CompareFunction::Always && !stencilWrites &&
+                    !(fs && fs->writesFragDepth);
   bool rowTexels = plan.packed != 0; // every written target's texels can be stored as rows
   for (uint32_t m = plan.packed; m; m &= m - 1) {
     const size_t bytes = pc.colors[std::countr_zero(m)].texelBytes;
@@ -140,10 +141,8 @@ template <int N, bool Timed>
   // NaN-aware clamps were the kernel's hottest lines in the PBR frame). The weights go to slot
   // of the batch (QuadBatch::lam), where the quad will be if it passes. Only covered pixels are
   // read (a quad's right column may lie past an odd-width target); a whole quad on depth32float
-  // reads its two rows of two floats, and the four compares are one vector compare (pixel by
-  // pixel, through storedDepth's format switch and compare's: PBR frame 0.992, 5 alternated
-  // rounds). (Each edge's values as the one at the quad's first pixel plus exact int64 steps,
-  // instead of the vector multiplies, measured 1.003: not kept.)
+  // reads its two rows of two floats. The four compares are one vector compare. Against pixel by
+  // pixel through storedDepth's and compare's switches: PBR frame 0.980 (5 alternated rounds).
   const bool depth32 = pc.depth.format == TextureFormat::Depth32Float;
   const CompareFunction depthCompare = dss ? dss->depthCompare : CompareFunction::Always;
   const auto earlyZQuad = [&](int qx, int qy, uint32_t covered, int slot)
