@@ -87,7 +87,9 @@ struct Triangle {
   float z[3];                     // framebuffer depth per vertex (after the viewport transform)
   float invW[3];                  // 1 / clip w
   float depthBias;                // constant + slope bias, clamped, per the spec's formula
-  int32_t minX, minY, maxX, maxY; // pixel bounding box, inclusive, clipped to scissor
+  // Pixel bounding box, inclusive, clipped to scissor: the pixels with a sample position inside
+  // the vertices' extent (setupTriangle).
+  int32_t minX, minY, maxX, maxY;
   uint32_t draw;
   uint32_t primitiveId;
   int8_t edgeBias[3]; // 0 for top-left edges, -1 otherwise (the fill rule)

@@ -224,7 +224,14 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
     d = DrawData{};
     d.vertices = std::move(keep);
   }
-  SetupContext sctx{pass.width, pass.height, pc.subpixelBits, pc.depth.format, pc.history};
+  SetupContext sctx{pass.width,    pass.height,   pc.subpixelBits, pc.depth.format, pc.history,
+                    pc.sampleX[0], pc.sampleX[0], pc.sampleY[0],   pc.sampleY[0]};
+  for (uint32_t s = 1; s < pc.samples; ++s) {
+    sctx.sampleMinX = std::min(sctx.sampleMinX, pc.sampleX[s]);
+    sctx.sampleMaxX = std::max(sctx.sampleMaxX, pc.sampleX[s]);
+    sctx.sampleMinY = std::min(sctx.sampleMinY, pc.sampleY[s]);
+    sctx.sampleMaxY = std::max(sctx.sampleMaxY, pc.sampleY[s]);
+  }
   // Draws run their geometry in parallel, each into its own triangle list (bins then see
   // submission order); with a pixel-history recorder, serially.
   std::vector<DrawGeometry>& geo = scratch_->geo;

@@ -130,14 +130,25 @@ bool setupTriangle(const DrawData& d, uint32_t drawIndex, const ScreenVertex& v0
     std::swap(p[1], p[2]);
     area = -area;
   }
-  // Bounding box in pixels (pixel x holds samples in [x, x+1)), clipped to the draw's target,
-  // scissor and viewport.
+  // Bounding box in pixels, clipped to the draw's target, scissor and viewport: the pixels with
+  // a sample position inside the vertices' extent (pixel x's samples lie at x S + sampleX[s]),
+  // the only ones the triangle can cover. A triangle between sample positions has an empty box
+  // and is dropped here, before binning: against the box of every pixel the extent touches,
+  // the PBR spheres' frame drops 7% of its triangle-tile visits (a third of those that covered
+  // nothing), and measured 0.982 (5 alternated rounds). The same pixels are covered.
   const int64_t mnx = std::min({v(0).x, v(1).x, v(2).x}), mxx = std::max({v(0).x, v(1).x, v(2).x});
   const int64_t mny = std::min({v(0).y, v(1).y, v(2).y}), mxy = std::max({v(0).y, v(1).y, v(2).y});
-  const int32_t minX = int32_t(std::max(cache.clipMinX, mnx >> ctx.subpixelBits));
-  const int32_t minY = int32_t(std::max(cache.clipMinY, mny >> ctx.subpixelBits));
-  const int32_t maxX = int32_t(std::min(cache.clipMaxX, mxx >> ctx.subpixelBits));
-  const int32_t maxY = int32_t(std::min(cache.clipMaxY, mxy >> ctx.subpixelBits));
+  // x >= (mnx - sampleMaxX) / S, rounded up; x <= (mxx - sampleMinX) / S, rounded down (the
+  // shifts are floors, also below 0 in the guard band).
+  const int64_t roundUp = (int64_t(1) << ctx.subpixelBits) - 1;
+  const int32_t minX =
+      int32_t(std::max(cache.clipMinX, (mnx - ctx.sampleMaxX + roundUp) >> ctx.subpixelBits));
+  const int32_t minY =
+      int32_t(std::max(cache.clipMinY, (mny - ctx.sampleMaxY + roundUp) >> ctx.subpixelBits));
+  const int32_t maxX =
+      int32_t(std::min(cache.clipMaxX, (mxx - ctx.sampleMinX) >> ctx.subpixelBits));
+  const int32_t maxY =
+      int32_t(std::min(cache.clipMaxY, (mxy - ctx.sampleMinY) >> ctx.subpixelBits));
   if (ctx.history) {
     const int hx = ctx.history->x(), hy = ctx.history->y();
     const bool inClip = hx >= cache.clipMinX && hx <= cache.clipMaxX && hy >= cache.clipMinY &&

@@ -25,7 +25,7 @@ tessera_test(test_raster raster/coordinates_test.cpp raster/fill_rule_test.cpp r
   raster/vertex_fetch_test.cpp raster/pixel_history_test.cpp
   raster/hard_cases_test.cpp raster/quad_batching_test.cpp raster/whole_blocks_test.cpp
   raster/work_counts_test.cpp raster/binning_test.cpp raster/lane_packing_test.cpp
-  raster/early_depth_test.cpp)
+  raster/early_depth_test.cpp raster/sample_bounds_test.cpp)
 
 # Install + find_package(tessera CONFIG) from a downstream project.
 add_test(NAME install.downstream_find_package
