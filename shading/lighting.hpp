@@ -8,6 +8,20 @@ namespace tessera::shaders {
 
 using namespace wgsl;
 
+// normalize(vec3f(x, y, z)) of a uniform vector, computed once and broadcast: every lane would
+// run the same operations on the same values (FP contraction is off), so each lane gets the same
+// bits, without its square root and division (the sun of the PBR spheres' frame).
+template <class T>
+Vec3<T> normalizeUniform(float x, float y, float z) {
+  if constexpr (laneCount<T>() == 1) {
+    return normalize(Vec3<T>(T(x), T(y), T(z)));
+  } else {
+    using One = Lanes<typename T::Scalar, 1, typename T::MathPolicy>;
+    const Vec3<One> n = normalize(Vec3<One>(One(x), One(y), One(z)));
+    return Vec3<T>(T(n.x[0]), T(n.y[0]), T(n.z[0]));
+  }
+}
+
 // fn light_radiance: radiance arriving from light i and the direction towards it.
 template <class T>
 Vec3<T> light_radiance(const GpuLight& light, const Vec3<T>& worldPos, Vec3<T>& L) {
@@ -15,8 +29,8 @@ Vec3<T> light_radiance(const GpuLight& light, const Vec3<T>& worldPos, Vec3<T>& 
                 T(light.colorIntensity.y * light.colorIntensity.w),
                 T(light.colorIntensity.z * light.colorIntensity.w));
   if (light.positionType.w == 0.0f) {
-    L = -Vec3<T>(T(light.directionRange.x), T(light.directionRange.y), T(light.directionRange.z));
-    L = normalize(L);
+    L = normalizeUniform<T>(-light.directionRange.x, -light.directionRange.y,
+                            -light.directionRange.z);
     return color;
   }
   Vec3<T> toLight =
@@ -31,8 +45,8 @@ Vec3<T> light_radiance(const GpuLight& light, const Vec3<T>& worldPos, Vec3<T>& 
     attenuation = attenuation * win * win;
   }
   if (light.positionType.w == 2.0f) {
-    Vec3<T> dir = normalize(
-        Vec3<T>(T(light.directionRange.x), T(light.directionRange.y), T(light.directionRange.z)));
+    Vec3<T> dir =
+        normalizeUniform<T>(light.directionRange.x, light.directionRange.y, light.directionRange.z);
     T cd = dot(dir, -L);
     T spot = smoothstep(T(light.cone.y), T(light.cone.x), cd);
     attenuation = attenuation * spot;

@@ -4,13 +4,16 @@
 #include "raster/rasterizer.hpp"
 #include "scenes/primitives.hpp"
 #include "scenes/scene_renderer.hpp"
+#include "shading/lighting.hpp"
 #include "shading/shaders/pbr.hpp"
 
+#include <array>
 #include <bit>
 #include <catch2/catch.hpp>
 #include <cstring>
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/matrix_transform.hpp>
+#include <vector>
 
 using namespace tessera;
 
@@ -137,5 +140,42 @@ TEST_CASE("vs_main over 16 vertices gives each lane the scalar vertex shader's r
                   std::bit_cast<uint32_t>(one[l].outputs[o][c]));
       }
     }
+  }
+}
+
+TEST_CASE(
+    "a uniform light direction normalized once gives every lane the bits of its own normalize",
+    "[shading][pbr][simd]") {
+  // light_radiance normalizes a directional or spot light's direction once and broadcasts it
+  // (normalizeUniform); the expected value is the per-lane normalize it replaced, for each
+  // arithmetic the entry points are built with.
+  uint32_t seed = 7;
+  const auto next = [&seed] {
+    seed = seed * 1664525u + 1013904223u;
+    return float(seed >> 8) / 16777216.0f * 2.0f - 1.0f; // [-1, 1)
+  };
+  const auto check = [](auto lanes, float x, float y, float z) {
+    using L = decltype(lanes);
+    const wgsl::Vec3<L> once = shaders::normalizeUniform<L>(x, y, z);
+    const wgsl::Vec3<L> each = wgsl::normalize(wgsl::Vec3<L>(L(x), L(y), L(z)));
+    for (int l = 0; l < L::kCount; ++l) {
+      INFO("(" << x << ", " << y << ", " << z << ") lane " << l);
+      REQUIRE(std::memcmp(&once.x.v[l], &each.x.v[l], sizeof once.x.v[l]) == 0);
+      REQUIRE(std::memcmp(&once.y.v[l], &each.y.v[l], sizeof once.y.v[l]) == 0);
+      REQUIRE(std::memcmp(&once.z.v[l], &each.z.v[l], sizeof once.z.v[l]) == 0);
+    }
+  };
+  std::vector<std::array<float, 3>> dirs = {
+      {0, -1, 0}, {1e-30f, 2e-30f, -3e-30f}, {3e18f, -1e18f, 2e18f}, {-0.0f, 0.0f, 1.0f}};
+  for (int i = 0; i < 200; ++i) dirs.push_back({next(), next(), next()});
+  for (const auto& d : dirs) {
+    check(Lanes<float, 16, ExactMath>{}, d[0], d[1], d[2]);
+    check(Lanes<float, 16, FastMath>{}, d[0], d[1], d[2]);
+    check(Lanes<float, 64, ExactMath>{}, d[0], d[1], d[2]);
+    check(Lanes<double, 4, ExactMath>{}, d[0], d[1], d[2]);
+    // The scalar path: the same function on plain floats.
+    const wgsl::Vec3<float> s = shaders::normalizeUniform<float>(d[0], d[1], d[2]);
+    const wgsl::Vec3<float> e = wgsl::normalize(wgsl::Vec3<float>(d[0], d[1], d[2]));
+    REQUIRE(std::memcmp(&s, &e, sizeof s) == 0);
   }
 }
