@@ -32,7 +32,7 @@ struct TileRasterizer::Workers {
 struct DrawGeometry {
   TriangleList tris;
   uint64_t clipped = 0, culled = 0, vertices = 0;
-  double vertexMs = 0, setupMs = 0;
+  double vertexMs = 0, setupMs = 0, binMs = 0;
 };
 struct TileRasterizer::Scratch {
   std::vector<DrawData> draws;
@@ -47,9 +47,13 @@ struct TileRasterizer::Scratch {
     ScreenVertexCache screen;
   };
   std::vector<SetupScratch> setup;
-  std::vector<std::vector<const Triangle*>> bins; // per tile, in primitive order
-  std::vector<FragmentWork> tileWork;             // per tile, summed into the stats after
-  std::vector<StageTicks> tileTicks;              // per tile, with stage timing on
+  // Per chunk of consecutive draws (see the geometry phase), per tile: the chunk's triangles in
+  // primitive order. A tile's list is its chunks' lists in chunk order.
+  std::vector<std::vector<std::vector<const Triangle*>>> bins;
+  std::vector<size_t> chunkEnd;                        // one past each chunk's last draw
+  std::vector<std::vector<const Triangle*>> tileLists; // per worker: a tile's chunks joined
+  std::vector<FragmentWork> tileWork;                  // per tile, summed into the stats after
+  std::vector<StageTicks> tileTicks;                   // per tile, with stage timing on
 };
 
 TileRasterizer::TileRasterizer(const RasterOptions& o) : options_(o) {
@@ -232,8 +236,46 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
     sctx.sampleMinY = std::min(sctx.sampleMinY, pc.sampleY[s]);
     sctx.sampleMaxY = std::max(sctx.sampleMaxY, pc.sampleY[s]);
   }
-  // Draws run their geometry in parallel, each into its own triangle list (bins then see
-  // submission order); with a pixel-history recorder, serially.
+  // Draws run their geometry in chunks of consecutive draws, in parallel, each draw into its own
+  // triangle list, which its chunk's task then bins into the chunk's bins (raster/binning.hpp)
+  // while the triangles are still in cache; with a pixel-history recorder, serially, as one
+  // chunk. Chunk lists joined in chunk order keep primitive order in each tile. Against binning
+  // after the geometry on one thread (2% of the PBR spheres' frame, the other worker idle): PBR
+  // frame 0.976 (5 alternated rounds).
+  const int tilesX = int((pass.width + kTileSize - 1) / kTileSize);
+  const int tilesY = int((pass.height + kTileSize - 1) / kTileSize);
+  const size_t tileCount = size_t(tilesX) * tilesY;
+  const bool parallelGeometry = workers_->threads > 1 && !pc.history && drawCount > 1;
+  // Four chunks per worker: their costs are estimated (below), so a few per worker even out the
+  // load; each chunk holds a list per tile, so not many more.
+  const size_t chunkCount =
+      parallelGeometry ? std::min(drawCount, size_t(4 * workers_->threads)) : 1;
+  auto& bins = scratch_->bins;
+  if (bins.size() < chunkCount) bins.resize(chunkCount);
+  for (size_t c = 0; c < chunkCount; ++c) {
+    if (bins[c].size() < tileCount) bins[c].resize(tileCount); // grow only, as the draw lists
+    for (size_t ti = 0; ti < tileCount; ++ti) bins[c][ti].clear();
+  }
+  // Chunk boundaries at equal shares of the draws' vertex counts (each instance counted), the
+  // geometry's cost as far as it is known before running it.
+  std::vector<size_t>& chunkEnd = scratch_->chunkEnd;
+  chunkEnd.assign(chunkCount, drawCount);
+  {
+    const auto cost = [&](size_t i) {
+      const DrawCommand& c = pass.draws[i];
+      return double(c.count) * double(c.instanceCount) + 1.0;
+    };
+    double total = 0, sum = 0;
+    for (size_t i = 0; i < drawCount; ++i) total += cost(i);
+    size_t c = 0;
+    for (size_t i = 0; i < drawCount && c + 1 < chunkCount; ++i) {
+      sum += cost(i);
+      // Each chunk keeps at least one draw: the draws left fill the chunks left.
+      if (sum >= total * double(c + 1) / double(chunkCount) ||
+          drawCount - (i + 1) == chunkCount - (c + 1))
+        chunkEnd[c++] = i + 1;
+    }
+  }
   std::vector<DrawGeometry>& geo = scratch_->geo;
   if (geo.size() < drawCount) geo.resize(drawCount);
   scratch_->setup.resize(size_t(workers_->arena.max_concurrency()));
@@ -258,25 +300,35 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
                     geo[i].culled);
     geo[i].setupMs = msSince(ts);
   };
+  const auto chunk = [&](size_t c) {
+    for (size_t i = c ? chunkEnd[c - 1] : 0; i < chunkEnd[c]; ++i) {
+      geometry(i);
+      auto tb = std::chrono::steady_clock::now();
+      binTriangles(geo[i].tris, tilesX, pc.subpixelBits, bins[c]);
+      geo[i].binMs = msSince(tb);
+    }
+  };
   auto tg = std::chrono::steady_clock::now();
   workers_->arena.execute([&] {
-    if (workers_->threads > 1 && !pc.history && drawCount > 1)
-      tbb::parallel_for(size_t(0), drawCount, [&](size_t i) { geometry(i); });
+    if (chunkCount > 1)
+      tbb::parallel_for(size_t(0), chunkCount, [&](size_t c) { chunk(c); });
     else
-      for (size_t i = 0; i < drawCount; ++i) geometry(i);
+      chunk(0);
   });
-  double geometryWall = msSince(tg), vsum = 0, ssum = 0;
+  double geometryWall = msSince(tg), vsum = 0, ssum = 0, bsum = 0;
   size_t total = 0;
   for (size_t i = 0; i < drawCount; ++i) {
     const DrawGeometry& g = geo[i];
-    total += g.tris.size(), vsum += g.vertexMs, ssum += g.setupMs;
+    total += g.tris.size(), vsum += g.vertexMs, ssum += g.setupMs, bsum += g.binMs;
     stats_.trianglesClipped += g.clipped, stats_.trianglesCulled += g.culled,
         stats_.vertices += g.vertices;
     stats_.draws++;
   }
   // Stage times are the wall time of the geometry phase split by the stages' shares.
-  double vertexMs = vsum + ssum > 0 ? geometryWall * vsum / (vsum + ssum) : 0,
-         setupMs = geometryWall - vertexMs;
+  const double stagesSum = vsum + ssum + bsum;
+  const double vertexMs = stagesSum > 0 ? geometryWall * vsum / stagesSum : 0,
+               binMs = stagesSum > 0 ? geometryWall * bsum / stagesSum : 0,
+               setupMs = geometryWall - vertexMs - binMs;
   for (size_t i = 0; i < drawCount; ++i)
     if (const DrawData& d = pc.draws[i];
         d.webglDepthTriangles && !d.pipeline->descriptor().primitive.unclippedDepth)
@@ -290,22 +342,15 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
                       describe(d.pipeline->label()), d.webglDepthTriangles));
   stats_.vertexMs += vertexMs;
   stats_.setupMs += setupMs;
+  stats_.binMs += binMs;
   stats_.triangles += total;
 
-  // Binning (raster/binning.hpp): each tile lists its triangles in primitive order.
-  auto tb = std::chrono::steady_clock::now();
-  const int tilesX = int((pass.width + kTileSize - 1) / kTileSize);
-  const int tilesY = int((pass.height + kTileSize - 1) / kTileSize);
-  auto& bins = scratch_->bins;
   auto& tileWork = scratch_->tileWork;
-  const size_t tileCount = size_t(tilesX) * tilesY;
-  if (bins.size() < tileCount) bins.resize(tileCount); // grow only, as the per-draw lists
   if (tileWork.size() < tileCount) tileWork.resize(tileCount);
   auto& tileTicks = scratch_->tileTicks;
   if (pc.stageTiming && tileTicks.size() < tileCount) tileTicks.resize(tileCount);
-  for (size_t ti = 0; ti < tileCount; ++ti) bins[ti].clear();
-  for (size_t i = 0; i < drawCount; ++i) binTriangles(geo[i].tris, tilesX, pc.subpixelBits, bins);
-  stats_.binMs += msSince(tb);
+  auto& tileLists = scratch_->tileLists;
+  tileLists.resize(size_t(workers_->arena.max_concurrency()));
 
   // Tile rasterization.
   auto tr = std::chrono::steady_clock::now();
@@ -317,8 +362,17 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
     const uint64_t start = pc.stageTiming ? stageTicks() : 0;
     for (const TileClear& c : tileClears) clearTile(c, x0, y0, x1, y1);
     const uint64_t cleared = pc.stageTiming ? stageTicks() : 0;
+    // The tile's list: its one chunk's, or its chunks' joined in chunk order.
+    const std::vector<const Triangle*>* tris = &bins[0][ti];
+    if (chunkCount > 1) {
+      auto& list = tileLists[size_t(tbb::this_task_arena::current_thread_index())];
+      list.clear();
+      for (size_t c = 0; c < chunkCount; ++c)
+        list.insert(list.end(), bins[c][ti].begin(), bins[c][ti].end());
+      tris = &list;
+    }
     StageTicks ticks;
-    tileWork[ti] = rasterizeTile(pc, bins[ti], x0, y0, x1, y1, ticks);
+    tileWork[ti] = rasterizeTile(pc, *tris, x0, y0, x1, y1, ticks);
     if (pc.stageTiming) {
       ticks.tile = stageTicks() - start, ticks.clear = cleared - start;
       tileTicks[ti] = ticks;

@@ -4,6 +4,7 @@
 // at every pixel centre (raster/primitives.hpp's edgeFunction), not from the binning code.
 #include "raster/binning.hpp"
 #include "raster/options.hpp"
+#include "support/render_helpers.hpp"
 
 #include <algorithm>
 #include <catch2/catch.hpp>
@@ -148,4 +149,68 @@ TEST_CASE("a triangle inside one tile is listed by that tile alone", "[raster][b
   for (int ty = 0; ty < kTilesY; ++ty)
     for (int tx = 0; tx < kTilesX; ++tx)
       CHECK(bins[size_t(ty) * kTilesX + tx].size() == size_t(tx == 1 && ty == 1));
+}
+
+TEST_CASE("draws whose geometry runs in chunks on several threads keep primitive order in every "
+          "tile",
+          "[raster][binning]") {
+  // Overlapping rectangles, one draw each, with no blending and no depth: each pixel shows the
+  // last draw that covers it, worked out here from the rectangles. Their edges lie on pixel
+  // edges (no centre is on one), they span several tiles of a 200 x 150 target, and their
+  // triangle counts differ by a hundredfold (rectangles of 1 to 10 x 10 cells), so the chunks of
+  // draws (render_pass.cpp) get uneven shares; some draws are off the target (no triangles).
+  constexpr uint32_t W = 200, H = 150;
+  constexpr int kDraws = 61;
+  std::mt19937 rng(61);
+  std::uniform_int_distribution<int> corner(-20, 210), size(1, 120), cells(1, 10);
+  std::vector<test::ColorVertex> v;
+  std::vector<uint32_t> first, count;
+  std::vector<int> expected(W * H, -1); // the last draw covering each pixel
+  for (int d = 0; d < kDraws; ++d) {
+    const int x0 = corner(rng), y0 = corner(rng);
+    const int x1 = x0 + size(rng), y1 = y0 + size(rng);
+    const bool off = d % 13 == 5; // wholly left of the target
+    const int ox = off ? -400 : 0;
+    const int n = cells(rng);
+    first.push_back(uint32_t(v.size()));
+    const float r = float(d + 1) / 255.0f, g = float((d * 37) % 256) / 255.0f;
+    const auto at = [&](double px, double py) {
+      return test::ColorVertex{float(px / W * 2 - 1), float(1 - py / H * 2), 0.5f, 1, r, g, 0, 1};
+    };
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const double ax = ox + x0 + (x1 - x0) * double(i) / n,
+                     bx = ox + x0 + (x1 - x0) * double(i + 1) / n;
+        const double ay = y0 + (y1 - y0) * double(j) / n, by = y0 + (y1 - y0) * double(j + 1) / n;
+        v.insert(v.end(), {at(ax, ay), at(bx, ay), at(bx, by), at(ax, ay), at(bx, by), at(ax, by)});
+      }
+    count.push_back(uint32_t(v.size()) - first.back());
+    if (!off)
+      for (int py = std::max(y0, 0); py < std::min(y1, int(H)); ++py)
+        for (int px = std::max(x0, 0); px < std::min(x1, int(W)); ++px) expected[py * W + px] = d;
+  }
+  for (uint32_t threads : {1u, 2u, 3u, 7u}) {
+    INFO("threads " << threads);
+    test::Harness h(threads);
+    auto color = h.target(W, H);
+    auto pd = h.colorPipeline(TextureFormat::RGBA8Unorm);
+    pd.primitive.cullMode = CullMode::None;
+    auto pipeline = h.device->createRenderPipeline(pd);
+    auto vb = h.vertices(v);
+    auto enc = h.device->createCommandEncoder();
+    auto pass = enc->beginRenderPass({"rectangles", {test::clearStore(color)}, {}});
+    pass->setPipeline(pipeline);
+    pass->setVertexBuffer(0, vb);
+    for (int d = 0; d < kDraws; ++d) pass->draw(count[size_t(d)], 1, first[size_t(d)]);
+    pass->end();
+    h.device->queue().submit({enc->finish()});
+    const std::vector<uint8_t> bytes = h.readBytes(color);
+    int wrong = 0;
+    for (uint32_t p = 0; p < W * H; ++p) {
+      const int d = expected[p];
+      const uint8_t r = d < 0 ? 0 : uint8_t(d + 1), g = d < 0 ? 0 : uint8_t((d * 37) % 256);
+      wrong += bytes[4 * p] != r || bytes[4 * p + 1] != g;
+    }
+    CHECK(wrong == 0);
+  }
 }
