@@ -50,10 +50,11 @@ struct TileRasterizer::Scratch {
   // Per chunk of consecutive draws (see the geometry phase), per tile: the chunk's triangles in
   // primitive order. A tile's list is its chunks' lists in chunk order.
   std::vector<std::vector<std::vector<const Triangle*>>> bins;
-  std::vector<size_t> chunkEnd;                        // one past each chunk's last draw
-  std::vector<std::vector<const Triangle*>> tileLists; // per worker: a tile's chunks joined
-  std::vector<FragmentWork> tileWork;                  // per tile, summed into the stats after
-  std::vector<StageTicks> tileTicks;                   // per tile, with stage timing on
+  std::vector<size_t> chunkEnd; // one past each chunk's last draw
+  // Per worker: the tile's lists, one per chunk (tile_kernel.hpp's TileLists).
+  std::vector<std::vector<const std::vector<const Triangle*>*>> tileLists;
+  std::vector<FragmentWork> tileWork; // per tile, summed into the stats after
+  std::vector<StageTicks> tileTicks;  // per tile, with stage timing on
 };
 
 TileRasterizer::TileRasterizer(const RasterOptions& o) : options_(o) {
@@ -362,17 +363,13 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
     const uint64_t start = pc.stageTiming ? stageTicks() : 0;
     for (const TileClear& c : tileClears) clearTile(c, x0, y0, x1, y1);
     const uint64_t cleared = pc.stageTiming ? stageTicks() : 0;
-    // The tile's list: its one chunk's, or its chunks' joined in chunk order.
-    const std::vector<const Triangle*>* tris = &bins[0][ti];
-    if (chunkCount > 1) {
-      auto& list = tileLists[size_t(tbb::this_task_arena::current_thread_index())];
-      list.clear();
-      for (size_t c = 0; c < chunkCount; ++c)
-        list.insert(list.end(), bins[c][ti].begin(), bins[c][ti].end());
-      tris = &list;
-    }
+    // The tile's lists, in chunk order. (Joined into one list, the copies were 2% of the PBR
+    // spheres' frame.)
+    auto& lists = tileLists[size_t(tbb::this_task_arena::current_thread_index())];
+    lists.resize(chunkCount);
+    for (size_t c = 0; c < chunkCount; ++c) lists[c] = &bins[c][ti];
     StageTicks ticks;
-    tileWork[ti] = rasterizeTile(pc, *tris, x0, y0, x1, y1, ticks);
+    tileWork[ti] = rasterizeTile(pc, lists, x0, y0, x1, y1, ticks);
     if (pc.stageTiming) {
       ticks.tile = stageTicks() - start, ticks.clear = cleared - start;
       tileTicks[ti] = ticks;

@@ -406,17 +406,18 @@ template <int N, bool Timed>
 // One tile with batches of N lanes (16: the SIMD kernel; 4: the reference path); Timed: with
 // stage timing (see shadeQuads).
 template <int N, bool Timed>
-FragmentWork rasterizeTileWith(PassContext& pc, const std::vector<const Triangle*>& tris, int x0,
-                               int y0, int x1, int y1, StageTicks& ticks) {
+FragmentWork rasterizeTileWith(PassContext& pc, TileLists lists, int x0, int y0, int x1, int y1,
+                               StageTicks& ticks) {
   QuadBatch<N> batch;
   batch.pool.tileX = x0, batch.pool.tileY = y0;
-  for (const Triangle* t : tris) {
-    if constexpr (N == 16)
-      Timed ? rasterTriangleInTileSimdTimed(pc, batch, *t, x0, y0, x1, y1)
-            : rasterTriangleInTileSimd(pc, batch, *t, x0, y0, x1, y1);
-    else
-      rasterTriangleInTileImpl<N, Timed>(pc, batch, *t, x0, y0, x1, y1);
-  }
+  for (const std::vector<const Triangle*>* list : lists)
+    for (const Triangle* t : *list) {
+      if constexpr (N == 16)
+        Timed ? rasterTriangleInTileSimdTimed(pc, batch, *t, x0, y0, x1, y1)
+              : rasterTriangleInTileSimd(pc, batch, *t, x0, y0, x1, y1);
+      else
+        rasterTriangleInTileImpl<N, Timed>(pc, batch, *t, x0, y0, x1, y1);
+    }
   flushQuads<N, Timed>(pc, batch);
   if (batch.pool.n) flushPool<Timed>(pc, batch);
   ticks = batch.ticks;
@@ -425,13 +426,13 @@ FragmentWork rasterizeTileWith(PassContext& pc, const std::vector<const Triangle
 
 } // namespace
 
-FragmentWork rasterizeTile(PassContext& pc, const std::vector<const Triangle*>& tris, int x0,
-                           int y0, int x1, int y1, StageTicks& ticks) {
+FragmentWork rasterizeTile(PassContext& pc, TileLists lists, int x0, int y0, int x1, int y1,
+                           StageTicks& ticks) {
   if (pc.simd)
-    return pc.stageTiming ? rasterizeTileWith<16, true>(pc, tris, x0, y0, x1, y1, ticks)
-                          : rasterizeTileWith<16, false>(pc, tris, x0, y0, x1, y1, ticks);
-  return pc.stageTiming ? rasterizeTileWith<4, true>(pc, tris, x0, y0, x1, y1, ticks)
-                        : rasterizeTileWith<4, false>(pc, tris, x0, y0, x1, y1, ticks);
+    return pc.stageTiming ? rasterizeTileWith<16, true>(pc, lists, x0, y0, x1, y1, ticks)
+                          : rasterizeTileWith<16, false>(pc, lists, x0, y0, x1, y1, ticks);
+  return pc.stageTiming ? rasterizeTileWith<4, true>(pc, lists, x0, y0, x1, y1, ticks)
+                        : rasterizeTileWith<4, false>(pc, lists, x0, y0, x1, y1, ticks);
 }
 
 } // namespace tessera::raster
