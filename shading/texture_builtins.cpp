@@ -1075,18 +1075,28 @@ bool filterLevelsTogether(const Lookup& lk, int base, const float* u, const floa
     slot[lv] = i;
     filterRun16(lk, lv, FilterMode(filter), K, u + base, v + base, level[i]);
   }
-  int32_t first[K], second[K]; // each lane's levels, as indices into `level`
+  using VF = VectorOf<float, K>::type;
+  using VI = VectorOf<int32_t, K>::type;
+  VI first, second; // each lane's levels, as indices into `level`
   for (int l = 0; l < K; ++l)
     first[l] = slot[key[l] & 255u], second[l] = slot[(key[l] >> 8) & 255u];
+  // Vector selects: written as lane loops, GCC made each lane's select a compare and a branch
+  // (mispredicted at random), 2.4% of the PBR spheres' frame.
+  VF weight;
+  std::memcpy(&weight, f, sizeof weight);
+  const VI oneLevel = first == second;
   Lookup::LaneBlock b;
   for (int c = 0; c < 4; ++c) {
-    float a[K], n[K]; // each lane's first and second level's result
-    for (int l = 0; l < K; ++l) a[l] = n[l] = level[0][c][l];
-    for (int i = 1; i < count; ++i)
-      for (int l = 0; l < K; ++l)
-        a[l] = first[l] == i ? level[i][c][l] : a[l], n[l] = second[l] == i ? level[i][c][l] : n[l];
-    for (int l = 0; l < K; ++l)
-      b[c][l] = second[l] == first[l] ? a[l] : a[l] + (n[l] - a[l]) * f[l];
+    VF a, n; // each lane's first and second level's result
+    std::memcpy(&a, level[0][c], sizeof a);
+    n = a;
+    for (int i = 1; i < count; ++i) {
+      VF r;
+      std::memcpy(&r, level[i][c], sizeof r);
+      a = first == i ? r : a, n = second == i ? r : n;
+    }
+    const VF blend = oneLevel ? a : a + (n - a) * weight;
+    std::memcpy(b[c], &blend, sizeof blend);
   }
   scatter(b, base, K, out);
   return true;
