@@ -18,20 +18,9 @@ float resolvedLeftOf(double edge, bool horizontal) {
   auto resolve = h.target(4, 4, TextureFormat::RGBA8Unorm);
   auto pd = h.colorPipeline(TextureFormat::RGBA8Unorm);
   pd.multisample.count = 4;
-  auto pipeline = h.device->createRenderPipeline(pd);
   float e = float(edge / 4.0 * 2.0 - 1.0);
   auto q = horizontal ? quad(-1, -e, 1, 1, 0.5f, 1, 1, 1, 1) : quad(-1, -1, e, 1, 0.5f, 1, 1, 1, 1);
-  auto enc = h.device->createCommandEncoder();
-  RenderPassColorAttachment ca;
-  ca.view = ms->createView();
-  ca.resolveTarget = resolve->createView();
-  ca.loadOp = LoadOp::Clear, ca.storeOp = StoreOp::Discard;
-  auto pass = enc->beginRenderPass({"msaa", {ca}, {}});
-  pass->setPipeline(pipeline);
-  pass->setVertexBuffer(0, h.vertices(q));
-  pass->draw(6);
-  pass->end();
-  h.device->queue().submit({enc->finish()});
+  h.drawResolved(ms, resolve, pd, h.vertices(q), 6);
   return h.read(resolve).pixel(1, 1)[0];
 }
 } // namespace

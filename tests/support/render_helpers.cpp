@@ -75,6 +75,24 @@ void Harness::draw(const std::shared_ptr<Texture>& color, const RenderPipelineDe
   device->queue().submit({enc->finish()});
 }
 
+void Harness::drawResolved(const std::shared_ptr<Texture>& ms,
+                           const std::shared_ptr<Texture>& resolve,
+                           const RenderPipelineDescriptor& pd, const std::shared_ptr<Buffer>& vb,
+                           uint32_t count) {
+  auto pipeline = device->createRenderPipeline(pd);
+  auto enc = device->createCommandEncoder();
+  RenderPassColorAttachment ca;
+  ca.view = ms->createView();
+  ca.resolveTarget = resolve->createView();
+  ca.loadOp = LoadOp::Clear, ca.storeOp = StoreOp::Discard;
+  auto pass = enc->beginRenderPass({"msaa", {ca}, {}});
+  pass->setPipeline(pipeline);
+  pass->setVertexBuffer(0, vb);
+  pass->draw(count);
+  pass->end();
+  device->queue().submit({enc->finish()});
+}
+
 std::vector<uint8_t> Harness::readBytes(const std::shared_ptr<Texture>& t) {
   uint32_t tb = formatInfo(t->format()).bytesPerTexel;
   uint32_t row = t->width() * tb;

@@ -35,6 +35,11 @@ struct Harness {
             const std::shared_ptr<Buffer>& vb, uint32_t count, Color clear = {0, 0, 0, 0},
             const std::shared_ptr<Texture>& depth = nullptr, float depthClear = 1.0f,
             const std::function<void(RenderPassEncoder&)>& extra = {});
+  // Renders `count` vertices of `vb` with `pd` into the multisampled `ms` (cleared to 0, then
+  // discarded), resolved into `resolve`.
+  void drawResolved(const std::shared_ptr<Texture>& ms, const std::shared_ptr<Texture>& resolve,
+                    const RenderPipelineDescriptor& pd, const std::shared_ptr<Buffer>& vb,
+                    uint32_t count);
   Image read(const std::shared_ptr<Texture>& t, uint32_t mip = 0);
   // Raw texel bytes of mip 0 through copyTextureToBuffer (rows unpadded).
   std::vector<uint8_t> readBytes(const std::shared_ptr<Texture>& t);
