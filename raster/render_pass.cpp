@@ -355,7 +355,8 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
 
   // Tile rasterization.
   auto tr = std::chrono::steady_clock::now();
-  auto doTile = [&](size_t ti) {
+  // worker: the thread's slot in the arena (0 on the serial path, which runs outside it).
+  auto doTile = [&](size_t ti, size_t worker) {
     int tx = int(ti % tilesX), ty = int(ti / tilesX);
     int x0 = tx * kTileSize, y0 = ty * kTileSize;
     int x1 = std::min<int>(x0 + kTileSize, int(pass.width)) - 1;
@@ -363,9 +364,9 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
     const uint64_t start = pc.stageTiming ? stageTicks() : 0;
     for (const TileClear& c : tileClears) clearTile(c, x0, y0, x1, y1);
     const uint64_t cleared = pc.stageTiming ? stageTicks() : 0;
-    // The tile's lists, in chunk order. (Joined into one list, the copies were 2% of the PBR
-    // spheres' frame.)
-    auto& lists = tileLists[size_t(tbb::this_task_arena::current_thread_index())];
+    // The tile's lists, in chunk order, read in place (joining them into one list measured the
+    // same, and copied every pointer).
+    auto& lists = tileLists[worker];
     lists.resize(chunkCount);
     for (size_t c = 0; c < chunkCount; ++c) lists[c] = &bins[c][ti];
     StageTicks ticks;
@@ -377,10 +378,13 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
   };
   // Pixel history needs events in primitive order across the frame: run tiles serially then.
   if (workers_->threads > 1 && !pc.history)
-    workers_->arena.execute(
-        [&] { tbb::parallel_for(size_t(0), tileCount, [&](size_t ti) { doTile(ti); }); });
+    workers_->arena.execute([&] {
+      tbb::parallel_for(size_t(0), tileCount, [&](size_t ti) {
+        doTile(ti, size_t(tbb::this_task_arena::current_thread_index()));
+      });
+    });
   else
-    for (size_t ti = 0; ti < tileCount; ++ti) doTile(ti);
+    for (size_t ti = 0; ti < tileCount; ++ti) doTile(ti, 0);
   const double tilesMs = msSince(tr);
   stats_.rasterMs += tilesMs;
   for (size_t ti = 0; ti < tileCount; ++ti) stats_.fragments += tileWork[ti];
