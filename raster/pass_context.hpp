@@ -76,6 +76,9 @@ struct PassContext {
   uint32_t samples = 1;
   uint32_t subpixelBits = 8;
   int64_t sampleX[4], sampleY[4]; // sample offsets within a pixel, fixed point
+  // Their extent over the pass's samples, set with them: setup's bounding boxes and the tile
+  // kernel's block tests use it.
+  int64_t sampleMinX = 0, sampleMaxX = 0, sampleMinY = 0, sampleMaxY = 0;
   bool simd = true;
   PixelHistoryRecorder* history = nullptr;
   int debugPixel[2] = {-1, -1};

@@ -162,6 +162,13 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
     for (int s = 0; s < 4; ++s)
       pc.sampleX[s] = int64_t(kSamplePos4[s][0] * S),
       pc.sampleY[s] = int64_t(kSamplePos4[s][1] * S);
+  pc.sampleMinX = pc.sampleMaxX = pc.sampleX[0], pc.sampleMinY = pc.sampleMaxY = pc.sampleY[0];
+  for (uint32_t s = 1; s < pc.samples; ++s) {
+    pc.sampleMinX = std::min(pc.sampleMinX, pc.sampleX[s]);
+    pc.sampleMaxX = std::max(pc.sampleMaxX, pc.sampleX[s]);
+    pc.sampleMinY = std::min(pc.sampleMinY, pc.sampleY[s]);
+    pc.sampleMaxY = std::max(pc.sampleMaxY, pc.sampleY[s]);
+  }
   ++stats_.passes;
   if (pc.history) pc.history->beginPass(pass.descriptor.label);
 
@@ -230,13 +237,7 @@ void TileRasterizer::executeRenderPass(Device& device, const RenderPassCommand& 
     d.vertices = std::move(keep);
   }
   SetupContext sctx{pass.width,    pass.height,   pc.subpixelBits, pc.depth.format, pc.history,
-                    pc.sampleX[0], pc.sampleX[0], pc.sampleY[0],   pc.sampleY[0]};
-  for (uint32_t s = 1; s < pc.samples; ++s) {
-    sctx.sampleMinX = std::min(sctx.sampleMinX, pc.sampleX[s]);
-    sctx.sampleMaxX = std::max(sctx.sampleMaxX, pc.sampleX[s]);
-    sctx.sampleMinY = std::min(sctx.sampleMinY, pc.sampleY[s]);
-    sctx.sampleMaxY = std::max(sctx.sampleMaxY, pc.sampleY[s]);
-  }
+                    pc.sampleMinX, pc.sampleMaxX, pc.sampleMinY,   pc.sampleMaxY};
   // Draws run their geometry in chunks of consecutive draws, in parallel, each draw into its own
   // triangle list, which its chunk's task then bins into the chunk's bins (raster/binning.hpp)
   // while the triangles are still in cache; with a pixel-history recorder, serially, as one

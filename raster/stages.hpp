@@ -28,7 +28,7 @@ struct SetupContext {
   uint32_t subpixelBits;
   TextureFormat depthFormat;     // Undefined when the pass has no depth attachment
   PixelHistoryRecorder* history; // records primitives rejected at the watched pixel
-  // The extent of the pass's sample offsets within a pixel (fixed point; PassContext::sampleX):
+  // The extent of the pass's sample offsets within a pixel (fixed point; PassContext::sampleMinX):
   // a triangle's bounding box holds only pixels with a sample inside its vertices' extent.
   int64_t sampleMinX, sampleMaxX, sampleMinY, sampleMaxY;
 };

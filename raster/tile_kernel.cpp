@@ -179,12 +179,9 @@ template <int N, bool Timed>
     }
     return covered & compareMask(depthCompare, z, stored);
   };
-  // Sample offsets' extent, for the block tests below.
-  int64_t sxMin = pc.sampleX[0], sxMax = sxMin, syMin = pc.sampleY[0], syMax = syMin;
-  for (uint32_t s = 1; s < pc.samples; ++s) {
-    sxMin = std::min(sxMin, pc.sampleX[s]), sxMax = std::max(sxMax, pc.sampleX[s]);
-    syMin = std::min(syMin, pc.sampleY[s]), syMax = std::max(syMax, pc.sampleY[s]);
-  }
+  // Sample offsets' extent (set once per pass), for the block tests below.
+  const int64_t sxMin = pc.sampleMinX, sxMax = pc.sampleMaxX, syMin = pc.sampleMinY,
+                syMax = pc.sampleMaxY;
   const uint16_t allSamples = uint16_t((1u << pc.samples) - 1u);
   // A batch holds one draw and one facing (the shader sees one front_facing, one binding table).
   if (batch.n && (batch.tris[0]->draw != t.draw || batch.tris[0]->front != t.front))
